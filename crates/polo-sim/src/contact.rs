@@ -144,7 +144,13 @@ pub(crate) struct Contact {
     pub b: usize,
     pub n: Vec2,
     normal: Row,
+    /// The friction row, built before the first pass that can use it (see [`ContactSolver::solve`]):
+    /// most contacts (speculative, or opening) never carry a normal impulse, which bounds friction.
     tangent: Row,
+    tangent_built: bool,
+    /// Contact point (m, world) and kinematic relative velocity (m/s), kept for the tangent row.
+    point: Vec2,
+    kinematic: Vec2,
     /// Gap (m) between the surfaces, negative when they overlap.
     pub gap: f64,
     target: f64,
@@ -159,6 +165,21 @@ pub(crate) struct Contact {
 }
 
 impl Contact {
+    /// Builds the friction row from the bodies (positions, axes and inverse masses do not change
+    /// during the solve, so the row is what `add` would have built).
+    fn build_tangent(&mut self, bodies: &[SolverBody; 5]) {
+        let (ba, bb) = (&bodies[self.a], &bodies[self.b]);
+        self.tangent = Row::new(
+            ba,
+            bb,
+            self.point - ba.x,
+            self.point - bb.x,
+            self.n.perp(),
+            self.kinematic,
+        );
+        self.tangent_built = true;
+    }
+
     /// Whether the contact held the bodies apart or they touch.
     pub fn touching(&self) -> bool {
         self.gap <= TOUCH_GAP || self.lambda_n > 0.0
@@ -247,13 +268,15 @@ impl ContactSolver {
         } else {
             -gap.max(0.0) / dt
         };
-        let tangent = Row::new(ba, bb, ra, rb, n.perp(), kinematic);
         self.contacts.push(Contact {
             a,
             b,
             n,
             normal,
-            tangent,
+            tangent: Row::default(),
+            tangent_built: false,
+            point: p,
+            kinematic,
             gap,
             target,
             friction: material.friction,
@@ -269,8 +292,21 @@ impl ContactSolver {
     /// early once no impulse changes noticeably, and writes the velocities back to `bodies`.
     pub fn solve(&mut self, iterations: u32) {
         let ContactSolver { bodies, contacts } = self;
-        let mut vel: [Velocity; 5] = std::array::from_fn(|i| bodies[i].velocity());
-        for _ in 0..iterations {
+        let mut vel = [Velocity::default(); VELOCITY_SLOTS];
+        for (slot, body) in vel.iter_mut().zip(bodies.iter()) {
+            *slot = body.velocity();
+        }
+        for pass in 0..iterations {
+            // Friction acts only on a contact that already carries a normal impulse: none in the
+            // first pass, and in later ones only those pushed in an earlier pass (a contact's normal
+            // impulse changes only at its own update, after its friction).
+            if pass > 0 {
+                for c in contacts.iter_mut() {
+                    if c.lambda_n > 0.0 && !c.tangent_built {
+                        c.build_tangent(bodies);
+                    }
+                }
+            }
             let mut largest = 0.0_f64;
             for c in contacts.iter_mut() {
                 largest = largest.max(solve_contact(&mut vel, c));
@@ -280,7 +316,7 @@ impl ContactSolver {
             }
         }
         for c in contacts.iter_mut() {
-            c.separation = c.normal.speed(&vel[c.a], &vel[c.b]);
+            c.separation = c.normal.speed(&vel[slot(c.a)], &vel[slot(c.b)]);
         }
         for (body, v) in bodies.iter_mut().zip(&vel).take(STATIC) {
             body.v = v.v;
@@ -315,6 +351,16 @@ impl ContactSolver {
     }
 }
 
+/// Velocity slots of the solve: the five bodies, padded to a power of two so [`slot`] indexes
+/// without bounds checks in the innermost loop.
+const VELOCITY_SLOTS: usize = 8;
+
+/// Slot of body `index` (always below 5: the mask only proves it to the compiler).
+#[inline]
+fn slot(index: usize) -> usize {
+    index & (VELOCITY_SLOTS - 1)
+}
+
 /// Grows `shift` so its component along the unit `dir` is at least `amount` (m).
 #[inline]
 fn top_up(shift: &mut Vec2, dir: Vec2, amount: f64) {
@@ -328,12 +374,14 @@ fn top_up(shift: &mut Vec2, dir: Vec2, amount: f64) {
 /// then the normal impulse toward the target separation speed. Returns the largest impulse change
 /// (N s).
 #[inline]
-fn solve_contact(vel: &mut [Velocity; 5], c: &mut Contact) -> f64 {
-    let (mut va, mut vb) = (vel[c.a], vel[c.b]);
+fn solve_contact(vel: &mut [Velocity; VELOCITY_SLOTS], c: &mut Contact) -> f64 {
+    let (ia, ib) = (slot(c.a), slot(c.b));
+    let (mut va, mut vb) = (vel[ia], vel[ib]);
     let limit = c.friction * c.lambda_n;
     let mut dt_impulse = 0.0;
     // With no normal impulse yet and none stored, friction can do nothing: skip its arithmetic.
     if limit > 0.0 || c.lambda_t != 0.0 {
+        debug_assert!(c.tangent_built);
         let vt = c.tangent.speed(&va, &vb);
         let new_t = (c.lambda_t - vt * c.tangent.mass).clamp(-limit, limit);
         dt_impulse = new_t - c.lambda_t;
@@ -346,7 +394,7 @@ fn solve_contact(vel: &mut [Velocity; 5], c: &mut Contact) -> f64 {
     c.lambda_n = new_n;
     c.normal.apply(&mut va, &mut vb, dn);
     // The static world keeps zero velocity: its response rows are zero.
-    vel[c.a] = va;
-    vel[c.b] = vb;
+    vel[ia] = va;
+    vel[ib] = vb;
     dn.abs().max(dt_impulse.abs())
 }

@@ -8,7 +8,7 @@ use crate::math::{Vec2, closest_between_segments, closest_on_segment};
 
 /// Padding (m) of the squared-distance rejections in front of exact gap tests, far above the
 /// rounding of either, so a rejection never drops a pair the exact test would keep.
-const REJECT_PAD: f64 = 1e-9;
+pub(crate) const REJECT_PAD: f64 = 1e-9;
 
 /// World-frame collision shapes of one fish for one sub-step.
 #[derive(Debug, Clone, Copy, Default)]
@@ -172,8 +172,18 @@ impl Scene<'_> {
             friction: self.contact.fish_fish_friction,
         };
         let margin = self.margin();
+        // A segment whose circle misses the other fish's bounding circle (which holds all its
+        // shapes) by the margin meets none of its segments: most of the 16 pairs go at once.
+        let near_i = self.segments_near_fish(fi, fj.bound);
+        let near_j = self.segments_near_fish(fj, fi.bound);
         for s in 0..4 {
+            if !near_i[s] {
+                continue;
+            }
             for t in 0..4 {
+                if !near_j[t] {
+                    continue;
+                }
                 let reach = fi.reach[s] + fj.reach[t] + margin;
                 if fi.mid[s].distance_squared(fj.mid[t]) > reach * reach {
                     continue;
@@ -207,6 +217,16 @@ impl Scene<'_> {
                 );
             }
         }
+    }
+
+    /// Which segments of `f` come within the margin of the bounding circle centred at `bound`.
+    #[inline]
+    fn segments_near_fish(&self, f: &FishFrame, bound: Vec2) -> [bool; 4] {
+        let base = self.geometry.bound_radius + self.margin() + REJECT_PAD;
+        std::array::from_fn(|s| {
+            let reach = f.reach[s] + base;
+            f.mid[s].distance_squared(bound) <= reach * reach
+        })
     }
 
     /// Fish `i` against the walls and posts.
@@ -358,9 +378,9 @@ pub(crate) fn wall_escape(
 ) -> Vec2 {
     let mut shift = Vec2::ZERO;
     for &(p, r) in circles {
-        // Unshifted and clear of every wall and post (the clear box keeps a post radius from the
-        // gate): nothing to push out.
-        if shift == Vec2::ZERO && arena.circle_clear_of_walls(p, r + REJECT_PAD) {
+        // Unshifted and, shrunk by the slop, clear of every wall and post (the clear box keeps a
+        // post radius from the gate): no overlap beyond the slop, nothing to push out.
+        if shift == Vec2::ZERO && arena.circle_clear_of_walls(p, r - slop + REJECT_PAD) {
             continue;
         }
         for wall in walls {

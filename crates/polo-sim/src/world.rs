@@ -18,7 +18,7 @@ use crate::fish::{FishBody, FishGeometry, TAIL_POINTS, Thrust};
 use crate::hydro::FishCoefficients;
 use crate::math::Vec2;
 use crate::model::{Model, stream_seed};
-use crate::narrowphase::{FishFrame, Scene, wall_escape};
+use crate::narrowphase::{FishFrame, REJECT_PAD, Scene, wall_escape};
 use crate::state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
 
 /// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
@@ -459,10 +459,13 @@ impl World {
             geometry.link_radii[1],
             geometry.link_radii[2],
         ];
+        // Bodies whose bounding circle, shrunk by the slop, is clear of the walls cannot overlap a
+        // wall beyond the slop: `wall_escape` would return zero for them.
+        let escape_bound = geometry.bound_radius - slop + REJECT_PAD;
         for fish in &mut state.fish {
             if !arena.circle_clear_of_walls(
                 fish.position + fish.fwd * geometry.bound_offset,
-                geometry.bound_radius,
+                escape_bound,
             ) {
                 let (fwd, left) = fish.axes();
                 let at = |p: Vec2| fish.position + fwd * p.x + left * p.y;
@@ -481,7 +484,7 @@ impl World {
         disk.velocity = solver.bodies[DISK].v.clamp_length_max(max_speed);
         disk.position += disk.velocity * dt + shift[DISK];
         let r = config.disk.radius;
-        if !arena.circle_clear_of_walls(disk.position, r) {
+        if !arena.circle_clear_of_walls(disk.position, r - slop + REJECT_PAD) {
             disk.position += wall_escape(arena, &arena.disk_walls, &[(disk.position, r)], slop);
         }
         state.substeps_done += 1;
