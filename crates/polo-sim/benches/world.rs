@@ -1,8 +1,17 @@
-//! Physics cost: one sub-step with all bodies in contact, one control step of open play.
+//! Physics cost: one sub-step with all bodies in contact, one control step of open play, and the
+//! heaviest steady case found (three fish pressing the disk into a corner).
+//!
+//! Batched benches clone the world untimed in batches of [`BATCH`]: a batch that size stays in the
+//! caches, as a world stepped in a loop does. Criterion's `SmallInput` would hold thousands of clones
+//! (each with its contact buffer) per batch and time cache misses and first-touch page faults of
+//! fresh memory instead of the sub-step (about 100 ns of the 600 ns it reported).
 
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+
+/// Worlds cloned per timed batch (see the module note).
+const BATCH: BatchSize = BatchSize::NumIterations(16);
 use polo_sim::math::Vec2;
 use polo_sim::{FishCommand, Pose, StartState, World, WorldConfig};
 
@@ -27,13 +36,37 @@ fn crowded_world() -> World {
     world
 }
 
+/// The disk in the lower-left corner with three fish pushing it in at full speed from 0.55 rad
+/// apart: all three keep touching it (300 of 300 control steps checked), with disk-wall and fish-wall
+/// contacts and active friction, about 6 solved contacts per sub-step. Settled for 2 s.
+fn corner_press_world() -> World {
+    let mut world = World::new(WorldConfig::default()).expect("default config is valid");
+    let r = world.config().disk.radius;
+    let half = world.arena().half;
+    let disk = Vec2::new(-half.x + r + 0.002, -half.y + r + 0.002);
+    let reach = world.fish_geometry().head_half + r + 0.003;
+    let into_corner = -0.75 * std::f64::consts::PI;
+    let fish = [-0.55, 0.0, 0.55].map(|spread| {
+        let angle: f64 = into_corner + spread;
+        let p = disk - Vec2::new(angle.cos(), angle.sin()) * reach;
+        Pose::new(p.x, p.y, angle)
+    });
+    world
+        .reset_to(&StartState { fish, disk }, 3)
+        .expect("valid corner start");
+    for _ in 0..20 {
+        world.step(&[FishCommand::straight(15); 3]);
+    }
+    world
+}
+
 fn benches(c: &mut Criterion) {
     let crowded = crowded_world();
     c.bench_function("substep_three_fish_and_disk_in_contact", |b| {
         b.iter_batched_ref(
             || crowded.clone(),
             |w| black_box(w.substep()),
-            BatchSize::SmallInput,
+            BATCH,
         )
     });
     let mut open = World::new(WorldConfig::default()).expect("default config is valid");
@@ -47,7 +80,7 @@ fn benches(c: &mut Criterion) {
         b.iter_batched_ref(
             || open.clone(),
             |w| black_box(w.step(&commands)),
-            BatchSize::SmallInput,
+            BATCH,
         )
     });
     let mut running = open.clone();
@@ -64,11 +97,24 @@ fn benches(c: &mut Criterion) {
             black_box(running.substep())
         })
     });
+    let pressed = corner_press_world();
+    let mut pressing = pressed.clone();
+    let mut count = 0_u32;
+    c.bench_function("substep_corner_press_continuous", |b| {
+        b.iter(|| {
+            count += 1;
+            // Back to the settled press now and then, so a long run measures the same scene.
+            if count.is_multiple_of(10_000) {
+                pressing.clone_from(&pressed);
+            }
+            black_box(pressing.substep())
+        })
+    });
     c.bench_function("control_step_crowded", |b| {
         b.iter_batched_ref(
             || crowded.clone(),
             |w| black_box(w.step(&commands)),
-            BatchSize::SmallInput,
+            BATCH,
         )
     });
 }

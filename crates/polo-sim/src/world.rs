@@ -105,7 +105,7 @@ impl World {
         let mut world = World {
             model: Arc::new(model),
             state: placeholder,
-            solver: ContactSolver::with_capacity(64),
+            solver: ContactSolver::with_capacity(24),
             frames: [FishFrame::default(); 3],
         };
         world.reset_to(&fallback, 0)?;
