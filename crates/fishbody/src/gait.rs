@@ -349,6 +349,11 @@ impl GaitTable {
 
 /// `phase` (cycles) wrapped to [0, 1); non-finite input gives `NaN`.
 pub fn wrap_phase(phase: f64) -> f64 {
+    // A phase advanced by less than a cycle: the floor below is then 0 or 1 (exactly what this
+    // returns), without the libm `floor` call that baseline x86-64 makes of it.
+    if phase > 0.0 && phase < 2.0 {
+        return if phase < 1.0 { phase } else { phase - 1.0 };
+    }
     // `x - floor(x)` is exact for |x| >= 1 and several times cheaper than `rem_euclid` (an fmod call).
     let wrapped = phase - phase.floor();
     // A tiny negative phase rounds up to exactly 1.0.

@@ -2,6 +2,7 @@
 
 use fishbody::{
     BodyWave, GaitTable, GaitTableConfig, RobotSpec, fit_links, joint_positions, row_phase,
+    wrap_phase,
 };
 use proptest::prelude::*;
 
@@ -45,6 +46,16 @@ fn config() -> impl Strategy<Value = GaitTableConfig> {
 }
 
 proptest! {
+    /// The fast path for phases in (0, 2) gives the very bits of the general `x - floor(x)`.
+    #[test]
+    fn wrapped_phase_is_the_fractional_part(phase in -10.0..10.0f64) {
+        let general = phase - phase.floor();
+        let expected = if general >= 1.0 { 0.0 } else { general };
+        let wrapped = wrap_phase(phase);
+        prop_assert_eq!(wrapped.to_bits(), expected.to_bits());
+        prop_assert!((0.0..1.0).contains(&wrapped));
+    }
+
     #[test]
     fn fitted_joints_lie_on_the_curve(wave in wave(), links in links(), phase in -3.0..3.0f64) {
         let fit = fit_links(&wave, &links, phase).unwrap();

@@ -81,13 +81,14 @@ impl TailKinematics {
     pub fn shape(&self, phase: f64, deflection: &[Vec2; 3]) -> [Vec2; TAIL_POINTS] {
         let rows = self.rows;
         let position = phase * rows as f64;
-        let mut row = position as usize;
+        // Through `u32`: `phase` is in [0, 1), and the narrower saturating cast is cheaper.
+        let mut row = position as u32 as usize;
         let mut fraction = position - row as f64;
         if row >= rows {
             row = 0;
             fraction = 0.0;
         }
-        let sub = ((fraction * SUB_ROWS as f64) as usize).min(SUB_ROWS - 1);
+        let sub = ((fraction * SUB_ROWS as f64) as u32 as usize).min(SUB_ROWS - 1);
         let rest = fraction - sub as f64 / SUB_ROWS as f64;
         let axes = &self.axes[row * SUB_ROWS + sub];
         let steps = &self.row_steps[row];
