@@ -10,7 +10,7 @@ use crate::error::SimError;
 use crate::fish::{FishBody, FishGeometry, HydroStep};
 use crate::hydro::{FishCoefficients, ThrustCurve};
 use crate::math::{Vec2, closest_between_segments, closest_on_segment, wrap_angle};
-use crate::narrowphase::FishFrame;
+use crate::narrowphase::{FishFrame, RejectLimits};
 use crate::state::{Pose, StartState};
 use crate::tail::TailKinematics;
 
@@ -34,6 +34,8 @@ pub(crate) struct Model {
     pub phase_steps: Vec<f64>,
     /// Tail deflection of each turn level (rad).
     pub deflections: Vec<f64>,
+    /// Squared rejection distances of the contact detection.
+    pub reject_limits: RejectLimits,
 }
 
 impl Model {
@@ -73,6 +75,12 @@ impl Model {
             .map(|l| table.deflection(l))
             .collect();
         let arena = Arena::new(&config);
+        let reject_limits = RejectLimits::new(
+            &geometry,
+            &config.contact,
+            config.disk.radius,
+            arena.post_radius,
+        );
         let rho = config.hydro.water_density;
         let thrust = (0..table.speed_levels())
             .map(|level| ThrustCurve::of(&table, level, rho))
@@ -91,6 +99,7 @@ impl Model {
             hydro,
             phase_steps,
             deflections,
+            reject_limits,
         };
         model.fallback_start = model.sample_start(0).ok_or(SimError::Overlap {
             a: "start regions",

@@ -23,9 +23,9 @@ pub(crate) struct FishFrame {
     pub kin_a: [Vec2; 4],
     pub kin_b: [Vec2; 4],
     pub radius: [f64; 4],
-    /// Segment midpoints and the radius of the circle around each capsule (m), for rejection.
+    /// Segment midpoints (m), centres of the rejection circles (radii in
+    /// [`FishGeometry::segment_reach`]).
     pub mid: [Vec2; 4],
-    pub reach: [f64; 4],
 }
 
 impl FishFrame {
@@ -43,17 +43,19 @@ impl FishFrame {
         self.kin_a[0] = Vec2::ZERO;
         self.kin_b[0] = Vec2::ZERO;
         self.radius[0] = g.head_radius;
+        // Each joint ends one link and starts the next: transform it once.
+        let joints = fish.tail.map(world);
+        let joint_rates = tail_rate.map(rate);
         for k in 1..4 {
-            self.a[k] = world(fish.tail[k - 1]);
-            self.b[k] = world(fish.tail[k]);
-            self.kin_a[k] = rate(tail_rate[k - 1]);
-            self.kin_b[k] = rate(tail_rate[k]);
+            self.a[k] = joints[k - 1];
+            self.b[k] = joints[k];
+            self.kin_a[k] = joint_rates[k - 1];
+            self.kin_b[k] = joint_rates[k];
             self.radius[k] = g.link_radii[k - 1];
         }
         for k in 0..4 {
             self.mid[k] = (self.a[k] + self.b[k]) * 0.5;
         }
-        self.reach = g.segment_reach;
     }
 
     /// A frame of `fish` with a still tail.
@@ -64,6 +66,50 @@ impl FishFrame {
     }
 }
 
+/// Squared distances beyond which the bounding-circle rejections drop a pair, derived once from
+/// the shape numbers (each is the square of the sum the test would otherwise form per call, summed
+/// in the same order, so a rejection is bit for bit the same).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RejectLimits {
+    /// Fish bounding circle to disk centre.
+    fish_disk: f64,
+    /// Fish bounding circle to fish bounding circle.
+    fish_fish: f64,
+    /// Fish bounding circle to post centre.
+    fish_post: f64,
+    /// Segment circle `s` to disk centre.
+    segment_disk: [f64; 4],
+    /// Segment circle `s` to the other fish's bounding circle (padded).
+    segment_fish: [f64; 4],
+    /// Segment circles `s` and `t` of two fish.
+    segment_pair: [[f64; 4]; 4],
+    /// Segment circle `s` to post centre.
+    segment_post: [f64; 4],
+}
+
+impl RejectLimits {
+    pub fn new(
+        g: &FishGeometry,
+        contact: &ContactConfig,
+        disk_radius: f64,
+        post_radius: f64,
+    ) -> Self {
+        let margin = contact.speculative_margin;
+        let sq = |x: f64| x * x;
+        let reach = g.segment_reach;
+        let segment_fish_base = g.bound_radius + margin + REJECT_PAD;
+        Self {
+            fish_disk: sq(g.bound_radius + disk_radius + margin),
+            fish_fish: sq(2.0 * g.bound_radius + margin),
+            fish_post: sq(g.bound_radius + post_radius + margin),
+            segment_disk: reach.map(|r| sq(r + disk_radius + margin)),
+            segment_fish: reach.map(|r| sq(r + segment_fish_base)),
+            segment_pair: reach.map(|rs| reach.map(|rt| sq(rs + rt + margin))),
+            segment_post: reach.map(|r| sq(r + post_radius + margin)),
+        }
+    }
+}
+
 /// Everything the detection needs besides the bodies.
 pub(crate) struct Scene<'a> {
     pub arena: &'a Arena,
@@ -71,6 +117,7 @@ pub(crate) struct Scene<'a> {
     pub geometry: &'a FishGeometry,
     pub disk_radius: f64,
     pub dt: f64,
+    pub limits: &'a RejectLimits,
 }
 
 impl Scene<'_> {
@@ -81,15 +128,13 @@ impl Scene<'_> {
     /// Whether a fish with bounding-circle centre `bound` is beyond any contact with the disk at `c`.
     #[inline]
     fn fish_far_from_disk(&self, bound: Vec2, c: Vec2) -> bool {
-        let reach = self.geometry.bound_radius + self.disk_radius + self.margin();
-        bound.distance_squared(c) > reach * reach
+        bound.distance_squared(c) > self.limits.fish_disk
     }
 
     /// Whether two fish with bounding-circle centres `a` and `b` are beyond any contact.
     #[inline]
     fn fish_far_from_fish(&self, a: Vec2, b: Vec2) -> bool {
-        let reach = 2.0 * self.geometry.bound_radius + self.margin();
-        a.distance_squared(b) > reach * reach
+        a.distance_squared(b) > self.limits.fish_fish
     }
 
     /// Whether a fish with bounding-circle centre `bound` is beyond any wall or post contact.
@@ -119,8 +164,7 @@ impl Scene<'_> {
             friction: self.contact.fish_disk_friction,
         };
         for s in 0..4 {
-            let reach = f.reach[s] + self.disk_radius + self.margin();
-            if f.mid[s].distance_squared(c) > reach * reach {
+            if f.mid[s].distance_squared(c) > self.limits.segment_disk[s] {
                 continue;
             }
             let t = closest_on_segment(f.a[s], f.b[s], c);
@@ -171,7 +215,6 @@ impl Scene<'_> {
             restitution: self.contact.fish_fish_restitution,
             friction: self.contact.fish_fish_friction,
         };
-        let margin = self.margin();
         // A segment whose circle misses the other fish's bounding circle (which holds all its
         // shapes) by the margin meets none of its segments: most of the 16 pairs go at once.
         let near_i = self.segments_near_fish(fi, fj.bound);
@@ -184,8 +227,7 @@ impl Scene<'_> {
                 if !near_j[t] {
                     continue;
                 }
-                let reach = fi.reach[s] + fj.reach[t] + margin;
-                if fi.mid[s].distance_squared(fj.mid[t]) > reach * reach {
+                if fi.mid[s].distance_squared(fj.mid[t]) > self.limits.segment_pair[s][t] {
                     continue;
                 }
                 let (u, w) = closest_between_segments(fi.a[s], fi.b[s], fj.a[t], fj.b[t]);
@@ -222,11 +264,7 @@ impl Scene<'_> {
     /// Which segments of `f` come within the margin of the bounding circle centred at `bound`.
     #[inline]
     fn segments_near_fish(&self, f: &FishFrame, bound: Vec2) -> [bool; 4] {
-        let base = self.geometry.bound_radius + self.margin() + REJECT_PAD;
-        std::array::from_fn(|s| {
-            let reach = f.reach[s] + base;
-            f.mid[s].distance_squared(bound) <= reach * reach
-        })
+        std::array::from_fn(|s| f.mid[s].distance_squared(bound) <= self.limits.segment_fish[s])
     }
 
     /// Fish `i` against the walls and posts.
@@ -274,13 +312,11 @@ impl Scene<'_> {
             }
         }
         for post in arena.posts {
-            let reach = self.geometry.bound_radius + arena.post_radius + self.margin();
-            if f.bound.distance_squared(post) > reach * reach {
+            if f.bound.distance_squared(post) > self.limits.fish_post {
                 continue;
             }
             for s in 0..4 {
-                let reach = f.reach[s] + arena.post_radius + self.margin();
-                if f.mid[s].distance_squared(post) > reach * reach {
+                if f.mid[s].distance_squared(post) > self.limits.segment_post[s] {
                     continue;
                 }
                 let t = closest_on_segment(f.a[s], f.b[s], post);

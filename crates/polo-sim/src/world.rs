@@ -368,6 +368,7 @@ impl World {
             hydro,
             phase_steps,
             deflections,
+            reject_limits,
             ..
         } = &**model;
         let inv_dt = 1.0 / config.physics.dt;
@@ -400,6 +401,7 @@ impl World {
             geometry,
             disk_radius: config.disk.radius,
             dt,
+            limits: reject_limits,
         };
         let disk_position = state.disk.position;
         let bounds = state
