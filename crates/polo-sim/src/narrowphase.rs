@@ -220,11 +220,11 @@ impl Scene<'_> {
         let near_i = self.segments_near_fish(fi, fj.bound);
         let near_j = self.segments_near_fish(fj, fi.bound);
         for s in 0..4 {
-            if !near_i[s] {
+            if near_i & (1 << s) == 0 {
                 continue;
             }
             for t in 0..4 {
-                if !near_j[t] {
+                if near_j & (1 << t) == 0 {
                     continue;
                 }
                 if fi.mid[s].distance_squared(fj.mid[t]) > self.limits.segment_pair[s][t] {
@@ -261,10 +261,17 @@ impl Scene<'_> {
         }
     }
 
-    /// Which segments of `f` come within the margin of the bounding circle centred at `bound`.
+    /// Bit `s` set for each segment `s` of `f` that comes within the margin of the bounding circle
+    /// centred at `bound`.
     #[inline]
-    fn segments_near_fish(&self, f: &FishFrame, bound: Vec2) -> [bool; 4] {
-        std::array::from_fn(|s| f.mid[s].distance_squared(bound) <= self.limits.segment_fish[s])
+    fn segments_near_fish(&self, f: &FishFrame, bound: Vec2) -> u8 {
+        let mut near = 0;
+        for (s, (mid, limit)) in f.mid.iter().zip(&self.limits.segment_fish).enumerate() {
+            if mid.distance_squared(bound) <= *limit {
+                near |= 1 << s;
+            }
+        }
+        near
     }
 
     /// Fish `i` against the walls and posts.
