@@ -63,11 +63,7 @@ fn corner_press_world() -> World {
 fn benches(c: &mut Criterion) {
     let crowded = crowded_world();
     c.bench_function("substep_three_fish_and_disk_in_contact", |b| {
-        b.iter_batched_ref(
-            || crowded.clone(),
-            |w| black_box(w.substep()),
-            BATCH,
-        )
+        b.iter_batched_ref(|| crowded.clone(), |w| black_box(w.substep()), BATCH)
     });
     let mut open = World::new(WorldConfig::default()).expect("default config is valid");
     open.reset(11);
@@ -77,11 +73,7 @@ fn benches(c: &mut Criterion) {
         FishCommand::new(8, 9),
     ];
     c.bench_function("control_step_open_play", |b| {
-        b.iter_batched_ref(
-            || open.clone(),
-            |w| black_box(w.step(&commands)),
-            BATCH,
-        )
+        b.iter_batched_ref(|| open.clone(), |w| black_box(w.step(&commands)), BATCH)
     });
     let mut running = open.clone();
     let mut seed = 100;
@@ -111,11 +103,7 @@ fn benches(c: &mut Criterion) {
         })
     });
     c.bench_function("control_step_crowded", |b| {
-        b.iter_batched_ref(
-            || crowded.clone(),
-            |w| black_box(w.step(&commands)),
-            BATCH,
-        )
+        b.iter_batched_ref(|| crowded.clone(), |w| black_box(w.step(&commands)), BATCH)
     });
 }
 
