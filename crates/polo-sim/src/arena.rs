@@ -29,7 +29,14 @@ impl Wall {
         if t < self.t_min || t > self.t_max {
             return None;
         }
-        Some(d.dot(self.normal))
+        Some(self.line_distance(p))
+    }
+
+    /// Signed distance (m) of `p` from the wall's whole line, whether or not `p` lies alongside
+    /// the wall (equal to [`Wall::signed_distance`] where that is `Some`).
+    #[inline]
+    pub fn line_distance(&self, p: Vec2) -> f64 {
+        (p - self.point).dot(self.normal)
     }
 }
 

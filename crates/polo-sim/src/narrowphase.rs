@@ -77,6 +77,8 @@ pub(crate) struct RejectLimits {
     fish_fish: f64,
     /// Fish bounding circle to post centre.
     fish_post: f64,
+    /// Distance (not squared) of the fish bounding circle's centre from a wall line.
+    fish_wall: f64,
     /// Segment circle `s` to disk centre.
     segment_disk: [f64; 4],
     /// Segment circle `s` to the other fish's bounding circle (padded).
@@ -102,6 +104,7 @@ impl RejectLimits {
             fish_disk: sq(g.bound_radius + disk_radius + margin),
             fish_fish: sq(2.0 * g.bound_radius + margin),
             fish_post: sq(g.bound_radius + post_radius + margin),
+            fish_wall: g.bound_radius + margin + REJECT_PAD,
             segment_disk: reach.map(|r| sq(r + disk_radius + margin)),
             segment_fish: reach.map(|r| sq(r + segment_fish_base)),
             segment_pair: reach.map(|rs| reach.map(|rt| sq(rs + rt + margin))),
@@ -297,7 +300,14 @@ impl Scene<'_> {
         let near =
             points.map(|(p, r, _)| !arena.circle_clear_of_walls(p, r + self.margin() + REJECT_PAD));
         for wall in &arena.fish_walls {
-            for (&(p, r, kin), _) in points.iter().zip(near).filter(|&(_, near)| near) {
+            // A wall line the whole bounding circle clears by the margin is clear of every point.
+            if wall.line_distance(f.bound) > self.limits.fish_wall {
+                continue;
+            }
+            for (&(p, r, kin), &near) in points.iter().zip(&near) {
+                if !near {
+                    continue;
+                }
                 let Some(d) = wall.signed_distance(p) else {
                     continue;
                 };
