@@ -95,7 +95,7 @@ impl GaitTable {
 
         let mut straight = Vec::with_capacity(rows * links);
         for row in 0..rows {
-            let fit = fit_links(&wave, &spec.link_lengths, row_phase(row, rows))?;
+            let fit = fit_links(&wave, &spec.link_lengths, row_phase(row, rows)?)?;
             straight.extend_from_slice(&fit.relative_angles);
         }
 

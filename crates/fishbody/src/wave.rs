@@ -150,8 +150,11 @@ impl BodyWave {
 
     /// Row `i` of the `rows`-row discretisation of one period (paper, eq. 2):
     /// `y(x, i) = A(x) sin(k x - 2 pi i / M)` (m). Row `i` is the curve at phase `i / M`.
-    pub fn row_y(&self, x: f64, row: usize, rows: usize) -> f64 {
-        self.y_at_phase(x, row_phase(row, rows))
+    ///
+    /// # Errors
+    /// [`FishbodyError::TooFewRows`] if `rows < 2`.
+    pub fn row_y(&self, x: f64, row: usize, rows: usize) -> Result<f64, FishbodyError> {
+        Ok(self.y_at_phase(x, row_phase(row, rows)?))
     }
 
     /// Lighthill's elongated-body mean thrust (N) of the tail at `x = tail_x` (m), for a fin of span
@@ -284,9 +287,17 @@ pub struct TailSample {
     pub slope: f64,
 }
 
-/// Phase (cycles) of row `row` of a `rows`-row period: `row / rows`.
-pub fn row_phase(row: usize, rows: usize) -> f64 {
-    row as f64 / rows as f64
+/// Phase (cycles) of row `row` of a `rows`-row period: `row / rows` (a row beyond the period lies
+/// in a later one).
+///
+/// # Errors
+/// [`FishbodyError::TooFewRows`] if `rows < 2`: a period needs at least two rows (and zero rows would
+/// give a non-finite phase).
+pub fn row_phase(row: usize, rows: usize) -> Result<f64, FishbodyError> {
+    if rows < 2 {
+        return Err(FishbodyError::TooFewRows { rows });
+    }
+    Ok(row as f64 / rows as f64)
 }
 
 /// Lighthill's added mass per unit length at the fin, `m_v = (pi / 4) rho s^2` (kg/m).

@@ -234,3 +234,23 @@ fn non_finite_phase_is_reported_by_the_checked_lookup_and_gives_nan_otherwise() 
         assert!(out.iter().all(|a| a.is_nan()));
     }
 }
+
+#[test]
+fn a_period_needs_two_rows() {
+    assert!(matches!(
+        fishbody::row_phase(0, 0),
+        Err(FishbodyError::TooFewRows { rows: 0 })
+    ));
+    assert!(matches!(
+        fishbody::row_phase(0, 1),
+        Err(FishbodyError::TooFewRows { rows: 1 })
+    ));
+    assert_eq!(fishbody::row_phase(3, 6).unwrap(), 0.5);
+    let wave = fishbody::BodyWave::new(0.1, 0.2, 0.5, 2.0).unwrap();
+    assert!(matches!(
+        wave.row_y(0.1, 0, 0),
+        Err(FishbodyError::TooFewRows { rows: 0 })
+    ));
+    let y = wave.row_y(0.1, 1, 4).unwrap();
+    assert_eq!(y, wave.y_at_phase(0.1, 0.25));
+}

@@ -155,7 +155,7 @@ proptest! {
         let mut angles = [f64::NAN; 3];
         for turn in 0..table.turn_levels() {
             for row in 0..table.rows() {
-                let phase = row_phase(row, table.rows()) + f64::from(cycles);
+                let phase = row_phase(row, table.rows()).unwrap() + f64::from(cycles);
                 table.joint_angles_at(turn, phase, &mut angles);
                 for (a, r) in angles.iter().zip(table.row_angles(turn, row)) {
                     prop_assert!((a - r).abs() <= 1e-9, "turn {turn} row {row}: {a} vs {r}");

@@ -13,7 +13,7 @@ fn reference_rows() -> Vec<Vec<f64>> {
     let wave = BodyWave::new(0.1, 0.6, 0.4, 2.0).unwrap();
     (0..ROWS)
         .map(|i| {
-            fit_links(&wave, &spec.link_lengths, row_phase(i, ROWS))
+            fit_links(&wave, &spec.link_lengths, row_phase(i, ROWS).unwrap())
                 .unwrap()
                 .relative_angles
         })

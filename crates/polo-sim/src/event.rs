@@ -20,12 +20,20 @@ impl Segment {
         }
     }
 
-    /// Inverse of [`Segment::index`].
-    pub fn from_index(index: usize) -> Segment {
-        if index == 0 {
-            Segment::Head
-        } else {
-            Segment::Link((index - 1) as u8)
+    /// The world's four collision segments, in index order: the head, then tail links 0, 1, 2.
+    pub const ALL: [Segment; 4] = [
+        Segment::Head,
+        Segment::Link(0),
+        Segment::Link(1),
+        Segment::Link(2),
+    ];
+
+    /// Inverse of [`Segment::index`]; `None` beyond `Link(255)` (index 256), which no `Segment`
+    /// has.
+    pub fn from_index(index: usize) -> Option<Segment> {
+        match index {
+            0 => Some(Segment::Head),
+            _ => u8::try_from(index - 1).ok().map(Segment::Link),
         }
     }
 }
@@ -81,12 +89,9 @@ impl EventFlags {
     pub fn to_events(self) -> Vec<Event> {
         let mut events = Vec::new();
         for (fish, bits) in self.disk_touch.iter().enumerate() {
-            for segment in 0..4 {
-                if bits & (1 << segment) != 0 {
-                    events.push(Event::DiskTouch {
-                        fish,
-                        segment: Segment::from_index(segment),
-                    });
+            for segment in Segment::ALL {
+                if bits & (1 << segment.index()) != 0 {
+                    events.push(Event::DiskTouch { fish, segment });
                 }
             }
         }
@@ -105,5 +110,21 @@ impl EventFlags {
             events.push(Event::Goal);
         }
         events
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_indices_round_trip_and_stop_at_the_last_link() {
+        for (i, segment) in Segment::ALL.into_iter().enumerate() {
+            assert_eq!(segment.index(), i);
+            assert_eq!(Segment::from_index(i), Some(segment));
+        }
+        assert_eq!(Segment::from_index(256), Some(Segment::Link(255)));
+        assert_eq!(Segment::from_index(257), None);
+        assert_eq!(Segment::from_index(usize::MAX), None);
     }
 }

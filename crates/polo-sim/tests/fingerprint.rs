@@ -51,7 +51,11 @@ fn fingerprint() -> u64 {
 fn scripted_trials_keep_their_exact_trajectories() {
     let first = fingerprint();
     assert_eq!(first, fingerprint(), "two runs of the same trials differ");
-    if cfg!(all(target_arch = "x86_64", target_os = "linux", target_env = "gnu")) {
+    if cfg!(all(
+        target_arch = "x86_64",
+        target_os = "linux",
+        target_env = "gnu"
+    )) {
         assert_eq!(
             first, 0x6b7e_7aff_7d9b_b64c,
             "the physics changed: if deliberately, update this fingerprint and re-measure the \
