@@ -297,15 +297,22 @@ impl Scene<'_> {
         ];
         // Points clear of the walls by the margin cannot make a wall contact; the loops keep their
         // order (the solver is order-dependent).
-        let near =
-            points.map(|(p, r, _)| !arena.circle_clear_of_walls(p, r + self.margin() + REJECT_PAD));
+        let mut near = 0_u8;
+        for (k, &(p, r, _)) in points.iter().enumerate() {
+            if !arena.circle_clear_of_walls(p, r + self.margin() + REJECT_PAD) {
+                near |= 1 << k;
+            }
+        }
+        if near == 0 {
+            return self.fish_posts(solver, i, f, material);
+        }
         for wall in &arena.fish_walls {
             // A wall line the whole bounding circle clears by the margin is clear of every point.
             if wall.line_distance(f.bound) > self.limits.fish_wall {
                 continue;
             }
-            for (&(p, r, kin), &near) in points.iter().zip(&near) {
-                if !near {
+            for (k, &(p, r, kin)) in points.iter().enumerate() {
+                if near & (1 << k) == 0 {
                     continue;
                 }
                 let Some(d) = wall.signed_distance(p) else {
@@ -328,6 +335,12 @@ impl Scene<'_> {
                 }
             }
         }
+        self.fish_posts(solver, i, f, material);
+    }
+
+    /// Fish `i` against the gate posts.
+    fn fish_posts(&self, solver: &mut ContactSolver, i: usize, f: &FishFrame, material: Material) {
+        let arena = self.arena;
         for post in arena.posts {
             if f.bound.distance_squared(post) > self.limits.fish_post {
                 continue;
