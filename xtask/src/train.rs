@@ -450,28 +450,14 @@ fn print_summary(seed: u64, pts: &[TrialPoint], max_steps: u32, rules: usize) {
     );
 }
 
-/// `config.json`: the training configuration (the first replica's; replicas differ only by seed) and the
-/// seeds.
+/// `config.json`: the training configuration (the first replica's; replicas differ only by seed, listed
+/// in `seeds`). It reads back as a [`TrainConfig`] (`seeds` is ignored).
 fn run_config_json(config: &TrainConfig, trainers: &[Trainer]) -> TaskResult<String> {
     let seeds: Vec<u64> = trainers.iter().map(|t| t.config().seed).collect();
-    // Field by field: the parts are serde types, the two config structs themselves are not.
-    let game = &config.game;
-    let value = serde_json::json!({
-        "seeds": seeds,
-        "trials": config.trials,
-        "variant": config.variant,
-        "learner": config.learner,
-        "state": config.state,
-        "heading": config.heading,
-        "game": {
-            "max_steps": game.max_steps,
-            "defender_enabled": game.defender_enabled,
-            "reward": game.reward,
-            "attacker": game.attacker,
-            "defender": game.defender,
-            "world": game.world,
-        },
-    });
+    let mut value = serde_json::to_value(config)?;
+    if let Some(fields) = value.as_object_mut() {
+        fields.insert("seeds".to_owned(), serde_json::json!(seeds));
+    }
     Ok(serde_json::to_string_pretty(&value)? + "\n")
 }
 
@@ -561,6 +547,19 @@ mod tests {
         let stop = AtomicBool::new(true);
         assert_eq!(run_replicas(&mut trainers, 1, &stop, &|_| {}), None);
         assert!(trainers[0].history().is_empty());
+    }
+
+    #[test]
+    fn config_json_reads_back_as_the_training_configuration() {
+        let mut config = TrainConfig::new(GameConfig::default(), 12, 5, Variant::Paper);
+        config.game.max_steps = 900;
+        let trainers = [Trainer::new(config.clone()).unwrap()];
+        let json = run_config_json(&config, &trainers).unwrap();
+        let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(value["seeds"], serde_json::json!([5]));
+        assert_eq!(value["game"]["max_steps"], serde_json::json!(900));
+        let back: TrainConfig = serde_json::from_value(value).unwrap();
+        assert_eq!(back, config);
     }
 
     #[test]

@@ -29,7 +29,7 @@ pub const BLOCKER_STREAM: u64 = 0xB10C_4E55_D1CE_0001;
 pub const DEFAULT_MAX_STEPS: u32 = 3000;
 
 /// Everything that defines a game.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GameConfig {
     /// The tank, the bodies and the physics.
     pub world: WorldConfig,

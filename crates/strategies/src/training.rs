@@ -85,7 +85,7 @@ impl LearnerSettings {
 }
 
 /// Everything that defines a training run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainConfig {
     /// The game played each trial (its reward settings give the blocker's reinforcement).
     pub game: GameConfig,
