@@ -19,50 +19,84 @@ pub(crate) struct FishFrame {
     pub a: [Vec2; 4],
     /// Segment ends (m).
     pub b: [Vec2; 4],
-    /// Tail's own velocity (m/s, world) at the segment starts and ends.
-    pub kin_a: [Vec2; 4],
-    pub kin_b: [Vec2; 4],
     pub radius: [f64; 4],
     /// Segment midpoints (m), centres of the rejection circles (radii in
     /// [`FishGeometry::segment_reach`]).
     pub mid: [Vec2; 4],
+    /// Unit vectors forward and to the left of the fish.
+    fwd: Vec2,
+    left: Vec2,
+    /// Tail joints now and after the sub-step (m, body frame): the joints' own velocity is worked out
+    /// from them only for the few segments that make a contact.
+    tail_now: [Vec2; TAIL_POINTS],
+    tail_next: [Vec2; TAIL_POINTS],
+    /// `1 / dt` (1/s) and the cap on a joint's own speed (m/s).
+    inv_dt: f64,
+    tail_speed: f64,
 }
 
 impl FishFrame {
-    /// Fills the frame from `fish`, its tail joints' own velocities `tail_rate` (m/s, body frame) and
+    /// Fills the frame from `fish`, the tail joints `tail_next` (m, body frame) it will have after the
+    /// sub-step of `1 / inv_dt` s, the cap `tail_speed` (m/s) on the tail's own speed in contacts and
     /// the shape numbers `g`, in place (the frame is large; no copies on the hot path).
-    pub fn fill(&mut self, fish: &FishBody, tail_rate: &[Vec2; TAIL_POINTS], g: &FishGeometry) {
+    pub fn fill(
+        &mut self,
+        fish: &FishBody,
+        tail_next: &[Vec2; TAIL_POINTS],
+        inv_dt: f64,
+        tail_speed: f64,
+        g: &FishGeometry,
+    ) {
         let (fwd, left) = fish.axes();
         let x = fish.position;
         let world = |p: Vec2| x + fwd * p.x + left * p.y;
-        let rate = |p: Vec2| fwd * p.x + left * p.y;
         let reach = g.head_half - g.head_radius;
         self.bound = x + fwd * g.bound_offset;
         self.a[0] = x + fwd * reach;
         self.b[0] = x - fwd * reach;
-        self.kin_a[0] = Vec2::ZERO;
-        self.kin_b[0] = Vec2::ZERO;
         self.radius[0] = g.head_radius;
         // Each joint ends one link and starts the next: transform it once.
         let joints = fish.tail.map(world);
-        let joint_rates = tail_rate.map(rate);
         for k in 1..4 {
             self.a[k] = joints[k - 1];
             self.b[k] = joints[k];
-            self.kin_a[k] = joint_rates[k - 1];
-            self.kin_b[k] = joint_rates[k];
             self.radius[k] = g.link_radii[k - 1];
         }
         for k in 0..4 {
             self.mid[k] = (self.a[k] + self.b[k]) * 0.5;
         }
+        self.fwd = fwd;
+        self.left = left;
+        self.tail_now = fish.tail;
+        self.tail_next = *tail_next;
+        self.inv_dt = inv_dt;
+        self.tail_speed = tail_speed;
     }
 
     /// A frame of `fish` with a still tail.
     pub fn at_rest(fish: &FishBody, g: &FishGeometry) -> Self {
         let mut frame = Self::default();
-        frame.fill(fish, &[Vec2::ZERO; TAIL_POINTS], g);
+        frame.fill(fish, &fish.tail, 0.0, 0.0, g);
         frame
+    }
+
+    /// Own velocity (m/s, world) of tail joint `k` over the sub-step. Loaded servos are slower than
+    /// free ones, so it is capped at the tail speed.
+    #[inline]
+    fn joint_rate(&self, k: usize) -> Vec2 {
+        let rate = ((self.tail_next[k] - self.tail_now[k]) * self.inv_dt)
+            .clamp_length_max(self.tail_speed);
+        self.fwd * rate.x + self.left * rate.y
+    }
+
+    /// Own velocity (m/s, world) of segment `s` at the fraction `t` from its start to its end (the
+    /// head is rigid).
+    #[inline]
+    fn segment_rate(&self, s: usize, t: f64) -> Vec2 {
+        if s == 0 {
+            return Vec2::ZERO.lerp(Vec2::ZERO, t);
+        }
+        self.joint_rate(s - 1).lerp(self.joint_rate(s), t)
     }
 }
 
@@ -184,7 +218,7 @@ impl Scene<'_> {
                 (f.a[s] - f.b[s]).normalize_or(Vec2::X)
             };
             let p = q + n * (f.radius[s] + 0.5 * gap);
-            let kin = -f.kin_a[s].lerp(f.kin_b[s], t);
+            let kin = -f.segment_rate(s, t);
             solver.add(
                 i,
                 DISK,
@@ -248,7 +282,7 @@ impl Scene<'_> {
                     (fj.bound - fi.bound).normalize_or(Vec2::X)
                 };
                 let point = p + n * (fi.radius[s] + 0.5 * gap);
-                let kin = fj.kin_a[t].lerp(fj.kin_b[t], w) - fi.kin_a[s].lerp(fi.kin_b[s], u);
+                let kin = fj.segment_rate(t, w) - fi.segment_rate(s, u);
                 solver.add(
                     i,
                     j,
@@ -288,12 +322,13 @@ impl Scene<'_> {
             friction: self.contact.wall_friction,
         };
         // The capsule ends: head front and rear, then each link's rear joint.
+        // Each with the tail joint it is (for the joint's own velocity), if any.
         let points = [
-            (f.a[0], f.radius[0], Vec2::ZERO),
-            (f.b[0], f.radius[0], Vec2::ZERO),
-            (f.b[1], f.radius[1], f.kin_b[1]),
-            (f.b[2], f.radius[2], f.kin_b[2]),
-            (f.b[3], f.radius[3], f.kin_b[3]),
+            (f.a[0], f.radius[0], None),
+            (f.b[0], f.radius[0], None),
+            (f.b[1], f.radius[1], Some(1)),
+            (f.b[2], f.radius[2], Some(2)),
+            (f.b[3], f.radius[3], Some(3)),
         ];
         // Points clear of the walls by the margin cannot make a wall contact; the loops keep their
         // order (the solver is order-dependent).
@@ -311,7 +346,7 @@ impl Scene<'_> {
             if wall.line_distance(f.bound) > self.limits.fish_wall {
                 continue;
             }
-            for (k, &(p, r, kin)) in points.iter().enumerate() {
+            for (k, &(p, r, joint)) in points.iter().enumerate() {
                 if near & (1 << k) == 0 {
                     continue;
                 }
@@ -321,6 +356,7 @@ impl Scene<'_> {
                 let gap = d - r;
                 if gap < self.margin() {
                     let n = -wall.normal;
+                    let kin = joint.map_or(Vec2::ZERO, |j| f.joint_rate(j));
                     solver.add(
                         i,
                         STATIC,
@@ -358,7 +394,7 @@ impl Scene<'_> {
                     continue;
                 }
                 let n = d / dist;
-                let kin = -f.kin_a[s].lerp(f.kin_b[s], t);
+                let kin = -f.segment_rate(s, t);
                 solver.add(
                     i,
                     STATIC,

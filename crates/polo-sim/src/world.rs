@@ -376,7 +376,6 @@ impl World {
         let dt = config.physics.dt;
         let max_deflection_step = config.hydro.deflection_rate * dt;
         let mut tail_next = [[Vec2::ZERO; TAIL_POINTS]; 3];
-        let mut tail_rate = [Vec2::ZERO; TAIL_POINTS];
         let mut phase_next = [0.0; 3];
         for (i, fish) in state.fish.iter_mut().enumerate() {
             let speed = fish.command.speed_level as usize;
@@ -414,13 +413,8 @@ impl World {
                 frames[i].bound = bounds[i];
                 continue;
             }
-            for k in 0..TAIL_POINTS {
-                // Loaded servos are slower than free ones: the tail's own speed in contacts is capped.
-                tail_rate[k] =
-                    ((tail_next[i][k] - fish.tail[k]) * inv_dt).clamp_length_max(tail_speed);
-            }
             // Contacts use the start-of-step geometry with the velocities the forces just produced.
-            frames[i].fill(fish, &tail_rate, geometry);
+            frames[i].fill(fish, &tail_next[i], inv_dt, tail_speed, geometry);
         }
 
         load_solver_bodies(solver, state, coefficients, &config.disk);
