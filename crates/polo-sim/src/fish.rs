@@ -134,16 +134,24 @@ impl FishBody {
                 .all(|(&a, &b)| close(a, b))
     }
 
-    /// Recomputes the cached trigonometry from `heading` and `deflection`.
-    pub fn refresh_cache(&mut self, tail: &TailKinematics) {
+    /// Recomputes the forward axis from `heading` with library trigonometry, removing the drift of
+    /// [`FishBody::turn_by`]'s series rotation. (The deflection's sine, cosine and axes need no such
+    /// refresh: [`FishBody::set_deflection`] computes them exactly whenever the deflection changes.)
+    #[inline]
+    pub fn refresh_heading(&mut self) {
         self.fwd = unit(self.heading);
+    }
+
+    /// Recomputes all the cached trigonometry from `heading` and `deflection`.
+    pub fn refresh_cache(&mut self, tail: &TailKinematics) {
+        self.refresh_heading();
         self.deflection_sin_cos = self.deflection.sin_cos();
         self.deflection_axes = tail.deflection_axes(self.deflection);
     }
 
     /// Turns the fish by `angle` (rad, small: one sub-step of yaw). The cached axis is rotated with
     /// a series sine and cosine instead of library trigonometry (exact to rounding for
-    /// `|angle| <= 0.1`); [`FishBody::refresh_cache`] at every control step removes any drift.
+    /// `|angle| <= 0.1`); [`FishBody::refresh_heading`] at every control step removes any drift.
     #[inline]
     pub fn turn_by(&mut self, angle: f64) {
         self.heading = wrap_angle(self.heading + angle);

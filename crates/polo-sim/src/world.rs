@@ -199,8 +199,9 @@ impl World {
             );
         }
         for fish in &mut self.state.fish {
-            // Exact axes at every control step, so saved and restored worlds agree bit for bit.
-            fish.refresh_cache(&self.model.tail);
+            // An exact forward axis at every control step, so saved and restored worlds agree bit for
+            // bit.
+            fish.refresh_heading();
         }
         self.update_currents();
         let mut flags = EventFlags::default();
@@ -548,6 +549,15 @@ impl World {
             });
         }
         world.state = state;
+        // The checks above allow rounding in the saved caches; recompute them exactly (a faithful
+        // save is unchanged by this: the caches are pure functions of the saved angles).
+        for fish in &mut world.state.fish {
+            let fwd = fish.fwd;
+            fish.refresh_cache(&world.model.tail);
+            // The forward axis is refreshed only at control steps: keep the saved one, so a save
+            // made between sub-steps continues exactly.
+            fish.fwd = fwd;
+        }
         Ok(world)
     }
 }
