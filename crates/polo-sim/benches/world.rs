@@ -9,11 +9,11 @@
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use polo_sim::math::Vec2;
+use polo_sim::{FishCommand, Pose, StartState, World, WorldConfig};
 
 /// Worlds cloned per timed batch (see the module note).
 const BATCH: BatchSize = BatchSize::NumIterations(16);
-use polo_sim::math::Vec2;
-use polo_sim::{FishCommand, Pose, StartState, World, WorldConfig};
 
 /// Three fish with their noses on the disk from three sides, tails beating at full speed.
 fn crowded_world() -> World {

@@ -142,11 +142,17 @@ impl FishBody {
         self.fwd = unit(self.heading);
     }
 
+    /// Recomputes the deflection's sine, cosine and link rotations from `deflection`.
+    #[inline]
+    pub fn refresh_deflection(&mut self, tail: &TailKinematics) {
+        self.deflection_sin_cos = self.deflection.sin_cos();
+        self.deflection_axes = tail.deflection_axes(self.deflection);
+    }
+
     /// Recomputes all the cached trigonometry from `heading` and `deflection`.
     pub fn refresh_cache(&mut self, tail: &TailKinematics) {
         self.refresh_heading();
-        self.deflection_sin_cos = self.deflection.sin_cos();
-        self.deflection_axes = tail.deflection_axes(self.deflection);
+        self.refresh_deflection(tail);
     }
 
     /// Turns the fish by `angle` (rad, small: one sub-step of yaw). The cached axis is rotated with
@@ -167,8 +173,7 @@ impl FishBody {
     pub fn set_deflection(&mut self, deflection: f64, tail: &TailKinematics) {
         if deflection.to_bits() != self.deflection.to_bits() {
             self.deflection = deflection;
-            self.deflection_sin_cos = deflection.sin_cos();
-            self.deflection_axes = tail.deflection_axes(deflection);
+            self.refresh_deflection(tail);
         }
     }
 

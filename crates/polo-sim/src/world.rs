@@ -18,7 +18,7 @@ use crate::fish::{FishBody, FishGeometry, TAIL_POINTS, Thrust};
 use crate::hydro::FishCoefficients;
 use crate::math::Vec2;
 use crate::model::{Model, stream_seed};
-use crate::narrowphase::{FishFrame, REJECT_PAD, Scene, wall_escape};
+use crate::narrowphase::{FishFrame, Scene, clear_beyond_slop, wall_escape};
 use crate::state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
 
 /// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
@@ -456,14 +456,9 @@ impl World {
             geometry.link_radii[1],
             geometry.link_radii[2],
         ];
-        // Bodies whose bounding circle, shrunk by the slop, is clear of the walls cannot overlap a
-        // wall beyond the slop: `wall_escape` would return zero for them.
-        let escape_bound = geometry.bound_radius - slop + REJECT_PAD;
         for fish in &mut state.fish {
-            if !arena.circle_clear_of_walls(
-                fish.position + fish.fwd * geometry.bound_offset,
-                escape_bound,
-            ) {
+            let bound = fish.position + fish.fwd * geometry.bound_offset;
+            if !clear_beyond_slop(arena, bound, geometry.bound_radius, slop) {
                 let (fwd, left) = fish.axes();
                 let at = |p: Vec2| fish.position + fwd * p.x + left * p.y;
                 let reach = geometry.head_half - geometry.head_radius;
@@ -481,7 +476,7 @@ impl World {
         disk.velocity = solver.bodies[DISK].v.clamp_length_max(max_speed);
         disk.position += disk.velocity * dt + shift[DISK];
         let r = config.disk.radius;
-        if !arena.circle_clear_of_walls(disk.position, r - slop + REJECT_PAD) {
+        if !clear_beyond_slop(arena, disk.position, r, slop) {
             disk.position += wall_escape(arena, &arena.disk_walls, &[(disk.position, r)], slop);
         }
         state.substeps_done += 1;
@@ -549,14 +544,12 @@ impl World {
             });
         }
         world.state = state;
-        // The checks above allow rounding in the saved caches; recompute them exactly (a faithful
-        // save is unchanged by this: the caches are pure functions of the saved angles).
+        // The checks above allow rounding in the saved caches. The deflection's are recomputed
+        // exactly (a faithful save is unchanged: they are pure functions of the saved angle); the
+        // forward axis is refreshed only at control steps, so the saved one is kept and a save made
+        // between sub-steps continues exactly.
         for fish in &mut world.state.fish {
-            let fwd = fish.fwd;
-            fish.refresh_cache(&world.model.tail);
-            // The forward axis is refreshed only at control steps: keep the saved one, so a save
-            // made between sub-steps continues exactly.
-            fish.fwd = fwd;
+            fish.refresh_deflection(&world.model.tail);
         }
         Ok(world)
     }
