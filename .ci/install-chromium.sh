@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs Debian's headless-capable Chromium for the replay page test
-# (crates/strategies/tests/report_chromium.rs). Does nothing when it is already installed.
+# (crates/polo-report/tests/report_chromium.rs). Does nothing when it is already installed.
 set -euo pipefail
 
 if command -v chromium >/dev/null 2>&1; then

@@ -12,13 +12,11 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Parser, ValueEnum};
+use polo_report::{play_by_play, replay_html, scene_from_recording, trajectory_svg, write_atomic};
 use polo_sim::WorldConfig;
 use strategies::blocker::{BlockerKind, Policy, make_brain};
 use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{DEFAULT_MAX_STEPS, GameConfig, Outcome, run_trial};
-use strategies::report::{
-    play_by_play, replay_html, scene_from_recording, trajectory_svg, write_atomic,
-};
 
 /// Where `cargo xtask train` leaves the most recent policy, relative to the workspace root.
 const DEFAULT_POLICY: &str = "runs/latest/policy.bin";

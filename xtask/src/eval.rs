@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
+use polo_report::{eval_table, write_atomic};
 use strategies::blocker::{BlockerKind, Policy};
 use strategies::evaluation::{EvalRow, HELD_OUT_SEED_BASE, evaluate};
-use strategies::report::{eval_table, write_atomic};
 
 use crate::common::{
     Noise, TaskResult, default_policy_path, game_config, thread_count, workspace_root,

@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use polo_report::{policy_fll, write_atomic};
 use strategies::blocker::Policy;
-use strategies::report::{policy_fll, write_atomic};
 
 use crate::common::{TaskResult, default_policy_path};
 

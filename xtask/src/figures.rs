@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use strategies::report::{
+use polo_report::{
     FIG14_FILE, FIG15_FILE, TRIALS_CSV_FILE, fig14_chart, fig15_chart, parse_trials_csv,
     write_atomic,
 };

@@ -10,9 +10,10 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
+use polo_report::{TrialPoint, write_atomic, write_learning_curves};
 use rl::{Clock, Exploration, Schedule};
+use strategies::TrendLine;
 use strategies::blocker::{ActionReference, BlockerFrame};
-use strategies::report::{TrendLine, TrialPoint, write_atomic, write_learning_curves};
 use strategies::training::{LearnerSettings, TrainConfig, Trainer, TrialSummary, Variant};
 
 use crate::common::{

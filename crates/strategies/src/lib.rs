@@ -16,8 +16,7 @@ pub mod regions;
 pub mod blocker;
 pub mod evaluation;
 pub mod training;
-
-pub mod report;
+pub mod trend;
 
 pub use actions::{
     ActionConfig, PushPhase, push_along, shake_head, steer, swim_to, tail_pat, temporary_goal,
@@ -31,3 +30,4 @@ pub use game::{
     run_trial,
 };
 pub use regions::{Region, RegionConfig};
+pub use trend::TrendLine;

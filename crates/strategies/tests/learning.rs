@@ -6,10 +6,10 @@
 
 use std::sync::OnceLock;
 
+use strategies::TrendLine;
 use strategies::blocker::{BlockerKind, Policy, Variant};
 use strategies::evaluation::{EvalRow, HELD_OUT_SEED_BASE, evaluate};
 use strategies::game::GameConfig;
-use strategies::report::TrendLine;
 use strategies::training::{TrainConfig, TrialSummary, train_replicas};
 
 /// Trials per training run.

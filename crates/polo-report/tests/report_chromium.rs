@@ -7,12 +7,17 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use polo_report::{
+    FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene, replay_html, scene_from_recording,
+    write_atomic,
+};
 use strategies::blocker::{BlockerKind, make_brain};
 use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{GameConfig, run_trial};
-use strategies::report::{
-    ReplayScene, demo_scene, replay_html, scene_from_recording, write_atomic,
-};
+
+#[path = "support/demo_scene.rs"]
+mod demo_scene;
+use demo_scene::demo_scene;
 
 /// Upper bound for one browser run; a healthy run takes one or two seconds.
 const BROWSER_TIMEOUT: Duration = Duration::from_secs(90);

@@ -1,7 +1,7 @@
 //! The evaluation table: one row per blocker, as terminal text, Markdown or CSV.
 
 use super::{ReportError, Table};
-use crate::evaluation::EvalRow;
+use strategies::evaluation::EvalRow;
 
 /// Column titles of [`eval_table`].
 pub const EVAL_COLUMNS: [&str; 10] = [

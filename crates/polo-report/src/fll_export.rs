@@ -2,14 +2,14 @@
 
 use fuzzy::{InferenceSettings, OutputVariable, ProductRuleBase, Term};
 
-use crate::blocker::{Policy, StateEncoder, heading_change_variable};
-use crate::error::StrategyError;
+use strategies::StrategyError;
+use strategies::blocker::{Policy, StateEncoder, heading_change_variable};
 
 /// Engine name written in the FLL file.
 pub const BLOCKER_FLL_ENGINE: &str = "fishpolo_blocker";
 
 /// Input variable names of the exported controller, in the encoder's order: the blocker's position (m)
-/// and heading (rad, wrapped to `[-pi, pi]`) in the policy's [`BlockerFrame`](crate::blocker::BlockerFrame),
+/// and heading (rad, wrapped to `[-pi, pi]`) in the policy's [`BlockerFrame`](strategies::blocker::BlockerFrame),
 /// then the defender's in the disk frame.
 pub const BLOCKER_FLL_INPUTS: [&str; 6] = [
     "blocker_x",
@@ -23,7 +23,7 @@ pub const BLOCKER_FLL_INPUTS: [&str; 6] = [
 /// The Mamdani controller of `policy` (one rule per state with a greedy action, min implication, max
 /// aggregation, centroid) as FLL text via `fuzzy::fll::export`.
 ///
-/// The rule base is built exactly as [`BlockerController`](crate::blocker::BlockerController) builds
+/// The rule base is built exactly as [`BlockerController`](strategies::blocker::BlockerController) builds
 /// it (the tests compare the two), then converted to a general Mamdani system.
 pub fn policy_fll(policy: &Policy) -> Result<String, StrategyError> {
     policy.validate()?;
@@ -58,11 +58,11 @@ fn fll_output(output: OutputVariable) -> Result<OutputVariable, StrategyError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::blocker::{BlockerController, HeadingActionConfig, JOINT_STATES, StateConfig};
-    use crate::frame::Vec2;
     use fuzzy::fll::{FllOptions, import};
     use rand::rngs::Xoshiro256PlusPlus;
     use rand::{RngExt, SeedableRng};
+    use strategies::Vec2;
+    use strategies::blocker::{BlockerController, HeadingActionConfig, JOINT_STATES, StateConfig};
 
     fn synthetic_policy() -> Policy {
         Policy {

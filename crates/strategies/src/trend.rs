@@ -1,6 +1,7 @@
-//! Least-squares trend line, the paper's "tendency line" of Figs. 14 and 15.
+//! Least-squares trend line, the paper's "tendency line" of Figs. 14 and 15: how learning is judged
+//! (the figures themselves are drawn by `polo-report`).
 
-use super::ReportError;
+use crate::error::StrategyError;
 
 /// A straight line `y = intercept + slope * x` fitted by ordinary least squares.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,9 +17,9 @@ impl TrendLine {
     ///
     /// Errors on an empty set, a non-finite coordinate, or when every x is the same (the slope is undefined);
     /// a single point is such a case.
-    pub fn fit(points: &[(f64, f64)]) -> Result<Self, ReportError> {
+    pub fn fit(points: &[(f64, f64)]) -> Result<Self, StrategyError> {
         if points.is_empty() {
-            return Err(ReportError::InvalidInput(
+            return Err(StrategyError::InvalidInput(
                 "trend line of an empty series".into(),
             ));
         }
@@ -26,7 +27,7 @@ impl TrendLine {
             .iter()
             .find(|(x, y)| !x.is_finite() || !y.is_finite())
         {
-            return Err(ReportError::InvalidInput(format!(
+            return Err(StrategyError::InvalidInput(format!(
                 "trend line through a non-finite point ({x}, {y})"
             )));
         }
@@ -39,7 +40,7 @@ impl TrendLine {
             (sxx + dx * dx, sxy + dx * (y - mean_y))
         });
         if sxx == 0.0 {
-            return Err(ReportError::InvalidInput(
+            return Err(StrategyError::InvalidInput(
                 "trend line needs at least two distinct x values".into(),
             ));
         }

@@ -13,6 +13,9 @@ pub enum ReportError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// The domain crate rejected the data (a degenerate trend line, an invalid policy, ...).
+    #[error(transparent)]
+    Strategy(#[from] strategies::StrategyError),
     /// The data to report is unusable (empty, NaN, mismatched lengths, ...).
     #[error("invalid report input: {0}")]
     InvalidInput(String),

@@ -1,3 +1,5 @@
+//! `polo-report`: the presentation of fishpolo's training and play, on top of `strategies`.
+//!
 //! Reports of training and play: the paper's Figs. 14 and 15 as SVG with trend lines, per-trial CSV,
 //! evaluation tables (Markdown, CSV, text), a self-contained HTML replay of a match and an SVG of its
 //! trajectories. Every file is written atomically ([`write_atomic`]).
@@ -6,7 +8,8 @@
 //! opens offline.
 //!
 //! ```
-//! use strategies::report::{LineChart, Table, TrendLine};
+//! use polo_report::{LineChart, Table};
+//! use strategies::TrendLine;
 //!
 //! let points: Vec<(f64, f64)> = (1..=10).map(|t| (f64::from(t), 2.0 * f64::from(t) + 1.0)).collect();
 //! let trend = TrendLine::fit(&points).unwrap();
@@ -19,6 +22,8 @@
 //! assert_eq!(table.to_csv(), "blocker,win rate\nlearned,0.61\n");
 //! ```
 
+#![warn(missing_docs)]
+
 mod atomic;
 mod chart;
 mod error;
@@ -30,7 +35,6 @@ mod run_files;
 mod svg;
 mod table;
 mod trajectory;
-mod trend;
 mod trials;
 
 pub use atomic::{write_atomic, write_atomic_with};
@@ -42,14 +46,16 @@ pub use match_replay::{
     CONTACT_MERGE_STEPS, PLAYER_NAMES, describe_event, play_by_play, recording_events,
     scene_from_recording,
 };
-pub use replay::{
-    FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene, demo_scene, replay_html,
-};
+pub use replay::{FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene, replay_html};
 pub use run_files::{FIG14_FILE, FIG15_FILE, TRIALS_CSV_FILE, write_learning_curves};
 pub use svg::xml_escape;
 pub use table::{Table, csv_field};
 pub use trajectory::trajectory_svg;
-pub use trend::TrendLine;
 pub use trials::{
     TRIALS_CSV_HEADER, TrialPoint, fig14_chart, fig15_chart, parse_trials_csv, trials_csv,
 };
+
+/// The synthetic scene of the unit tests (also used by `tests/report_chromium.rs`).
+#[cfg(test)]
+#[path = "../tests/support/demo_scene.rs"]
+mod demo_scene;

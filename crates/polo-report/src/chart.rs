@@ -3,7 +3,9 @@
 use std::fmt::Write as _;
 
 use super::svg::{ensure_finite, nice_step, num, xml_escape};
-use super::{ReportError, TrendLine};
+use strategies::TrendLine;
+
+use super::ReportError;
 
 /// Colour of the data series.
 const SERIES_COLOUR: &str = "#1f5fa8";
@@ -62,7 +64,7 @@ impl LineChart {
 
     /// The trend line of the series (what the chart draws when `show_trend` is set).
     pub fn trend(&self) -> Result<TrendLine, ReportError> {
-        TrendLine::fit(&self.points)
+        Ok(TrendLine::fit(&self.points)?)
     }
 
     /// Renders the chart as a standalone SVG document.

@@ -126,7 +126,7 @@ fn write_path(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::demo_scene;
+    use crate::demo_scene::demo_scene;
 
     #[test]
     fn one_path_per_fish_and_disk() {
