@@ -109,5 +109,68 @@ fn learner_step(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, q_update, boltzmann, fuzzy_update, learner_step);
+/// Watkins's Q(lambda) with lambda 0.8 and gamma 0.9: a steady state keeps about 40 live traces
+/// (0.72^k >= 1e-4), each update moves all of them.
+fn q_lambda_step(c: &mut Criterion) {
+    let config = LearnerConfig {
+        states: STATES,
+        actions: ACTIONS,
+        exploration: rl::Exploration::Greedy,
+        alpha: rl::Schedule::constant(0.1),
+        gamma: rl::Schedule::constant(0.9),
+        traces: rl::Traces::Watkins { lambda: 0.8 },
+        ..LearnerConfig::default()
+    };
+    let mut learner = Learner::new(config).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
+    let states: Vec<usize> = (0..1024).map(|_| rng.random_range(0..STATES)).collect();
+    let mut k = 0;
+    c.bench_function("q_lambda learn (5184 x 5, ~40 traces)", |b| {
+        b.iter(|| {
+            let t = Transition::new(
+                Activation::crisp(states[k & 1023]),
+                rl::Action::Crisp(k % ACTIONS),
+                0.1,
+                Activation::crisp(states[(k + 1) & 1023]),
+                false,
+            );
+            k += 1;
+            black_box(learner.learn(&t).unwrap())
+        })
+    });
+}
+
+/// A 3-step buffer over held decisions: push one decision, get the oldest's return.
+fn n_step_push(c: &mut Criterion) {
+    let mut buffer = rl::NStepBuffer::new(3).unwrap();
+    let next = Activation::crisp(9);
+    let mut k = 0usize;
+    c.bench_function("n_step push (n = 3)", |b| {
+        b.iter(|| {
+            k += 1;
+            black_box(
+                buffer
+                    .push(
+                        Activation::crisp(k % STATES),
+                        rl::Action::Crisp(2),
+                        0.5,
+                        15,
+                        &next,
+                        0.97,
+                    )
+                    .unwrap(),
+            )
+        })
+    });
+}
+
+criterion_group!(
+    benches,
+    q_update,
+    boltzmann,
+    fuzzy_update,
+    learner_step,
+    q_lambda_step,
+    n_step_push
+);
 criterion_main!(benches);

@@ -8,12 +8,14 @@ use crate::activation::Activation;
 use crate::double_q::double_q_update;
 use crate::error::{Result, RlError};
 use crate::fuzzy_q::{fuzzy_q_update_with, fuzzy_state_value};
-use crate::learner_config::{Algorithm, LearnerConfig};
+use crate::learner_config::{Algorithm, LearnerConfig, Traces};
 use crate::q_learning::{apply_step, q_learning_td_error};
 use crate::q_table::QTable;
 use crate::sarsa::{expected_sarsa_td_error, sarsa_td_error};
 use crate::selection::greedy_index;
+use crate::semi_markov::discount_over;
 use crate::stats::LearnerStats;
+use crate::traces::EligibilityTraces;
 use crate::transition::Transition;
 
 /// A tabular learner: `act` picks actions, `learn` updates from transitions, `end_episode` advances
@@ -36,6 +38,8 @@ pub struct Learner {
     pub(crate) rng: Xoshiro256PlusPlus,
     /// Per-action scratch row (sums of the double-Q tables, expected-SARSA policy).
     scratch: Vec<f64>,
+    /// Eligibility traces of Watkins's Q(lambda); empty at every episode boundary, so never saved.
+    traces: EligibilityTraces,
 }
 
 /// Equal when configuration, tables, statistics and random stream are equal (scratch space aside).
@@ -77,6 +81,7 @@ impl Learner {
     ) -> Self {
         Self {
             scratch: vec![0.0; config.actions],
+            traces: EligibilityTraces::default(),
             config,
             q,
             q_b,
@@ -124,7 +129,13 @@ impl Learner {
             }
             Ok(Action::Local(local))
         } else {
-            Ok(Action::Crisp(self.select_in(state.most_activated(), rng)?))
+            let s = state.most_activated();
+            let action = self.select_in(s, rng)?;
+            if action != self.greedy_in(s) {
+                // Watkins: the return after an exploratory action is not the greedy policy's.
+                self.traces.clear();
+            }
+            Ok(Action::Crisp(action))
         }
     }
 
@@ -186,6 +197,8 @@ impl Learner {
             .config
             .gamma
             .value(self.stats.episodes, self.stats.steps, 0);
+        // A semi-Markov transition of k steps bootstraps with gamma^k (k = 1: gamma itself).
+        let gamma = discount_over(gamma, transition.duration)?;
         let delta = match self.config.algorithm {
             Algorithm::FuzzyQ => self.learn_fuzzy(transition, gamma)?,
             _ => self.learn_crisp(transition, gamma)?,
@@ -196,6 +209,7 @@ impl Learner {
 
     /// Ends the current episode: advances the episode clock and rolls the per-episode statistics.
     pub fn end_episode(&mut self) {
+        self.traces.clear();
         let stats = &mut self.stats;
         stats.episodes += 1;
         stats.last_episode_steps = stats.episode_steps;
@@ -288,10 +302,62 @@ impl Learner {
             Algorithm::DoubleQ => self.learn_double(state, action, t.reward, next, gamma),
             Algorithm::QLearning | Algorithm::FuzzyQ => {
                 let delta = q_learning_td_error(&self.q, state, action, t.reward, next, gamma)?;
-                apply_step(&mut self.q, state, action, alpha, delta)?;
+                match self.config.traces {
+                    Traces::None => apply_step(&mut self.q, state, action, alpha, delta)?,
+                    Traces::Watkins { lambda } => {
+                        self.apply_traced(state, action, delta, gamma * lambda, next.is_none())?
+                    }
+                }
                 Ok(delta)
             }
         }
+    }
+
+    /// Watkins's Q(lambda) step: the visited entry's trace is replaced by 1, every traced entry moves by
+    /// `alpha(visits) * delta * e`, then the traces decay by `decay` (= gamma^k lambda), or vanish at
+    /// a terminal transition. Only the visited entry counts a visit. On error nothing changes.
+    fn apply_traced(
+        &mut self,
+        state: usize,
+        action: usize,
+        delta: f64,
+        decay: f64,
+        terminal: bool,
+    ) -> Result<()> {
+        self.traces.replace(state, action);
+        let (alpha, episodes, steps) = (self.config.alpha, self.stats.episodes, self.stats.steps);
+        let q = &self.q;
+        let step_of = |s: usize, a: usize, e: f64| {
+            alpha.value(episodes, steps, q.visits_of(s, a)) * delta * e
+        };
+        for (s, a, e) in self.traces.iter() {
+            if !(q.value_of(s, a) + step_of(s, a, e)).is_finite() {
+                return Err(RlError::NonFiniteUpdate { td_error: delta });
+            }
+        }
+        let steps_now: Vec<(usize, usize, f64)> = self
+            .traces
+            .iter()
+            .map(|(s, a, e)| (s, a, step_of(s, a, e)))
+            .collect();
+        for (s, a, step) in steps_now {
+            if (s, a) == (state, action) {
+                self.q.add_checked(s, a, step);
+            } else {
+                self.q.add_unvisited(s, a, step);
+            }
+        }
+        if terminal {
+            self.traces.clear();
+        } else {
+            self.traces.decay(decay);
+        }
+        Ok(())
+    }
+
+    /// The eligibility traces (Watkins's Q(lambda)): `(state, action, trace)` in insertion order.
+    pub fn traces(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        self.traces.iter()
     }
 
     fn learn_double(

@@ -25,6 +25,23 @@ pub enum Algorithm {
     FuzzyQ,
 }
 
+/// Eligibility traces of a learner.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum Traces {
+    /// No traces: each transition updates its own entry only.
+    #[default]
+    None,
+    /// Watkins's Q(lambda) (Watkins 1989; Sutton & Barto 2018, section 12.10) with replacing traces:
+    /// every update also moves each recently visited entry by `alpha * delta * e`, where `e` is 1 for the
+    /// entry just updated and decays by `gamma^k lambda` per transition of `k` steps; traces are cut
+    /// when an exploratory (non-greedy) action is chosen and at the end of an episode. Only with
+    /// [`Algorithm::QLearning`].
+    Watkins {
+        /// Trace decay lambda in `[0, 1]`; 0 is one-step Q-learning.
+        lambda: f64,
+    },
+}
+
 /// Everything that defines a learner. `Default` is the paper's blocker (section IV): 5184 states
 /// (72 blocker x 72 defender fuzzy states), 5 actions (sharp-left .. sharp-right), Q-learning with
 /// Boltzmann exploration, alpha shrinking and gamma growing over trials. The paper gives no numbers for
@@ -49,6 +66,9 @@ pub struct LearnerConfig {
     pub gamma: Schedule,
     /// Initial value of every table entry (same unit as rewards). Default 0.
     pub initial_q: f64,
+    /// Eligibility traces. Default none (the paper's one-step update).
+    #[serde(default)]
+    pub traces: Traces,
     /// Seed of the learner's own random stream (double-Q coin flips only; action selection uses the
     /// caller's RNG). Default 0.
     pub seed: u64,
@@ -81,6 +101,7 @@ impl Default for LearnerConfig {
                 clock: Clock::Episode,
             },
             initial_q: 0.0,
+            traces: Traces::None,
             seed: 0,
         }
     }
@@ -106,6 +127,22 @@ impl LearnerConfig {
             f64::MIN,
             f64::MAX,
             "must be finite",
-        )
+        )?;
+        self.validate_traces()
+    }
+
+    fn validate_traces(&self) -> Result<()> {
+        let Traces::Watkins { lambda } = self.traces else {
+            return Ok(());
+        };
+        check_range("lambda", lambda, 0.0, 1.0, "must be in [0, 1]")?;
+        if self.algorithm != Algorithm::QLearning {
+            return Err(crate::RlError::InvalidParameter {
+                name: "traces",
+                value: lambda,
+                reason: "Watkins's Q(lambda) traces need Algorithm::QLearning",
+            });
+        }
+        Ok(())
     }
 }

@@ -6,6 +6,10 @@
 //! - Update rules: TD(0) ([`td0_update`], paper eq. 5), Q-learning ([`q_learning_update`], eq. 6),
 //!   SARSA(0), expected SARSA, double Q-learning, and fuzzy Q-learning after Glorennec & Jouffe
 //!   ([`fuzzy_q_update`]).
+//! - Longer credit assignment: semi-Markov decisions held for several steps ([`HoldReturn`],
+//!   [`Transition::with_duration`], bootstrap with `gamma^k`), n-step returns ([`NStepBuffer`]) and
+//!   Watkins's Q(lambda) with replacing eligibility traces ([`Traces::Watkins`]).
+//! - Potential-based shaping `F = gamma Phi(s') - Phi(s)` ([`potential_shaping`]).
 //! - Action selection: greedy (ties to the lowest index), epsilon-greedy, Boltzmann (eq. 7, computed
 //!   stably), all drawing from a caller-supplied `&mut R where R: Rng + ?Sized`.
 //! - [`Schedule`]s for alpha, gamma, temperature and epsilon, serde-configurable.
@@ -93,14 +97,18 @@ mod exploration;
 mod fuzzy_q;
 mod learner;
 mod learner_config;
+mod n_step;
 pub mod persist;
 mod q_learning;
 mod q_table;
 mod sarsa;
 mod schedule;
 pub mod selection;
+mod semi_markov;
+mod shaping;
 mod stats;
 mod td0;
+mod traces;
 mod transition;
 mod v_table;
 
@@ -111,7 +119,8 @@ pub use error::{Result, RlError};
 pub use exploration::Exploration;
 pub use fuzzy_q::{fuzzy_q_td_error, fuzzy_q_update, fuzzy_q_value, fuzzy_state_value};
 pub use learner::Learner;
-pub use learner_config::{Algorithm, LearnerConfig};
+pub use learner_config::{Algorithm, LearnerConfig, Traces};
+pub use n_step::NStepBuffer;
 pub use q_learning::{q_learning_td_error, q_learning_update};
 pub use q_table::{MAX_TABLE_ENTRIES, QTable};
 pub use sarsa::{expected_sarsa_td_error, expected_sarsa_update, sarsa_td_error, sarsa_update};
@@ -120,7 +129,10 @@ pub use selection::{
     MIN_TEMPERATURE, boltzmann_probabilities, greedy_index, select_boltzmann,
     select_epsilon_greedy, select_greedy,
 };
+pub use semi_markov::{HoldReturn, discount_over, discounted_sum};
+pub use shaping::potential_shaping;
 pub use stats::{LearnerStats, TdErrorStats};
 pub use td0::td0_update;
+pub use traces::TRACE_CUTOFF;
 pub use transition::Transition;
 pub use v_table::VTable;

@@ -34,7 +34,7 @@ use crate::stats::LearnerStats;
 /// First bytes of every learner file.
 pub const MAGIC: [u8; 8] = *b"FPRLLRN\0";
 /// Version of the file layout and payload written by this build.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// Length of the fixed header in bytes.
 pub const HEADER_LEN: usize = 44;
 /// Bytes of the header covered by the checksum (everything before the checksum field).

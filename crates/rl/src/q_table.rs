@@ -288,6 +288,16 @@ impl QTable {
     }
 }
 
+impl QTable {
+    /// Adds `step` to an already-checked entry without counting a visit (eligibility-trace updates of
+    /// entries other than the one visited).
+    pub(crate) fn add_unvisited(&mut self, state: usize, action: usize, step: f64) {
+        if step != 0.0 {
+            self.values[state * self.actions + action] += step;
+        }
+    }
+}
+
 fn saturating_sum(counts: &[u64]) -> u64 {
     counts.iter().fold(0u64, |acc, &n| acc.saturating_add(n))
 }

@@ -22,6 +22,15 @@ pub struct Transition {
     /// The action that will be taken in `next_state`; required by SARSA for non-terminal steps, ignored
     /// by the other algorithms.
     pub next_action: Option<Action>,
+    /// Primitive time steps the transition spans, `>= 1` (default 1). A decision held for `k` steps is
+    /// one semi-Markov transition: its `reward` is the reward summed over the hold with per-step
+    /// discount (see [`HoldReturn`](crate::HoldReturn)) and the learner bootstraps with `gamma^k`.
+    #[serde(default = "one_step")]
+    pub duration: u32,
+}
+
+fn one_step() -> u32 {
+    1
 }
 
 impl Transition {
@@ -40,7 +49,14 @@ impl Transition {
             next_state,
             terminal,
             next_action: None,
+            duration: 1,
         }
+    }
+
+    /// Sets the number of primitive steps the transition spans (semi-Markov decisions, n-step returns).
+    pub fn with_duration(mut self, duration: u32) -> Self {
+        self.duration = duration;
+        self
     }
 
     /// Sets the next action (for SARSA).

@@ -28,6 +28,7 @@ fn config(algorithm: Algorithm, exploration: Exploration) -> LearnerConfig {
             clock: Clock::Episode,
         },
         initial_q: 0.1,
+        traces: rl::Traces::None,
         seed: 99,
     }
 }

@@ -24,6 +24,7 @@ fn chain_config(algorithm: Algorithm) -> LearnerConfig {
         alpha: Schedule::constant(0.5),
         gamma: Schedule::constant(GAMMA),
         initial_q: 0.0,
+        traces: rl::Traces::None,
         seed: 11,
     }
 }
