@@ -130,6 +130,7 @@ impl TrainConfig {
             alpha: self.learner.alpha,
             gamma: self.learner.gamma,
             initial_q: self.learner.initial_q,
+            traces: rl::Traces::None,
             seed: self.seed,
         }
     }
