@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, ValueEnum};
 use polo_report::{play_by_play, replay_html, scene_from_recording, trajectory_svg, write_atomic};
 use polo_sim::WorldConfig;
-use strategies::blocker::{BlockerKind, Policy, make_brain};
+use strategies::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
 use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{DEFAULT_MAX_STEPS, GameConfig, Outcome, run_trial};
 
@@ -85,7 +85,9 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         "match: seed {}, {kind} blocker, at most {} steps of {period} s, {water}",
         args.seed, args.steps
     );
-    let report = run_trial(&game, brain.as_mut(), args.seed, true)?;
+    let mut meter = RewardMeter::new(brain.as_mut(), game.reward.clone());
+    let report = run_trial(&game, &mut meter, args.seed, true)?;
+    let total_reward = meter.total();
 
     let lines = play_by_play(&report.events);
     for line in lines.iter().take(MAX_LINES) {
@@ -109,10 +111,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         ),
         Outcome::Defended => format!("defended: no goal in {} steps", report.steps),
     };
-    println!(
-        "result: {result}; blocker's total reward {:+.3}",
-        report.total_reward
-    );
+    println!("result: {result}; blocker's total reward {total_reward:+.3}");
 
     let recording = report
         .recording

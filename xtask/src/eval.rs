@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use polo_report::{eval_table, write_atomic};
+use polo_report::{eval_table, paired_table, write_atomic};
 use strategies::blocker::{BlockerKind, Policy};
-use strategies::evaluation::{EvalRow, HELD_OUT_SEED_BASE, evaluate};
+use strategies::evaluation::{EvalRow, HELD_OUT_SEED_BASE, PairedComparison, TrialResult, play};
 
 use crate::common::{
     Noise, TaskResult, default_policy_path, game_config, thread_count, workspace_root,
@@ -15,11 +15,12 @@ use crate::common::{
 /// Options of `cargo xtask eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// Blockers to evaluate, comma separated (learned needs a policy).
+    /// Blockers to evaluate, comma separated (learned and the controls forward and shuffled need a
+    /// policy).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "learned,handcoded,random,none"
+        default_value = "learned,handcoded,forward,shuffled,random,none"
     )]
     pub blockers: Vec<String>,
     /// Policy file of the learned blocker [default: runs/latest/policy.bin].
@@ -66,7 +67,7 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         .map(|b| b.parse::<BlockerKind>())
         .collect::<Result<Vec<_>, _>>()?;
     let policy_path = args.policy.clone().unwrap_or_else(default_policy_path);
-    let policy = if kinds.contains(&BlockerKind::Learned) {
+    let policy = if kinds.iter().any(|k| k.needs_policy()) {
         if !policy_path.exists() && args.policy.is_none() {
             return Err(format!(
                 "no policy at the default path {}: run `cargo xtask train` first, pass --policy, \
@@ -100,9 +101,12 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         args.max_steps
     );
     let mut rows: Vec<EvalRow> = Vec::new();
-    for kind in kinds {
+    let mut trials: Vec<(BlockerKind, Vec<TrialResult>)> = Vec::new();
+    for &kind in &kinds {
         let started = Instant::now();
-        let row = evaluate(&game, kind, policy.as_ref(), seeds.clone(), threads)?;
+        let results = play(&game, kind, policy.as_ref(), seeds.clone(), threads)?;
+        let row = EvalRow::from_results(kind.name(), &results)?;
+        trials.push((kind, results));
         println!(
             "  {:<9} win rate {:.3} [{:.3}, {:.3}] in {:.1} s",
             kind.name(),
@@ -115,6 +119,14 @@ pub fn run(args: &EvalArgs) -> TaskResult {
     }
     let table = eval_table(&rows)?;
     println!("\n{}", table.to_text());
+    let pairs = paired_with_learned(&trials)?;
+    let pair_table = paired_table(&pairs)?;
+    if !pairs.is_empty() {
+        println!(
+            "paired on the same seeds (difference = learned - other, McNemar exact):\n{}",
+            pair_table.to_text()
+        );
+    }
 
     let out = args.out.clone().unwrap_or_else(|| {
         if policy.is_some() {
@@ -130,15 +142,40 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         "Offence win rate with each blocker: {} held-out seeds from {}, at most {} steps, noise {:?}.\n\n",
         args.trials, args.first_seed, args.max_steps, args.noise
     );
-    write_atomic(
-        &out.join("eval.md"),
-        (heading + &table.to_markdown()).as_bytes(),
-    )?;
-    write_atomic(&out.join("eval.csv"), table.to_csv().as_bytes())?;
+    let mut markdown = heading + &table.to_markdown();
+    let mut csv = table.to_csv();
+    if !pairs.is_empty() {
+        markdown +=
+            "\nPaired on the same seeds (difference = learned - other, exact McNemar p):\n\n";
+        markdown += &pair_table.to_markdown();
+        csv += "\n";
+        csv += &pair_table.to_csv();
+    }
+    write_atomic(&out.join("eval.md"), markdown.as_bytes())?;
+    write_atomic(&out.join("eval.csv"), csv.as_bytes())?;
     println!(
         "wrote {} and {}",
         out.join("eval.md").display(),
         out.join("eval.csv").display()
     );
     Ok(())
+}
+
+/// The learned blocker paired with every other evaluated blocker (none without a learned row).
+fn paired_with_learned(
+    trials: &[(BlockerKind, Vec<TrialResult>)],
+) -> TaskResult<Vec<PairedComparison>> {
+    let Some((_, learned)) = trials.iter().find(|(k, _)| *k == BlockerKind::Learned) else {
+        return Ok(Vec::new());
+    };
+    let mut pairs = Vec::new();
+    for (kind, results) in trials.iter().filter(|(k, _)| *k != BlockerKind::Learned) {
+        pairs.push(PairedComparison::new(
+            "learned",
+            learned,
+            kind.name(),
+            results,
+        )?);
+    }
+    Ok(pairs)
 }

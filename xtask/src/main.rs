@@ -3,6 +3,7 @@
 //! - `cargo xtask train`: train the blocker, write a run folder (policy, per-trial CSV, config, Figs. 14-15).
 //! - `cargo xtask eval`: evaluate blockers on held-out seeds, print and write the table.
 //! - `cargo xtask export-fll`: write the learned blocker's controller as FLL (fuzzylite's format).
+//! - `cargo xtask study RUN_DIR`: evaluate every replica of a multi-seed run: trends, paired tests.
 //! - `cargo xtask figures`: re-draw Figs. 14-15 of a run folder from its trials.csv.
 //! - `cargo xtask help`: list the tasks.
 //!
@@ -12,6 +13,7 @@ mod common;
 mod eval;
 mod export_fll;
 mod figures;
+mod study;
 mod train;
 
 use clap::{CommandFactory, Parser, Subcommand};
@@ -34,6 +36,9 @@ enum Task {
     Train(train::TrainArgs),
     /// Evaluate blockers (learned, handcoded, random, none) on held-out seeds.
     Eval(eval::EvalArgs),
+    /// Evaluate every replica of a multi-seed run: Fig. 14/15 trends and paired tests against the
+    /// interceptor and the controls.
+    Study(study::StudyArgs),
     /// Write the learned blocker's Mamdani controller as FLL (fuzzylite's text format).
     ExportFll(export_fll::ExportFllArgs),
     /// Re-draw Figs. 14 and 15 of a run folder from its trials.csv.
@@ -44,12 +49,16 @@ enum Task {
 
 fn main() {
     let cli = Cli::parse();
-    if matches!(cli.task, Some(Task::Train(_) | Task::Eval(_))) {
+    if matches!(
+        cli.task,
+        Some(Task::Train(_) | Task::Eval(_) | Task::Study(_))
+    ) {
         common::rerun_in_release_if_debug();
     }
     let result = match cli.task {
         Some(Task::Train(args)) => train::run(&args),
         Some(Task::Eval(args)) => eval::run(&args),
+        Some(Task::Study(args)) => study::run(&args),
         Some(Task::ExportFll(args)) => export_fll::run(&args),
         Some(Task::Figures(args)) => figures::run(&args),
         Some(Task::Help) | None => {

@@ -397,6 +397,7 @@ fn points(history: &[TrialSummary]) -> Vec<TrialPoint> {
         .map(|s| TrialPoint {
             trial: s.trial + 1,
             total_reward: s.total_reward,
+            paper_reward: Some(s.paper_reward),
             steps: s.steps,
             goal: s.outcome.is_goal(),
         })
@@ -409,7 +410,7 @@ fn write_outputs(dir: &Path, trainers: &[Trainer]) -> TaskResult {
         let seed = trainer.config().seed;
         let pts = points(trainer.history());
         let max_steps = trainer.config().game.max_steps;
-        let policy = trainer.policy();
+        let policy = trainer.policy()?;
         let mut targets = Vec::new();
         if i == 0 {
             targets.push(dir.to_path_buf());
@@ -538,7 +539,7 @@ mod tests {
         assert_eq!(count.load(Ordering::SeqCst), 12);
         for (trainer, (policy, history)) in trainers.iter().zip(&serial) {
             assert_eq!(trainer.history(), history.as_slice());
-            assert_eq!(&trainer.policy(), policy);
+            assert_eq!(&trainer.policy().unwrap(), policy);
         }
     }
 

@@ -1,7 +1,8 @@
 //! The evaluation table: one row per blocker, as terminal text, Markdown or CSV.
 
 use super::{ReportError, Table};
-use strategies::evaluation::EvalRow;
+use strategies::evaluation::{EvalRow, PairedComparison};
+use strategies::study::{ReplicaStudy, StudySummary, TREND_SE};
 
 /// Column titles of [`eval_table`].
 pub const EVAL_COLUMNS: [&str; 10] = [
@@ -57,9 +58,164 @@ pub fn eval_table(rows: &[EvalRow]) -> Result<Table, ReportError> {
     Ok(table)
 }
 
+/// Column titles of [`paired_table`].
+pub const PAIRED_COLUMNS: [&str; 9] = [
+    "first",
+    "second",
+    "trials",
+    "both won",
+    "first only",
+    "second only",
+    "difference",
+    "95% CI",
+    "McNemar p",
+];
+
+/// One row per paired comparison: the discordant counts, the win-rate difference (first minus second)
+/// with its 95% paired interval, and the exact McNemar p-value.
+///
+/// Errors on a non-finite number.
+pub fn paired_table(pairs: &[PairedComparison]) -> Result<Table, ReportError> {
+    let mut table = Table::new(PAIRED_COLUMNS);
+    for p in pairs {
+        if ![p.difference, p.ci95.0, p.ci95.1, p.mcnemar_p]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            return Err(ReportError::InvalidInput(format!(
+                "paired comparison {} vs {} has a non-finite number",
+                p.first, p.second
+            )));
+        }
+        table.push_row([
+            p.first.clone(),
+            p.second.clone(),
+            p.trials.to_string(),
+            p.both.to_string(),
+            p.first_only.to_string(),
+            p.second_only.to_string(),
+            format!("{:+.3}", p.difference),
+            format!("[{:+.3}, {:+.3}]", p.ci95.0, p.ci95.1),
+            format_p(p.mcnemar_p),
+        ])?;
+    }
+    Ok(table)
+}
+
+fn format_p(p: f64) -> String {
+    if p < 1e-4 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+/// Column titles of [`study_table`].
+pub const STUDY_COLUMNS: [&str; 10] = [
+    "seed",
+    "learned win rate",
+    "vs handcoded",
+    "McNemar p",
+    "vs forward",
+    "vs shuffled",
+    "Fig. 15 slope (SE)",
+    "Fig. 14 paper terms slope (SE)",
+    "Fig. 14 as trained slope (SE)",
+    "verdicts",
+];
+
+/// One row per replica of a study: win rate, paired differences, trend slopes with their standard
+/// errors, and which targets the replica meets.
+pub fn study_table(replicas: &[ReplicaStudy]) -> Result<Table, ReportError> {
+    let mut table = Table::new(STUDY_COLUMNS);
+    for r in replicas {
+        let slope = |t: &strategies::TrendLine| match t.slope_standard_error {
+            Some(se) => format!("{:+.4} ({se:.4})", t.slope),
+            None => format!("{:+.4} (-)", t.slope),
+        };
+        let mut verdicts = Vec::new();
+        if r.vs_handcoded.first_better(strategies::study::ALPHA) {
+            verdicts.push("beats handcoded");
+        }
+        if r.beats_controls() {
+            verdicts.push("beats controls");
+        }
+        if r.fig15.falls_beyond(TREND_SE) {
+            verdicts.push("Fig. 15 falls");
+        }
+        if r.fig14_paper.rises_beyond(TREND_SE) {
+            verdicts.push("Fig. 14 rises");
+        }
+        table.push_row([
+            r.seed.to_string(),
+            format!("{:.3}", r.learned.win_rate),
+            format!("{:+.3}", r.vs_handcoded.difference),
+            format_p(r.vs_handcoded.mcnemar_p),
+            format!("{:+.3}", r.vs_forward.difference),
+            format!("{:+.3}", r.vs_shuffled.difference),
+            slope(&r.fig15),
+            slope(&r.fig14_paper),
+            slope(&r.fig14),
+            verdicts.join(", "),
+        ])?;
+    }
+    Ok(table)
+}
+
+/// The study's summary as a few Markdown lines.
+pub fn study_summary_markdown(s: &StudySummary) -> String {
+    format!(
+        "- replicas: {}\n         - learned beats the hand-coded interceptor (McNemar p < 0.05): {} of {}\n         - paired difference learned - interceptor: mean {:+.3}, range {:+.3} .. {:+.3} \
+         (interceptor {:.3}, learned mean {:.3})\n         - beats both controls (FORWARD everywhere, shuffled table): {} of {}\n         - Fig. 15 steps-to-win trend below -{TREND_SE} SE: {} of {}\n         - Fig. 14 trend with the paper's reward terms only above +{TREND_SE} SE: {} of {} \
+         (as trained, with shaping: {} of {})\n",
+        s.replicas,
+        s.beat_handcoded,
+        s.replicas,
+        s.mean_difference,
+        s.difference_range.0,
+        s.difference_range.1,
+        s.handcoded_win_rate,
+        s.mean_win_rate,
+        s.beat_controls,
+        s.replicas,
+        s.fig15_falls,
+        s.replicas,
+        s.fig14_paper_rises,
+        s.replicas,
+        s.fig14_rises,
+        s.replicas,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn paired_rows_render_counts_difference_and_p() {
+        let pair = PairedComparison {
+            first: "learned".into(),
+            second: "handcoded".into(),
+            trials: 1000,
+            both: 500,
+            first_only: 120,
+            second_only: 80,
+            difference: 0.04,
+            ci95: (0.012, 0.068),
+            mcnemar_p: 0.0057,
+        };
+        let md = paired_table(std::slice::from_ref(&pair)).unwrap().to_markdown();
+        let row = md.lines().nth(2).unwrap();
+        assert_eq!(
+            row,
+            "| learned | handcoded | 1000 | 500 | 120 | 80 | +0.040 | [+0.012, +0.068] | 0.0057 |"
+        );
+        let nan = PairedComparison {
+            mcnemar_p: f64::NAN,
+            ..pair
+        };
+        assert!(paired_table(&[nan]).is_err());
+    }
 
     fn row(blocker: &str, wins: u64, trials: u64) -> EvalRow {
         EvalRow {

@@ -40,19 +40,25 @@ mod trials;
 pub use atomic::{write_atomic, write_atomic_with};
 pub use chart::{LineChart, moving_average};
 pub use error::ReportError;
-pub use eval_table::{EVAL_COLUMNS, eval_table};
+pub use eval_table::{
+    EVAL_COLUMNS, PAIRED_COLUMNS, STUDY_COLUMNS, eval_table, paired_table, study_summary_markdown,
+    study_table,
+};
 pub use fll_export::{BLOCKER_FLL_ENGINE, BLOCKER_FLL_INPUTS, policy_fll};
 pub use match_replay::{
     CONTACT_MERGE_STEPS, PLAYER_NAMES, describe_event, play_by_play, recording_events,
     scene_from_recording,
 };
 pub use replay::{FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene, replay_html};
-pub use run_files::{FIG14_FILE, FIG15_FILE, TRIALS_CSV_FILE, write_learning_curves};
+pub use run_files::{
+    FIG14_FILE, FIG14_PAPER_FILE, FIG15_FILE, TRIALS_CSV_FILE, write_learning_curves,
+};
 pub use svg::xml_escape;
 pub use table::{Table, csv_field};
 pub use trajectory::trajectory_svg;
 pub use trials::{
-    TRIALS_CSV_HEADER, TrialPoint, fig14_chart, fig15_chart, parse_trials_csv, trials_csv,
+    LEGACY_TRIALS_CSV_HEADER, TRIALS_CSV_HEADER, TrialPoint, fig14_chart, fig14_paper_chart,
+    fig15_chart, parse_trials_csv, trials_csv,
 };
 
 /// The synthetic scene of the unit tests (also used by `tests/report_chromium.rs`).

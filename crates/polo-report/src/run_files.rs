@@ -1,17 +1,23 @@
-//! The learning-curve files of a training run folder: `trials.csv`, `fig14.svg`, `fig15.svg`.
+//! The learning-curve files of a training run folder: `trials.csv`, `fig14.svg`, `fig14-paper.svg`,
+//! `fig15.svg`.
 
 use std::path::{Path, PathBuf};
 
-use super::{ReportError, TrialPoint, fig14_chart, fig15_chart, trials_csv, write_atomic};
+use super::{
+    ReportError, TrialPoint, fig14_chart, fig14_paper_chart, fig15_chart, trials_csv, write_atomic,
+};
 
 /// File name of the per-trial CSV in a run folder.
 pub const TRIALS_CSV_FILE: &str = "trials.csv";
 /// File name of Fig. 14 (total reward per trial) in a run folder.
 pub const FIG14_FILE: &str = "fig14.svg";
+/// File name of Fig. 14 with the paper's four reward terms only.
+pub const FIG14_PAPER_FILE: &str = "fig14-paper.svg";
 /// File name of Fig. 15 (steps to win per trial) in a run folder.
 pub const FIG15_FILE: &str = "fig15.svg";
 
-/// Writes `trials.csv`, `fig14.svg` and `fig15.svg` into `dir` (created if missing), each atomically,
+/// Writes `trials.csv`, `fig14.svg`, `fig15.svg` and, when every trial has its paper reward,
+/// `fig14-paper.svg` into `dir` (created if missing), each atomically,
 /// and returns their paths. `max_steps` is the trial step limit plotted for trials not won.
 ///
 /// The figures need at least two trials (a trend line through one point is undefined).
@@ -24,12 +30,16 @@ pub fn write_learning_curves(
     let csv = trials_csv(points)?;
     let fig14 = fig14_chart(points).to_svg()?;
     let fig15 = fig15_chart(points, max_steps).to_svg()?;
-    let mut written = Vec::new();
-    for (name, contents) in [
+    let mut files = vec![
         (TRIALS_CSV_FILE, csv),
         (FIG14_FILE, fig14),
         (FIG15_FILE, fig15),
-    ] {
+    ];
+    if let Some(chart) = fig14_paper_chart(points) {
+        files.push((FIG14_PAPER_FILE, chart.to_svg()?));
+    }
+    let mut written = Vec::new();
+    for (name, contents) in files {
         let path = dir.join(name);
         write_atomic(&path, contents.as_bytes())?;
         written.push(path);
@@ -48,12 +58,14 @@ mod tests {
             .map(|trial| TrialPoint {
                 trial,
                 total_reward: trial as f64 * 0.1,
+                paper_reward: Some(trial as f64 * 0.05),
                 steps: 3000 - 100 * trial as u32,
                 goal: trial % 2 == 0,
             })
             .collect();
         let written = write_learning_curves(&dir, &points, 3000).unwrap();
-        assert_eq!(written.len(), 3);
+        assert_eq!(written.len(), 4);
+        assert!(dir.join(FIG14_PAPER_FILE).exists());
         let csv = std::fs::read_to_string(dir.join(TRIALS_CSV_FILE)).unwrap();
         assert_eq!(csv.lines().count(), 21);
         assert!(

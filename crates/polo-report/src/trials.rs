@@ -7,8 +7,10 @@ use super::{LineChart, ReportError, Table};
 pub struct TrialPoint {
     /// Trial number, counting from 1.
     pub trial: usize,
-    /// Sum of the blocker's rewards over the trial (dimensionless).
+    /// Sum of everything the learner received over the trial (dimensionless).
     pub total_reward: f64,
+    /// Sum of the paper's four reward terms only; `None` in files written before the column existed.
+    pub paper_reward: Option<f64>,
     /// Control steps the trial lasted (0.1 s each).
     pub steps: u32,
     /// Whether the offence scored (the trial ended with a goal).
@@ -28,23 +30,27 @@ impl TrialPoint {
 }
 
 /// The header of [`trials_csv`].
-pub const TRIALS_CSV_HEADER: &str = "trial,total_reward,steps,outcome";
+pub const TRIALS_CSV_HEADER: &str = "trial,total_reward,paper_reward,steps,outcome";
+/// The header of files written before the `paper_reward` column (still read).
+pub const LEGACY_TRIALS_CSV_HEADER: &str = "trial,total_reward,steps,outcome";
 
-/// CSV with one row per trial: `trial,total_reward,steps,outcome`.
+/// CSV with one row per trial: `trial,total_reward,paper_reward,steps,outcome` (`paper_reward` empty
+/// when unknown).
 ///
 /// Rewards are written in Rust's shortest exact form, so the file round-trips the `f64` bit for bit.
 pub fn trials_csv(points: &[TrialPoint]) -> Result<String, ReportError> {
     let mut table = Table::new(TRIALS_CSV_HEADER.split(','));
     for p in points {
-        if !p.total_reward.is_finite() {
+        if !p.total_reward.is_finite() || p.paper_reward.is_some_and(|r| !r.is_finite()) {
             return Err(ReportError::InvalidInput(format!(
-                "trial {} has a non-finite total reward {}",
-                p.trial, p.total_reward
+                "trial {} has a non-finite reward ({}, {:?})",
+                p.trial, p.total_reward, p.paper_reward
             )));
         }
         table.push_row([
             p.trial.to_string(),
             p.total_reward.to_string(),
+            p.paper_reward.map_or_else(String::new, |r| r.to_string()),
             p.steps.to_string(),
             p.outcome_label().to_string(),
         ])?;
@@ -55,14 +61,15 @@ pub fn trials_csv(points: &[TrialPoint]) -> Result<String, ReportError> {
 /// Reads a CSV written by [`trials_csv`] back (header checked; typed errors name the bad line).
 pub fn parse_trials_csv(text: &str) -> Result<Vec<TrialPoint>, ReportError> {
     let mut lines = text.lines();
-    match lines.next() {
-        Some(header) if header.trim_end() == TRIALS_CSV_HEADER => {}
+    let with_paper = match lines.next() {
+        Some(header) if header.trim_end() == TRIALS_CSV_HEADER => true,
+        Some(header) if header.trim_end() == LEGACY_TRIALS_CSV_HEADER => false,
         other => {
             return Err(ReportError::InvalidInput(format!(
                 "trial CSV header is {other:?}, expected `{TRIALS_CSV_HEADER}`"
             )));
         }
-    }
+    };
     lines
         .enumerate()
         .filter(|(_, line)| !line.trim().is_empty())
@@ -71,16 +78,28 @@ pub fn parse_trials_csv(text: &str) -> Result<Vec<TrialPoint>, ReportError> {
                 ReportError::InvalidInput(format!("trial CSV line {}: {what}: `{line}`", i + 2))
             };
             let fields: Vec<&str> = line.trim_end().split(',').collect();
-            let [trial, reward, steps, outcome] = fields[..] else {
-                return Err(bad("expected 4 fields"));
+            let (trial, reward, paper, steps, outcome) = match (with_paper, &fields[..]) {
+                (true, &[t, r, p, s, o]) => (t, r, p, s, o),
+                (false, &[t, r, s, o]) => (t, r, "", s, o),
+                _ => return Err(bad("wrong number of fields")),
             };
             let total_reward: f64 = reward.parse().map_err(|_| bad("bad total_reward"))?;
             if !total_reward.is_finite() {
                 return Err(bad("non-finite total_reward"));
             }
+            let paper_reward = match paper {
+                "" => None,
+                text => Some(
+                    text.parse::<f64>()
+                        .ok()
+                        .filter(|r| r.is_finite())
+                        .ok_or_else(|| bad("bad paper_reward"))?,
+                ),
+            };
             Ok(TrialPoint {
                 trial: trial.parse().map_err(|_| bad("bad trial"))?,
                 total_reward,
+                paper_reward,
                 steps: steps.parse().map_err(|_| bad("bad steps"))?,
                 goal: match outcome {
                     "goal" => true,
@@ -112,6 +131,23 @@ pub fn fig14_chart(points: &[TrialPoint]) -> LineChart {
     chart
 }
 
+/// Fig. 14 with the paper's four reward terms only (no shaping, which can rise by itself); `None` when
+/// some trial has no paper reward (a file written before the column existed).
+pub fn fig14_paper_chart(points: &[TrialPoint]) -> Option<LineChart> {
+    let data = points
+        .iter()
+        .map(|p| p.paper_reward.map(|r| (p.trial as f64, r)))
+        .collect::<Option<Vec<_>>>()?;
+    let mut chart = LineChart::new(
+        "Fig. 14, the paper's four reward terms only",
+        "trial",
+        "total reward (paper terms)",
+        data,
+    );
+    chart.moving_average = Some(smoothing_window(points.len()));
+    Some(chart)
+}
+
 /// Fig. 15: steps to win per trial, `max_steps` when not won, with its trend line (the paper's falls)
 /// and a moving average.
 pub fn fig15_chart(points: &[TrialPoint], max_steps: u32) -> LineChart {
@@ -138,18 +174,21 @@ mod tests {
             TrialPoint {
                 trial: 1,
                 total_reward: -1.25,
+                paper_reward: Some(-2.0),
                 steps: 3000,
                 goal: false,
             },
             TrialPoint {
                 trial: 2,
                 total_reward: 0.1 + 0.2,
+                paper_reward: Some(0.5),
                 steps: 812,
                 goal: true,
             },
             TrialPoint {
                 trial: 3,
                 total_reward: 4.0,
+                paper_reward: None,
                 steps: 400,
                 goal: true,
             },
@@ -161,9 +200,9 @@ mod tests {
         let csv = trials_csv(&points()).unwrap();
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines[0], TRIALS_CSV_HEADER);
-        assert_eq!(lines[1], "1,-1.25,3000,defended");
-        assert_eq!(lines[2], "2,0.30000000000000004,812,goal");
-        assert_eq!(lines[3], "3,4,400,goal");
+        assert_eq!(lines[1], "1,-1.25,-2,3000,defended");
+        assert_eq!(lines[2], "2,0.30000000000000004,0.5,812,goal");
+        assert_eq!(lines[3], "3,4,,400,goal");
         let reward: f64 = lines[2].split(',').nth(1).unwrap().parse().unwrap();
         assert_eq!(reward.to_bits(), (0.1f64 + 0.2).to_bits());
     }
@@ -175,10 +214,19 @@ mod tests {
     }
 
     #[test]
+    fn legacy_csv_without_paper_reward_reads() {
+        let legacy = format!("{LEGACY_TRIALS_CSV_HEADER}\n1,-1.25,3000,defended\n");
+        let points = parse_trials_csv(&legacy).unwrap();
+        assert_eq!(points[0].paper_reward, None);
+        assert_eq!(points[0].steps, 3000);
+        assert!(parse_trials_csv(&format!("{TRIALS_CSV_HEADER}\n1,2,x,3,goal\n")).is_err());
+    }
+
+    #[test]
     fn corrupt_csv_is_an_error() {
         assert!(parse_trials_csv("").is_err());
         assert!(parse_trials_csv("a,b,c,d\n1,2,3,goal\n").is_err());
-        let header = format!("{TRIALS_CSV_HEADER}\n");
+        let header = format!("{LEGACY_TRIALS_CSV_HEADER}\n");
         assert!(parse_trials_csv(&format!("{header}1,2,3\n")).is_err());
         assert!(parse_trials_csv(&format!("{header}1,x,3,goal\n")).is_err());
         assert!(parse_trials_csv(&format!("{header}1,NaN,3,goal\n")).is_err());

@@ -1,21 +1,36 @@
-//! Evaluating a blocker: win rate of the offence over held-out seeds, with a 95% Wilson interval.
+//! Evaluating a blocker: win rate of the offence over held-out seeds, with a 95% Wilson interval, and
+//! paired comparisons of two blockers on the same seeds (difference with a 95% interval, exact McNemar
+//! test).
 //!
 //! Evaluation trials are greedy (the learned brain uses its Mamdani controller, no exploration) and
 //! start from seeds at or above [`HELD_OUT_SEED_BASE`], which training never uses
 //! (see [`crate::training::training_trial_seed`]). Trials are split over threads by seed and merged in
 //! seed order, so the result does not depend on the thread count.
+//!
+//! Two seed ranges keep tuning honest: settings are compared on [`TUNING_SEEDS`] (with training seeds
+//! [`TUNING_TRAINING_SEEDS`]); the tables in the docs are measured once on [`REPORTING_SEEDS`] (with
+//! training seeds [`REPORTING_TRAINING_SEEDS`]), which no comparison during development looks at.
 
-use std::ops::Range;
+use std::ops::{Range, RangeInclusive};
 
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::{BlockerKind, Policy, make_brain};
+use crate::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
 use crate::error::StrategyError;
 use crate::game::{GameConfig, Outcome, run_trial};
 
 /// First evaluation seed: training trial seeds are always below it, so evaluation never replays a
 /// start the blocker learned on.
 pub const HELD_OUT_SEED_BASE: u64 = 1_000_000;
+
+/// Evaluation seeds for comparing settings during development (1000 trials).
+pub const TUNING_SEEDS: Range<u64> = 1_000_000..1_001_000;
+/// Evaluation seeds of the reported tables (1000 trials), never used to choose a setting.
+pub const REPORTING_SEEDS: Range<u64> = 2_000_000..2_001_000;
+/// Training-run seeds of the tuning comparisons.
+pub const TUNING_TRAINING_SEEDS: RangeInclusive<u64> = 101..=105;
+/// Training-run seeds of the reported study (ten replicas).
+pub const REPORTING_TRAINING_SEEDS: RangeInclusive<u64> = 1..=10;
 
 /// The normal quantile for a two-sided 95% interval.
 pub const Z_95: f64 = 1.959_963_984_540_054;
@@ -81,27 +96,39 @@ impl EvalRow {
     }
 }
 
-/// Outcome of one evaluation trial, kept for the merge.
-#[derive(Clone, Copy, Debug)]
-struct TrialResult {
-    goal_step: Option<u32>,
-    total_reward: f64,
+/// Outcome of one evaluation trial.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialResult {
+    /// The trial's seed.
+    pub seed: u64,
+    /// Control steps to the goal, `None` when defended.
+    pub goal_step: Option<u32>,
+    /// Sum of the blocker's reward terms over the trial (debounced; shaping is a learner's own and not
+    /// counted).
+    pub total_reward: f64,
 }
 
-/// Plays one greedy trial per seed in `seeds` with a fresh brain of `kind` (using `policy` for
-/// [`BlockerKind::Learned`]) and tallies the offence's wins, split over `threads` threads (at least 1).
-///
-/// The result is identical for every thread count.
+impl TrialResult {
+    /// Whether the offence won.
+    pub fn won(&self) -> bool {
+        self.goal_step.is_some()
+    }
+}
+
+/// Plays one greedy trial per seed in `seeds` with a fresh brain of `kind` (built from `policy` for the
+/// kinds that need one), split over `threads` threads (at least 1); results in seed order, identical
+/// for every thread count.
 ///
 /// # Errors
-/// An empty seed range, a learned blocker without a policy, or any error of the game.
-pub fn evaluate(
+/// An empty seed range, a missing policy, or any error of the game or the brain (a failing learned
+/// controller fails the evaluation).
+pub fn play(
     game: &GameConfig,
     kind: BlockerKind,
     policy: Option<&Policy>,
     seeds: Range<u64>,
     threads: usize,
-) -> Result<EvalRow, StrategyError> {
+) -> Result<Vec<TrialResult>, StrategyError> {
     if seeds.is_empty() {
         return Err(StrategyError::InvalidConfig(
             "evaluation needs a non-empty seed range".into(),
@@ -109,50 +136,188 @@ pub fn evaluate(
     }
     // Fail early, before spawning threads, on a missing policy.
     make_brain(kind, policy)?;
-    let seed_list: Vec<u64> = seeds.clone().collect();
-    let results = parallel_map(&seed_list, threads, |seed| {
+    let seed_list: Vec<u64> = seeds.collect();
+    parallel_map(&seed_list, threads, |seed| {
         let mut brain = make_brain(kind, policy)?;
-        let report = run_trial(game, brain.as_mut(), seed, false)?;
+        let mut meter = RewardMeter::new(brain.as_mut(), game.reward.clone());
+        let report = run_trial(game, &mut meter, seed, false)?;
         let goal_step = match report.outcome {
             Outcome::Goal { step } => Some(step),
             Outcome::Defended => None,
         };
         Ok(TrialResult {
+            seed,
             goal_step,
-            total_reward: report.total_reward,
+            total_reward: meter.total(),
         })
-    })?;
-    Ok(tally(kind, seeds.start, &results))
+    })
 }
 
-fn tally(kind: BlockerKind, first_seed: u64, results: &[TrialResult]) -> EvalRow {
-    let trials = results.len() as u64;
-    let mut steps: Vec<u32> = results.iter().filter_map(|r| r.goal_step).collect();
-    let wins = steps.len() as u64;
-    steps.sort_unstable();
-    let mean_steps_to_goal = (!steps.is_empty())
-        .then(|| steps.iter().map(|&s| f64::from(s)).sum::<f64>() / steps.len() as f64);
-    let median_steps_to_goal = (!steps.is_empty()).then(|| {
-        let mid = steps.len() / 2;
-        if steps.len() % 2 == 1 {
-            f64::from(steps[mid])
-        } else {
-            0.5 * (f64::from(steps[mid - 1]) + f64::from(steps[mid]))
-        }
-    });
-    let mean_total_reward = results.iter().map(|r| r.total_reward).sum::<f64>() / trials as f64;
-    EvalRow {
-        blocker: kind.name().to_string(),
-        trials,
-        wins,
-        win_rate: wins as f64 / trials as f64,
-        ci95: wilson_interval(wins, trials, Z_95),
-        mean_steps_to_goal,
-        median_steps_to_goal,
-        defended: trials - wins,
-        mean_total_reward,
-        first_seed,
+/// Plays `kind` on `seeds` (see [`play`]) and tallies the offence's wins.
+///
+/// # Errors
+/// As [`play`].
+pub fn evaluate(
+    game: &GameConfig,
+    kind: BlockerKind,
+    policy: Option<&Policy>,
+    seeds: Range<u64>,
+    threads: usize,
+) -> Result<EvalRow, StrategyError> {
+    let results = play(game, kind, policy, seeds, threads)?;
+    EvalRow::from_results(kind.name(), &results)
+}
+
+impl EvalRow {
+    /// The row of a blocker named `name` from its trials.
+    ///
+    /// # Errors
+    /// No trials.
+    pub fn from_results(name: &str, results: &[TrialResult]) -> Result<Self, StrategyError> {
+        let first_seed = results.first().map(|r| r.seed).ok_or_else(|| {
+            StrategyError::InvalidInput("an evaluation row needs at least one trial".into())
+        })?;
+        let trials = results.len() as u64;
+        let mut steps: Vec<u32> = results.iter().filter_map(|r| r.goal_step).collect();
+        let wins = steps.len() as u64;
+        steps.sort_unstable();
+        let mean_steps_to_goal = (!steps.is_empty())
+            .then(|| steps.iter().map(|&s| f64::from(s)).sum::<f64>() / steps.len() as f64);
+        let median_steps_to_goal = (!steps.is_empty()).then(|| {
+            let mid = steps.len() / 2;
+            if steps.len() % 2 == 1 {
+                f64::from(steps[mid])
+            } else {
+                0.5 * (f64::from(steps[mid - 1]) + f64::from(steps[mid]))
+            }
+        });
+        let mean_total_reward = results.iter().map(|r| r.total_reward).sum::<f64>() / trials as f64;
+        Ok(EvalRow {
+            blocker: name.to_string(),
+            trials,
+            wins,
+            win_rate: wins as f64 / trials as f64,
+            ci95: wilson_interval(wins, trials, Z_95),
+            mean_steps_to_goal,
+            median_steps_to_goal,
+            defended: trials - wins,
+            mean_total_reward,
+            first_seed,
+        })
     }
+}
+
+/// Two blockers compared on the same seeds: the offence's win-rate difference (first minus second)
+/// with a 95% paired interval, and the exact two-sided McNemar p-value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairedComparison {
+    /// Name of the first blocker.
+    pub first: String,
+    /// Name of the second blocker.
+    pub second: String,
+    /// Shared seeds.
+    pub trials: u64,
+    /// Seeds the offence won with both.
+    pub both: u64,
+    /// Seeds won with the first only (discordant).
+    pub first_only: u64,
+    /// Seeds won with the second only (discordant).
+    pub second_only: u64,
+    /// `(first_only - second_only) / trials`: win rate of the first minus the second's.
+    pub difference: f64,
+    /// 95% interval of the difference for matched pairs (normal approximation with the paired variance).
+    pub ci95: (f64, f64),
+    /// Exact two-sided McNemar p-value: the binomial test of `first_only` out of the discordant pairs
+    /// at one half. 1 when there is no discordant pair.
+    pub mcnemar_p: f64,
+}
+
+impl PairedComparison {
+    /// Compares `first` with `second`, trial by trial.
+    ///
+    /// # Errors
+    /// Empty or unequal seed lists.
+    pub fn new(
+        first_name: &str,
+        first: &[TrialResult],
+        second_name: &str,
+        second: &[TrialResult],
+    ) -> Result<Self, StrategyError> {
+        if first.is_empty() || first.len() != second.len() {
+            return Err(StrategyError::InvalidInput(format!(
+                "a paired comparison needs the same non-empty seeds ({} vs {} trials)",
+                first.len(),
+                second.len()
+            )));
+        }
+        if let Some((a, b)) = first.iter().zip(second).find(|(a, b)| a.seed != b.seed) {
+            return Err(StrategyError::InvalidInput(format!(
+                "paired trials must share seeds: {} vs {}",
+                a.seed, b.seed
+            )));
+        }
+        let count = |f: fn(bool, bool) -> bool| {
+            first
+                .iter()
+                .zip(second)
+                .filter(|(a, b)| f(a.won(), b.won()))
+                .count() as u64
+        };
+        let both = count(|a, b| a && b);
+        let first_only = count(|a, b| a && !b);
+        let second_only = count(|a, b| !a && b);
+        let trials = first.len() as u64;
+        Ok(Self {
+            first: first_name.to_string(),
+            second: second_name.to_string(),
+            trials,
+            both,
+            first_only,
+            second_only,
+            difference: (first_only as f64 - second_only as f64) / trials as f64,
+            ci95: paired_difference_interval(first_only, second_only, trials, Z_95),
+            mcnemar_p: mcnemar_exact_p(first_only, second_only),
+        })
+    }
+
+    /// True when the first is better with `p < alpha`.
+    pub fn first_better(&self, alpha: f64) -> bool {
+        self.difference > 0.0 && self.mcnemar_p < alpha
+    }
+}
+
+/// Interval of a matched-pairs difference of proportions, `d +/- z se` with `d = (b - c) / n` and
+/// `se = sqrt(b + c - (b - c)^2 / n) / n` (`b`, `c` the discordant counts), clamped to [-1, 1].
+pub fn paired_difference_interval(b: u64, c: u64, n: u64, z: f64) -> (f64, f64) {
+    if n == 0 {
+        return (-1.0, 1.0);
+    }
+    let (b, c, n) = (b as f64, c as f64, n as f64);
+    let d = (b - c) / n;
+    let se = (b + c - (b - c) * (b - c) / n).max(0.0).sqrt() / n;
+    ((d - z * se).max(-1.0), (d + z * se).min(1.0))
+}
+
+/// Exact two-sided McNemar p-value for discordant counts `b` and `c`: `min(1, 2 P(X <= min(b, c)))`
+/// with `X ~ Binomial(b + c, 1/2)`, summed in log space so large counts neither underflow nor overflow.
+pub fn mcnemar_exact_p(b: u64, c: u64) -> f64 {
+    let n = b + c;
+    if n == 0 {
+        return 1.0;
+    }
+    let k = b.min(c);
+    let nf = n as f64;
+    // ln C(n, i) + n ln(1/2), term by term: C(n, i) = C(n, i - 1) (n - i + 1) / i.
+    let mut log_term = -nf * std::f64::consts::LN_2;
+    let mut log_terms = Vec::with_capacity(k as usize + 1);
+    log_terms.push(log_term);
+    for i in 1..=k {
+        log_term += ((n - i + 1) as f64).ln() - (i as f64).ln();
+        log_terms.push(log_term);
+    }
+    let largest = log_terms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let tail = largest.exp() * log_terms.iter().map(|t| (t - largest).exp()).sum::<f64>();
+    (2.0 * tail).min(1.0)
 }
 
 /// Applies `job` to every item on `threads` scoped threads (item `i` goes to thread `i % threads`) and
@@ -254,6 +419,67 @@ mod tests {
             let (lo4, hi4) = wilson_interval(4 * successes, 4 * n, Z_95);
             proptest::prop_assert!(hi4 - lo4 <= hi - lo + 1e-12);
         }
+    }
+
+    #[test]
+    fn mcnemar_matches_hand_computed_binomial_tails() {
+        // b = 0, c = 5: 2 * 0.5^5.
+        assert!((mcnemar_exact_p(0, 5) - 0.0625).abs() < 1e-15);
+        // b = 2, c = 8: 2 * (1 + 10 + 45) / 1024.
+        assert!((mcnemar_exact_p(2, 8) - 112.0 / 1024.0).abs() < 1e-12);
+        assert_eq!(mcnemar_exact_p(8, 2), mcnemar_exact_p(2, 8));
+        assert_eq!(mcnemar_exact_p(5, 5), 1.0);
+        assert_eq!(mcnemar_exact_p(0, 0), 1.0);
+        // Large counts stay finite and tiny: 0 vs 2000.
+        let p = mcnemar_exact_p(0, 2000);
+        assert!(p.is_finite() && p < 1e-300 || p == 0.0);
+        // 120 vs 80 of 200 discordant: z = 40 / sqrt(200) = 2.83, p ~ 0.0057 (normal approximation).
+        let p = mcnemar_exact_p(120, 80);
+        assert!(p > 0.004 && p < 0.008, "{p}");
+    }
+
+    #[test]
+    fn paired_interval_matches_the_formula() {
+        // b = 60, c = 40 of n = 1000: d = 0.02, se = sqrt(100 - 0.4) / 1000.
+        let (lo, hi) = paired_difference_interval(60, 40, 1000, Z_95);
+        let se = (100.0f64 - 0.4).sqrt() / 1000.0;
+        assert!((lo - (0.02 - Z_95 * se)).abs() < 1e-12);
+        assert!((hi - (0.02 + Z_95 * se)).abs() < 1e-12);
+        assert_eq!(paired_difference_interval(0, 0, 10, Z_95), (0.0, 0.0));
+    }
+
+    #[test]
+    fn paired_comparison_counts_discordant_seeds() {
+        let trial = |seed, won: bool| TrialResult {
+            seed,
+            goal_step: won.then_some(100),
+            total_reward: 0.0,
+        };
+        let a = [
+            trial(1, true),
+            trial(2, true),
+            trial(3, false),
+            trial(4, false),
+        ];
+        let b = [
+            trial(1, true),
+            trial(2, false),
+            trial(3, false),
+            trial(4, false),
+        ];
+        let cmp = PairedComparison::new("a", &a, "b", &b).unwrap();
+        assert_eq!((cmp.both, cmp.first_only, cmp.second_only), (1, 1, 0));
+        assert_eq!(cmp.difference, 0.25);
+        assert_eq!(cmp.mcnemar_p, 1.0);
+        assert!(!cmp.first_better(0.05));
+        let shifted = [
+            trial(9, true),
+            trial(2, false),
+            trial(3, false),
+            trial(4, false),
+        ];
+        assert!(PairedComparison::new("a", &a, "b", &shifted).is_err());
+        assert!(PairedComparison::new("a", &a, "b", &b[..2]).is_err());
     }
 
     #[test]

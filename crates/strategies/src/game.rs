@@ -1,25 +1,20 @@
 //! One trial of water polo 2 vs 1: the attacker, the blocker and the defender in a `polo_sim::World`.
 //!
 //! Each control step every player decides from the *observed* (noisy) poses, the world advances one
-//! control period, the blocker's reward is computed from the true states before and after
-//! ([`crate::blocker::step_reward`]) and fed back. A trial ends at a goal or after `max_steps`.
+//! control period, and the blocker's brain is told what happened ([`StepFeedback`]: the true states
+//! before and after the step, its events, and whether the trial ended). A trial ends at a goal or after
+//! `max_steps`. Rewards are the learning brain's business (`crate::blocker::reward`).
 
-use polo_sim::{Event, FishCommand, Observation, Recording, World, WorldConfig};
+use polo_sim::{Event, Observation, Recording, World, WorldConfig};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::attacker::{Attacker, AttackerConfig};
-use crate::blocker::{RewardConfig, step_reward};
 use crate::defender::{Defender, DefenderConfig};
 use crate::error::StrategyError;
-
-/// Index of the attacker in the world.
-pub const ATTACKER: usize = 0;
-/// Index of the blocker in the world.
-pub const BLOCKER: usize = 1;
-/// Index of the defender in the world.
-pub const DEFENDER: usize = 2;
+pub use crate::player::{ATTACKER, BLOCKER, BlockerBrain, DEFENDER, StepFeedback, TrialEnd};
+use crate::reward::RewardConfig;
 
 /// Mixed into the trial seed to derive the blocker's own random stream, so the blocker's
 /// exploration never shares numbers with the world's start positions or noise.
@@ -64,6 +59,9 @@ impl GameConfig {
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.attacker.validate()?;
         self.defender.validate()?;
+        self.reward
+            .validate()
+            .map_err(StrategyError::InvalidConfig)?;
         if self.max_steps == 0 {
             return Err(StrategyError::InvalidConfig(
                 "max_steps must be at least 1".into(),
@@ -71,17 +69,6 @@ impl GameConfig {
         }
         Ok(())
     }
-}
-
-/// What a blocker sees and does each control step (the game owns the World).
-pub trait BlockerBrain {
-    /// Command for the blocker this control step, from what players observe.
-    fn act(&mut self, obs: &Observation, rng: &mut Xoshiro256PlusPlus) -> FishCommand;
-    /// Called after every step with the reward the game computed ([`crate::blocker::step_reward`])
-    /// and the new observation; `done` is true on the trial's last step.
-    fn feedback(&mut self, reward: f64, next: &Observation, done: bool);
-    /// Called once when the trial ends.
-    fn end_trial(&mut self) {}
 }
 
 /// How a trial ended.
@@ -112,10 +99,6 @@ pub struct TrialReport {
     pub outcome: Outcome,
     /// Control steps played.
     pub steps: u32,
-    /// The blocker's reward at every step.
-    pub rewards: Vec<f64>,
-    /// Sum of `rewards`.
-    pub total_reward: f64,
     /// Every world event, with the control step (1-based) at whose end it happened.
     pub events: Vec<(u32, Event)>,
     /// The world's replay recording, when asked for.
@@ -147,15 +130,15 @@ pub fn run_trial(
     let mut recording = record.then(|| Recording::new(&world));
 
     let mut before = world.snapshot();
-    let mut rewards = Vec::with_capacity(cfg.max_steps as usize);
     let mut events = Vec::new();
     let mut outcome = Outcome::Defended;
     let mut steps = 0;
-    while steps < cfg.max_steps {
+    // One control step; `Some(end)` on the last. Errors end the trial, after `end_trial` below.
+    let mut step = || -> Result<Option<TrialEnd>, StrategyError> {
         let obs = before.observed;
         check_observation(&obs)?;
         let attack = attacker.act(&obs.fish[ATTACKER], obs.disk)?.command;
-        let block = blocker.act(&obs, &mut rng);
+        let block = blocker.act(&obs, &mut rng)?;
         let defend = if cfg.defender_enabled {
             let others = [obs.fish[ATTACKER], obs.fish[BLOCKER]];
             defender
@@ -170,29 +153,39 @@ pub fn run_trial(
         if let Some(r) = recording.as_mut() {
             r.record(&world, &result);
         }
-        let reward = step_reward(&cfg.reward, &before, &after, &result);
-        rewards.push(reward);
-        let goal = result.events.iter().any(|e| matches!(e, Event::Goal));
+        let goal = result.terminated || result.events.iter().any(|e| matches!(e, Event::Goal));
         events.extend(result.events.iter().map(|e| (steps, *e)));
-        let done = goal || result.terminated || result.truncated || steps >= cfg.max_steps;
-        blocker.feedback(reward, &after.observed, done);
-        before = after;
-        if goal || result.terminated {
+        // The game's step limit is the world's too (set above), so one limit decides a time cut-off.
+        let end = if goal {
             outcome = Outcome::Goal { step: steps };
-            break;
+            Some(TrialEnd::Goal)
+        } else if result.truncated || steps >= cfg.max_steps {
+            Some(TrialEnd::TimeLimit)
+        } else {
+            None
+        };
+        blocker.feedback(&StepFeedback {
+            before: &before,
+            after: &after,
+            outcome: &result,
+            end,
+        })?;
+        before = after;
+        Ok(end)
+    };
+    let played = loop {
+        match step() {
+            Ok(None) => {}
+            Ok(Some(_)) => break Ok(()),
+            Err(e) => break Err(e),
         }
-        if result.truncated {
-            break;
-        }
-    }
+    };
     blocker.end_trial();
-    let total_reward = rewards.iter().sum();
+    played?;
     Ok(TrialReport {
         seed,
         outcome,
         steps,
-        rewards,
-        total_reward,
         events,
         recording,
     })

@@ -11,10 +11,13 @@ pub mod attacker;
 pub mod defender;
 pub mod frame;
 pub mod game;
+pub mod player;
 pub mod regions;
+pub mod reward;
 
 pub mod blocker;
 pub mod evaluation;
+pub mod study;
 pub mod training;
 pub mod trend;
 
@@ -25,9 +28,7 @@ pub use attacker::{ActionKind, Attacker, AttackerConfig, Bounds, Decision, Pushe
 pub use defender::{Defender, DefenderConfig};
 pub use error::StrategyError;
 pub use frame::{DiskFrame, Vec2, wrap_angle};
-pub use game::{
-    ATTACKER, BLOCKER, BlockerBrain, DEFAULT_MAX_STEPS, DEFENDER, GameConfig, Outcome, TrialReport,
-    run_trial,
-};
+pub use game::{DEFAULT_MAX_STEPS, GameConfig, Outcome, TrialReport, run_trial};
+pub use player::{ATTACKER, BLOCKER, BlockerBrain, DEFENDER, StepFeedback, TrialEnd};
 pub use regions::{Region, RegionConfig};
 pub use trend::TrendLine;

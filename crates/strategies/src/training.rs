@@ -9,13 +9,13 @@
 
 use std::path::Path;
 
-use rl::{Algorithm, Clock, Exploration, Learner, LearnerConfig, Schedule};
+use rl::{Algorithm, Clock, Exploration, Learner, LearnerConfig, Schedule, Traces};
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::storage::{decode, encode, read_checked, write_checked};
 use crate::blocker::{
-    BLOCKER_ACTIONS, HeadingActionConfig, JOINT_STATES, LearningBlocker, Policy, StateConfig,
-    StateEncoder,
+    BLOCKER_ACTIONS, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker, LearningSetup,
+    Policy, RuleBuilding, StateConfig, StateEncoder,
 };
 use crate::error::StrategyError;
 use crate::evaluation::{HELD_OUT_SEED_BASE, parallel_map};
@@ -45,6 +45,23 @@ pub struct LearnerSettings {
     /// so unvisited and rarely visited states keep it until learning shows better. 0 (default) = off.
     #[serde(default)]
     pub forward_prior: f64,
+    /// How a held decision is credited. Default [`Credit::Decision`].
+    #[serde(default)]
+    pub credit: Credit,
+    /// Decisions per return (n-step Q-learning), >= 1. Default 1.
+    #[serde(default = "one")]
+    pub n_step: usize,
+    /// Eligibility traces (Watkins's Q(lambda), paper variant only). Default none.
+    #[serde(default)]
+    pub traces: Traces,
+    /// How the learned table becomes the controller's rules. Default [`RuleBuilding::Greedy`] (the
+    /// paper's).
+    #[serde(default)]
+    pub rules: RuleBuilding,
+}
+
+fn one() -> usize {
+    1
 }
 
 impl LearnerSettings {
@@ -80,7 +97,25 @@ impl LearnerSettings {
             },
             initial_q: 0.0,
             forward_prior: 0.0,
+            credit: Credit::Decision,
+            n_step: 1,
+            traces: Traces::None,
+            rules: RuleBuilding::Greedy,
         }
+    }
+
+    /// Checks what `rl` does not: the n-step count, the prior and the rule thresholds.
+    pub fn validate(&self) -> Result<(), StrategyError> {
+        if self.n_step == 0 {
+            return Err(StrategyError::InvalidConfig("n_step must be >= 1".into()));
+        }
+        if !(self.forward_prior.is_finite() && self.forward_prior.abs() <= 1e6) {
+            return Err(StrategyError::InvalidConfig(format!(
+                "forward_prior {} must be finite and within +/- 1e6 reward units",
+                self.forward_prior
+            )));
+        }
+        self.rules.validate()
     }
 }
 
@@ -130,7 +165,7 @@ impl TrainConfig {
             alpha: self.learner.alpha,
             gamma: self.learner.gamma,
             initial_q: self.learner.initial_q,
-            traces: rl::Traces::None,
+            traces: self.learner.traces,
             seed: self.seed,
         }
     }
@@ -166,8 +201,11 @@ pub struct TrialSummary {
     pub trial: usize,
     /// Game seed the trial was played with.
     pub seed: u64,
-    /// Sum of the blocker's rewards over the trial.
+    /// Sum of everything the learner received over the trial (reward terms and approach shaping).
     pub total_reward: f64,
+    /// Sum of the paper's four reward terms only (Fig. 14 without shaping, which can rise by itself).
+    #[serde(default)]
+    pub paper_reward: f64,
     /// Control steps played.
     pub steps: u32,
     /// Goal or defended.
@@ -280,14 +318,10 @@ impl Trainer {
             .validate()
             .map_err(StrategyError::InvalidConfig)?;
         config.heading.validate()?;
+        config.learner.validate()?;
         let encoder = StateEncoder::new(config.state.clone())?;
         let mut learner = Learner::new(config.learner_config())?;
         let prior = config.learner.forward_prior;
-        if !prior.is_finite() {
-            return Err(StrategyError::InvalidConfig(format!(
-                "forward_prior {prior} is not finite"
-            )));
-        }
         if prior != 0.0 {
             let forward = crate::blocker::HeadingAction::Forward.index();
             let value = config.learner.initial_q + prior;
@@ -328,29 +362,32 @@ impl Trainer {
     pub fn run_trial(&mut self) -> Result<TrialSummary, StrategyError> {
         let trial = self.history.len();
         let seed = training_trial_seed(self.config.seed, trial);
-        let gate = self.config.gate();
-        let step_limit = self.step_limit();
-        let mut brain = LearningBlocker::new(
-            &mut self.learner,
-            &self.encoder,
-            self.config.heading.clone(),
-            gate,
-            self.config.variant,
-            step_limit,
-        );
+        let setup = self.learning_setup();
+        let mut brain = LearningBlocker::new(&mut self.learner, &self.encoder, &setup)?;
         let report = run_trial(&self.config.game, &mut brain, seed, false)?;
-        if let Some(e) = brain.take_error() {
-            return Err(e);
-        }
+        let rewards = brain.last_trial_rewards();
         let summary = TrialSummary {
             trial,
             seed,
-            total_reward: report.total_reward,
+            total_reward: rewards.total,
+            paper_reward: rewards.paper,
             steps: report.steps,
             outcome: report.outcome,
         };
         self.history.push(summary.clone());
         Ok(summary)
+    }
+
+    /// What the learning brain of this run needs.
+    fn learning_setup(&self) -> LearningSetup {
+        LearningSetup {
+            heading: self.config.heading.clone(),
+            gate: self.config.gate(),
+            variant: self.config.variant,
+            credit: self.config.learner.credit,
+            n_step: self.config.learner.n_step,
+            reward: self.config.game.reward.clone(),
+        }
     }
 
     /// Plays the remaining trials, calling `on_trial` after each.
@@ -365,29 +402,16 @@ impl Trainer {
         Ok(())
     }
 
-    /// The step at which a trial is cut off: the game's or the world's limit, whichever comes first.
-    fn step_limit(&self) -> u32 {
-        self.config
-            .game
-            .max_steps
-            .min(self.config.game.world.physics.max_steps)
-    }
-
-    /// The learned policy: the greedy action of every state visited at least once.
-    pub fn policy(&self) -> Policy {
-        let q = self.learner.q_table();
-        let greedy = (0..JOINT_STATES)
-            .map(|s| match (q.state_visits(s), q.greedy(s)) {
-                (Ok(v), Ok(a)) if v > 0 => Some(a as u8),
-                _ => None,
-            })
-            .collect();
-        Policy {
-            greedy,
-            state: self.config.state.clone(),
-            heading: self.config.heading.clone(),
-            gate: self.config.gate(),
-        }
+    /// The learned policy: one rule per state visited at least once, built by the run's
+    /// [`RuleBuilding`].
+    pub fn policy(&self) -> Result<Policy, StrategyError> {
+        Policy::from_table(
+            self.learner.q_table(),
+            self.config.learner.rules,
+            self.config.state.clone(),
+            self.config.heading.clone(),
+            self.config.gate(),
+        )
     }
 
     /// The trainer as bytes (checksummed header, then the configuration, history and learner).
@@ -466,6 +490,6 @@ pub fn train_replicas(
             ..cfg.clone()
         })?;
         trainer.run_to_end(&mut |summary| on_trial(replica, summary))?;
-        Ok((trainer.policy(), trainer.history.clone()))
+        Ok((trainer.policy()?, trainer.history.clone()))
     })
 }

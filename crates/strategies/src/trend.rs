@@ -10,6 +10,8 @@ pub struct TrendLine {
     pub slope: f64,
     /// Value of y at x = 0.
     pub intercept: f64,
+    /// Standard error of the slope, `sqrt(SSR / (n - 2) / Sxx)`; `None` with fewer than three points.
+    pub slope_standard_error: Option<f64>,
 }
 
 impl TrendLine {
@@ -45,10 +47,46 @@ impl TrendLine {
             ));
         }
         let slope = sxy / sxx;
+        let intercept = mean_y - slope * mean_x;
+        let slope_standard_error = (points.len() > 2).then(|| {
+            let ssr: f64 = points
+                .iter()
+                .map(|(x, y)| (y - intercept - slope * x).powi(2))
+                .sum();
+            (ssr / (n - 2.0) / sxx).sqrt()
+        });
         Ok(Self {
             slope,
-            intercept: mean_y - slope * mean_x,
+            intercept,
+            slope_standard_error,
         })
+    }
+
+    /// The slope in standard errors (`slope / SE`); `None` without a standard error or when it is 0
+    /// (a perfect line).
+    pub fn t_value(&self) -> Option<f64> {
+        self.slope_standard_error
+            .filter(|&se| se > 0.0)
+            .map(|se| self.slope / se)
+    }
+
+    /// True when the slope is above `+k` standard errors (rising beyond noise; a perfect rising line
+    /// counts).
+    pub fn rises_beyond(&self, k: f64) -> bool {
+        match self.slope_standard_error {
+            Some(se) if se > 0.0 => self.slope > k * se,
+            Some(_) => self.slope > 0.0,
+            None => false,
+        }
+    }
+
+    /// True when the slope is below `-k` standard errors.
+    pub fn falls_beyond(&self, k: f64) -> bool {
+        Self {
+            slope: -self.slope,
+            ..*self
+        }
+        .rises_beyond(k)
     }
 
     /// The line's value at `x`.
@@ -78,6 +116,11 @@ mod tests {
         let points = [(1.0, 2.0), (2.0, 4.0), (3.0, 5.0), (4.0, 4.0), (5.0, 5.0)];
         let line = TrendLine::fit(&points).unwrap();
         assert!((line.slope - 0.6).abs() < 1e-12, "{line:?}");
+        // Residuals -0.8, 0.6, 1.0, -0.6, -0.2: SSR 2.4, s^2 = 0.8, Sxx = 10, SE = sqrt(0.08).
+        let se = line.slope_standard_error.unwrap();
+        assert!((se - 0.08f64.sqrt()).abs() < 1e-12, "{se}");
+        assert!(line.rises_beyond(2.0) && !line.rises_beyond(2.2));
+        assert!(!line.falls_beyond(0.0));
         assert!((line.intercept - 2.2).abs() < 1e-12, "{line:?}");
     }
 

@@ -6,16 +6,21 @@
 
 use polo_sim::{FishCommand, Observation};
 use rand::rngs::Xoshiro256PlusPlus;
-use strategies::game::{BlockerBrain, GameConfig, Outcome, TrialReport, run_trial};
+use strategies::StrategyError;
+use strategies::game::{GameConfig, Outcome, TrialReport, run_trial};
+use strategies::player::{BlockerBrain, StepFeedback, TrialEnd};
 
 /// A blocker that keeps its tail still where it starts: no blocker in play.
 struct Still;
 
 impl BlockerBrain for Still {
-    fn act(&mut self, _obs: &Observation, _rng: &mut Xoshiro256PlusPlus) -> FishCommand {
-        FishCommand::STOP
+    fn act(
+        &mut self,
+        _obs: &Observation,
+        _rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<FishCommand, StrategyError> {
+        Ok(FishCommand::STOP)
     }
-    fn feedback(&mut self, _reward: f64, _next: &Observation, _done: bool) {}
 }
 
 /// Counts the calls the game makes, to check the brain protocol.
@@ -26,18 +31,28 @@ struct Counting {
     dones: u32,
     last_done: bool,
     ends: u32,
+    goals: u32,
 }
 
 impl BlockerBrain for Counting {
-    fn act(&mut self, _obs: &Observation, _rng: &mut Xoshiro256PlusPlus) -> FishCommand {
+    fn act(
+        &mut self,
+        _obs: &Observation,
+        _rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<FishCommand, StrategyError> {
         self.acts += 1;
-        FishCommand::straight(8)
+        Ok(FishCommand::straight(8))
     }
-    fn feedback(&mut self, reward: f64, _next: &Observation, done: bool) {
-        assert!(reward.is_finite());
+    fn feedback(&mut self, step: &StepFeedback<'_>) -> Result<(), StrategyError> {
+        assert!(step.after.time > step.before.time);
+        let done = step.end.is_some();
         self.feedbacks += 1;
         self.dones += u32::from(done);
         self.last_done = done;
+        if step.end == Some(TrialEnd::Goal) {
+            self.goals += 1;
+        }
+        Ok(())
     }
     fn end_trial(&mut self) {
         self.ends += 1;
@@ -108,14 +123,7 @@ fn the_defender_lowers_the_win_rate_clearly_but_leaves_room_for_a_blocker() {
 }
 
 fn same(a: &TrialReport, b: &TrialReport) -> bool {
-    a.seed == b.seed
-        && a.outcome == b.outcome
-        && a.steps == b.steps
-        && a.rewards
-            .iter()
-            .map(|r| r.to_bits())
-            .eq(b.rewards.iter().map(|r| r.to_bits()))
-        && a.events == b.events
+    a.seed == b.seed && a.outcome == b.outcome && a.steps == b.steps && a.events == b.events
 }
 
 #[test]
@@ -144,9 +152,7 @@ fn the_game_drives_the_brain_protocol_and_reports_consistently() {
     assert_eq!(brain.dones, 1);
     assert!(brain.last_done);
     assert_eq!(brain.ends, 1);
-    assert_eq!(report.rewards.len(), report.steps as usize);
-    let total: f64 = report.rewards.iter().sum();
-    assert_eq!(total.to_bits(), report.total_reward.to_bits());
+    assert_eq!(brain.goals, u32::from(report.outcome.is_goal()));
     match report.outcome {
         Outcome::Goal { step } => assert_eq!(step, report.steps),
         Outcome::Defended => assert_eq!(report.steps, cfg.max_steps),

@@ -26,7 +26,10 @@ fn the_idle_blocker_keeps_still() {
     let mut brain = make_brain(BlockerKind::None, None).unwrap();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(0);
     for _ in 0..10 {
-        assert_eq!(brain.act(&observation(), &mut rng), FishCommand::STOP);
+        assert_eq!(
+            brain.act(&observation(), &mut rng).unwrap(),
+            FishCommand::STOP
+        );
     }
 }
 
@@ -42,7 +45,7 @@ fn the_random_blocker_holds_each_decision() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
     let obs = observation();
     let commands: Vec<FishCommand> = (0..hold * 40)
-        .map(|_| strategies::game::BlockerBrain::act(&mut brain, &obs, &mut rng))
+        .map(|_| strategies::game::BlockerBrain::act(&mut brain, &obs, &mut rng).unwrap())
         .collect();
     for block in commands.chunks(hold) {
         assert!(block.iter().all(|c| *c == block[0]), "{block:?}");
@@ -62,7 +65,7 @@ fn the_random_blocker_is_reproducible_from_its_stream() {
         let mut brain = make_brain(BlockerKind::Random, None).unwrap();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         (0..100)
-            .map(|_| brain.act(&observation(), &mut rng))
+            .map(|_| brain.act(&observation(), &mut rng).unwrap())
             .collect::<Vec<_>>()
     };
     assert_eq!(run(5), run(5));
@@ -93,7 +96,7 @@ fn the_interceptor_turns_toward_its_target() {
     let mut brain = make_brain(BlockerKind::HandCoded, None).unwrap();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(0);
     // Blocker at (-0.6, -0.4) heading 0.3 rad; the target (0.6, 0.1) is at about 0.39 rad: a slight left.
-    let command = brain.act(&observation(), &mut rng);
+    let command = brain.act(&observation(), &mut rng).unwrap();
     assert!(command.turn_level <= 7, "{command:?}");
     assert!(command.speed_level > 0);
 }
@@ -113,7 +116,7 @@ fn the_learned_brain_needs_a_policy_and_follows_it() {
         };
         let mut brain = make_brain(BlockerKind::Learned, Some(&policy)).unwrap();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(0);
-        let command = brain.act(&observation(), &mut rng);
+        let command = brain.act(&observation(), &mut rng).unwrap();
         let expected = policy.heading.turn_level(action.heading_change());
         assert_eq!(command.turn_level, expected, "{action:?}");
     }
@@ -145,8 +148,8 @@ fn forward_relative_to_the_blocking_point_is_the_hand_coded_interceptor() {
         obs.fish[2].position.y = 0.2 + 0.05 * f64::from(step);
         obs.fish[2].heading = 3.0 - 0.1 * f64::from(step);
         assert_eq!(
-            learned.act(&obs, &mut rng),
-            interceptor.act(&obs, &mut rng),
+            learned.act(&obs, &mut rng).unwrap(),
+            interceptor.act(&obs, &mut rng).unwrap(),
             "step {step}"
         );
     }

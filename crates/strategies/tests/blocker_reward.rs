@@ -1,10 +1,10 @@
 //! Reward signs on constructed situations (paper section IV-B, item 4).
 
 use glam::DVec2;
-use strategies::blocker::reward::blocking_point;
 use strategies::blocker::{
     RewardConfig, RewardEvents, RewardScene, scene_reward, scene_reward_terms,
 };
+use strategies::reward::{approach_potential, blocking_point};
 
 /// Defender at (1, 0) facing the disk at the origin; blocker far away on the left.
 fn quiet_scene() -> RewardScene {
@@ -152,26 +152,28 @@ fn invalid_configs_are_rejected() {
 }
 
 #[test]
-fn closing_on_the_defender_is_shaped_and_cannot_be_farmed() {
+fn the_approach_potential_is_highest_on_the_blocking_point_and_not_a_step_term() {
     let cfg = RewardConfig::default();
     let far = quiet_scene();
     let mut near = far;
     near.blocker = DVec2::new(0.0, 0.8);
-    let events = RewardEvents::default();
-    let closer = scene_reward_terms(&cfg, &far, &near, &events);
     let point = blocking_point(&cfg, &far);
-    let expected =
-        cfg.approach_defender * (far.blocker.distance(point) - near.blocker.distance(point));
-    assert!(closer.approach_defender > 0.0);
-    assert!((closer.approach_defender - expected).abs() < 1e-12);
-    // Going there and back again earns nothing in total.
-    let back = scene_reward_terms(&cfg, &near, &far, &events);
-    assert!((closer.approach_defender + back.approach_defender).abs() < 1e-12);
+    assert_eq!(
+        approach_potential(&cfg, &far),
+        -cfg.approach_defender * far.blocker.distance(point)
+    );
+    assert!(approach_potential(&cfg, &near) > approach_potential(&cfg, &far));
+    let mut on_point = far;
+    on_point.blocker = point;
+    assert_eq!(approach_potential(&cfg, &on_point), 0.0);
+    // Shaping is added per transition by the learner (gamma Phi(s') - Phi(s)), never per step here.
+    let events = RewardEvents::default();
+    assert_eq!(scene_reward(&cfg, &far, &near, &events), 0.0);
     let off = RewardConfig {
         approach_defender: 0.0,
         ..RewardConfig::default()
     };
-    assert_eq!(scene_reward(&off, &far, &near, &events), 0.0);
+    assert_eq!(approach_potential(&off, &far), 0.0);
 }
 
 #[test]

@@ -27,10 +27,10 @@ fn same_seed_gives_the_same_history_and_policy() {
         let a = run(&short_config(variant, 11));
         let b = run(&short_config(variant, 11));
         assert_eq!(a.history(), b.history(), "{variant:?}");
-        assert_eq!(a.policy(), b.policy(), "{variant:?}");
+        assert_eq!(a.policy().unwrap(), b.policy().unwrap(), "{variant:?}");
         assert_eq!(a.learner().q_table(), b.learner().q_table(), "{variant:?}");
         assert!(
-            a.policy().rules() > 0,
+            a.policy().unwrap().rules() > 0,
             "{variant:?}: the learner visited no state"
         );
         let c = run(&short_config(variant, 12));
@@ -59,7 +59,7 @@ fn parallel_replicas_equal_serial_runs() {
             seed,
             ..cfg.clone()
         });
-        assert_eq!(&alone.policy(), policy);
+        assert_eq!(&alone.policy().unwrap(), policy);
         assert_eq!(alone.history(), history.as_slice());
     }
 }
@@ -82,7 +82,7 @@ fn a_checkpoint_resumes_bit_identically() {
     assert_eq!(resumed.history().len(), 3);
     resumed.run_to_end(&mut |_| {}).unwrap();
     assert_eq!(resumed.history(), whole.history());
-    assert_eq!(resumed.policy(), whole.policy());
+    assert_eq!(resumed.policy().unwrap(), whole.policy().unwrap());
     assert_eq!(resumed.learner().q_table(), whole.learner().q_table());
 
     // A damaged checkpoint is an error, not a silently different run.
@@ -125,7 +125,7 @@ fn evaluation_does_not_depend_on_the_thread_count() {
     use strategies::blocker::BlockerKind;
     use strategies::evaluation::evaluate;
     let trainer = run(&short_config(Variant::Paper, 4));
-    let policy = trainer.policy();
+    let policy = trainer.policy().unwrap();
     let game = &trainer.config().game;
     let seeds = HELD_OUT_SEED_BASE..HELD_OUT_SEED_BASE + 6;
     for kind in [BlockerKind::Random, BlockerKind::Learned] {
@@ -154,7 +154,7 @@ fn the_forward_prior_seeds_the_table() {
         }
     }
     // Before any learning the greedy policy is FORWARD only where a state was visited: none yet.
-    assert_eq!(trainer.policy().rules(), 0);
+    assert_eq!(trainer.policy().unwrap().rules(), 0);
     cfg.learner.forward_prior = f64::NAN;
     assert!(Trainer::new(cfg).is_err());
 }

@@ -1,13 +1,12 @@
-//! The blocker brains: the learned one (learning and, after learning, the Mamdani controller) and the
-//! three baselines (none, random, hand-coded interceptor).
+//! The blocker brains that do not learn: the learned controller (a policy's Mamdani controller), the
+//! baselines (none, random, hand-coded interceptor) and the controls (FORWARD everywhere and a shuffled
+//! table, both through the same controller), plus [`RewardMeter`], which scores any brain's trial.
 
 use std::str::FromStr;
 
-use fuzzy::SparseActivation;
 use polo_sim::{FishCommand, Observation, Pose};
 use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
-use rl::{Action, Activation, Learner, Transition};
 use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, steer, swim_to};
@@ -19,7 +18,8 @@ use crate::blocker::policy::Policy;
 use crate::blocker::state::{PlanarPose, STATE_INPUTS, StateEncoder};
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
-use crate::game::{BLOCKER, BlockerBrain, DEFENDER};
+use crate::player::{BLOCKER, BlockerBrain, DEFENDER, StepFeedback};
+use crate::reward::{RewardConfig, RewardTracker};
 
 /// Which blocker plays.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -32,11 +32,27 @@ pub enum BlockerKind {
     HandCoded,
     /// The learned blocker, driven by the Mamdani controller of a [`Policy`].
     Learned,
+    /// Control: FORWARD in every state, through the same controller and settings as the policy.
+    Forward,
+    /// Control: the policy's rules with their actions shuffled among them (seeded), same controller.
+    Shuffled,
 }
 
 impl BlockerKind {
     /// All kinds, baselines first.
-    pub const ALL: [BlockerKind; 4] = [Self::None, Self::Random, Self::HandCoded, Self::Learned];
+    pub const ALL: [BlockerKind; 6] = [
+        Self::None,
+        Self::Random,
+        Self::HandCoded,
+        Self::Forward,
+        Self::Shuffled,
+        Self::Learned,
+    ];
+
+    /// Whether this kind plays through a policy's controller (and so needs a policy).
+    pub fn needs_policy(self) -> bool {
+        matches!(self, Self::Learned | Self::Forward | Self::Shuffled)
+    }
 
     /// Lower-case name, as parsed by `FromStr`.
     pub fn name(self) -> &'static str {
@@ -45,6 +61,8 @@ impl BlockerKind {
             Self::Random => "random",
             Self::HandCoded => "handcoded",
             Self::Learned => "learned",
+            Self::Forward => "forward",
+            Self::Shuffled => "shuffled",
         }
     }
 }
@@ -64,28 +82,41 @@ impl FromStr for BlockerKind {
             "random" => Ok(Self::Random),
             "handcoded" | "hand-coded" => Ok(Self::HandCoded),
             "learned" => Ok(Self::Learned),
+            "forward" => Ok(Self::Forward),
+            "shuffled" => Ok(Self::Shuffled),
             other => Err(StrategyError::InvalidConfig(format!(
-                "unknown blocker `{other}` (expected none, random, handcoded or learned)"
+                "unknown blocker `{other}` (expected none, random, handcoded, forward, shuffled or \
+                 learned)"
             ))),
         }
     }
 }
 
-/// A fresh brain of `kind`; [`BlockerKind::Learned`] needs a policy (its controller is built from it).
+/// Seed of the shuffled control's permutation (fixed, so the control is the same in every evaluation).
+pub const SHUFFLE_SEED: u64 = 0x5EED_5111_FF1E_0001;
+
+/// A fresh brain of `kind`; the kinds that play through a controller ([`BlockerKind::needs_policy`])
+/// are built from `policy`.
 pub fn make_brain(
     kind: BlockerKind,
     policy: Option<&Policy>,
 ) -> Result<Box<dyn BlockerBrain>, StrategyError> {
+    let policy_of = |name: &str| {
+        policy.ok_or_else(|| {
+            StrategyError::InvalidConfig(format!("the {name} blocker needs a policy"))
+        })
+    };
     Ok(match kind {
         BlockerKind::None => Box::new(IdleBlocker),
         BlockerKind::Random => Box::new(RandomBlocker::new(HeadingActionConfig::default())?),
         BlockerKind::HandCoded => Box::new(InterceptorBlocker::new(InterceptorConfig::default())?),
-        BlockerKind::Learned => {
-            let policy = policy.ok_or_else(|| {
-                StrategyError::InvalidConfig("the learned blocker needs a policy".into())
-            })?;
-            Box::new(ControllerBlocker::new(policy)?)
-        }
+        BlockerKind::Learned => Box::new(ControllerBlocker::new(policy_of("learned")?)?),
+        BlockerKind::Forward => Box::new(ControllerBlocker::new(
+            &policy_of("forward")?.forward_everywhere(),
+        )?),
+        BlockerKind::Shuffled => Box::new(ControllerBlocker::new(
+            &policy_of("shuffled")?.shuffled(SHUFFLE_SEED),
+        )?),
     })
 }
 
@@ -116,11 +147,13 @@ pub fn observation_inputs(
 pub struct IdleBlocker;
 
 impl BlockerBrain for IdleBlocker {
-    fn act(&mut self, _obs: &Observation, _rng: &mut Xoshiro256PlusPlus) -> FishCommand {
-        FishCommand::STOP
+    fn act(
+        &mut self,
+        _obs: &Observation,
+        _rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<FishCommand, StrategyError> {
+        Ok(FishCommand::STOP)
     }
-
-    fn feedback(&mut self, _reward: f64, _next: &Observation, _done: bool) {}
 }
 
 /// Baseline "random": a uniformly random heading action every control step (0.1 s), from the game's
@@ -128,7 +161,7 @@ impl BlockerBrain for IdleBlocker {
 #[derive(Clone, Debug)]
 pub struct RandomBlocker {
     heading: HeadingActionConfig,
-    held: Hold,
+    held: Hold<f64>,
 }
 
 impl RandomBlocker {
@@ -142,35 +175,97 @@ impl RandomBlocker {
     }
 }
 
-/// A decision (a heading change, rad) held for `hold_steps` control steps.
-#[derive(Clone, Copy, Debug, Default)]
-struct Hold {
-    change: f64,
-    left: u32,
+/// A decision held for a number of control steps: every brain that decides less often than it acts
+/// (random, learned controller, learning) holds its decision here.
+#[derive(Clone, Debug)]
+pub(crate) struct Hold<T> {
+    decision: Option<T>,
+    steps: u32,
 }
 
-impl Hold {
-    /// The held heading change, or a fresh one from `decide` when the hold has run out.
-    fn next(&mut self, hold_steps: u32, decide: impl FnOnce() -> f64) -> f64 {
-        if self.left == 0 {
-            self.change = decide();
-            self.left = hold_steps;
+impl<T> Default for Hold<T> {
+    fn default() -> Self {
+        Self {
+            decision: None,
+            steps: 0,
         }
-        self.left -= 1;
-        self.change
+    }
+}
+
+impl<T> Hold<T> {
+    /// True when no decision is held (the next act decides).
+    pub(crate) fn is_empty(&self) -> bool {
+        self.decision.is_none()
+    }
+
+    /// Holds a new decision, its step count at 0.
+    pub(crate) fn start(&mut self, decision: T) {
+        self.decision = Some(decision);
+        self.steps = 0;
+    }
+
+    /// The held decision.
+    pub(crate) fn current(&self) -> Option<&T> {
+        self.decision.as_ref()
+    }
+
+    /// The held decision, to update it.
+    pub(crate) fn current_mut(&mut self) -> Option<&mut T> {
+        self.decision.as_mut()
+    }
+
+    /// Control steps the held decision has run.
+    pub(crate) fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// Counts one control step; returns the decision when it has run `hold_steps` steps, or when
+    /// `release` is set (the trial ended), and holds nothing after that.
+    pub(crate) fn count_step(&mut self, hold_steps: u32, release: bool) -> Option<T> {
+        self.decision.as_ref()?;
+        self.steps += 1;
+        if self.steps >= hold_steps || release {
+            self.steps = 0;
+            self.decision.take()
+        } else {
+            None
+        }
+    }
+
+    /// The held decision, or a fresh one from `decide` when none is held; counts one step.
+    pub(crate) fn next_copy(
+        &mut self,
+        hold_steps: u32,
+        decide: impl FnOnce() -> Result<T, StrategyError>,
+    ) -> Result<T, StrategyError>
+    where
+        T: Copy,
+    {
+        let decision = match self.decision {
+            Some(d) => d,
+            None => {
+                let d = decide()?;
+                self.start(d);
+                d
+            }
+        };
+        self.count_step(hold_steps, false);
+        Ok(decision)
     }
 }
 
 impl BlockerBrain for RandomBlocker {
-    fn act(&mut self, obs: &Observation, rng: &mut Xoshiro256PlusPlus) -> FishCommand {
+    fn act(
+        &mut self,
+        obs: &Observation,
+        rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<FishCommand, StrategyError> {
         let heading = &self.heading;
-        let change = self.held.next(heading.hold_steps, || {
-            HeadingAction::ALL[rng.random_range(0..BLOCKER_ACTIONS)].heading_change()
-        });
-        command_toward(heading, obs, change)
+        let change = self.held.next_copy(heading.hold_steps, || {
+            Ok(HeadingAction::ALL[rng.random_range(0..BLOCKER_ACTIONS)].heading_change())
+        })?;
+        Ok(command_toward(heading, obs, change))
     }
-
-    fn feedback(&mut self, _reward: f64, _next: &Observation, _done: bool) {}
 
     fn end_trial(&mut self) {
         self.held = Hold::default();
@@ -228,11 +323,17 @@ impl InterceptorBlocker {
 }
 
 impl BlockerBrain for InterceptorBlocker {
-    fn act(&mut self, obs: &Observation, _rng: &mut Xoshiro256PlusPlus) -> FishCommand {
-        swim_to(&obs.fish[BLOCKER], self.target(obs), &self.config.swim)
+    fn act(
+        &mut self,
+        obs: &Observation,
+        _rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<FishCommand, StrategyError> {
+        Ok(swim_to(
+            &obs.fish[BLOCKER],
+            self.target(obs),
+            &self.config.swim,
+        ))
     }
-
-    fn feedback(&mut self, _reward: f64, _next: &Observation, _done: bool) {}
 }
 
 /// The gait command of a heading change (rad, left positive).
@@ -277,8 +378,7 @@ pub struct ControllerBlocker {
     encoder: StateEncoder,
     heading: HeadingActionConfig,
     gate: Vec2,
-    held: Hold,
-    error: Option<String>,
+    held: Hold<f64>,
 }
 
 impl ControllerBlocker {
@@ -293,7 +393,6 @@ impl ControllerBlocker {
             heading: policy.heading.clone(),
             gate: policy.gate,
             held: Hold::default(),
-            error: None,
         })
     }
 
@@ -302,244 +401,80 @@ impl ControllerBlocker {
         self.controller
             .heading_change(&observation_inputs(&self.encoder, obs, self.gate)?)
     }
-
-    /// The first error met while acting, if any (the brain then keeps its heading).
-    pub fn error(&self) -> Option<&str> {
-        self.error.as_deref()
-    }
 }
 
 impl BlockerBrain for ControllerBlocker {
-    fn act(&mut self, obs: &Observation, _rng: &mut Xoshiro256PlusPlus) -> FishCommand {
+    fn act(
+        &mut self,
+        obs: &Observation,
+        _rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<FishCommand, StrategyError> {
         let Self {
             controller,
             encoder,
             heading,
             gate,
             held,
-            error,
         } = self;
-        let change = held.next(heading.hold_steps, || {
-            observation_inputs(encoder, obs, *gate)
-                .and_then(|inputs| controller.heading_change(&inputs))
-                .unwrap_or_else(|e| {
-                    error.get_or_insert_with(|| e.to_string());
-                    0.0
-                })
-        });
-        command_toward(heading, obs, change)
+        let change = held.next_copy(heading.hold_steps, || {
+            controller.heading_change(&observation_inputs(encoder, obs, *gate)?)
+        })?;
+        Ok(command_toward(heading, obs, change))
     }
-
-    fn feedback(&mut self, _reward: f64, _next: &Observation, _done: bool) {}
 
     fn end_trial(&mut self) {
         self.held = Hold::default();
     }
 }
 
-/// Which learning rule the learning blocker uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-pub enum Variant {
-    /// The paper's variant: crisp Q-learning (eq. 6) on the most-activated joint state; the executed
-    /// heading change is the chosen action's.
-    #[default]
-    Paper,
-    /// Fuzzy Q-learning over all active joint states (Glorennec & Jouffe): each active state picks a local
-    /// action; the executed heading change is their activation-weighted mean.
-    FuzzyQ,
+/// Scores any brain's trial with the reward (the terms, debounced; shaping is the learner's own and not
+/// counted): wraps the brain and passes every call through.
+pub struct RewardMeter<'b> {
+    brain: &'b mut dyn BlockerBrain,
+    tracker: RewardTracker,
+    total: f64,
+    paper: f64,
 }
 
-impl Variant {
-    /// Lower-case name: `"paper"` or `"fuzzyq"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Paper => "paper",
-            Self::FuzzyQ => "fuzzyq",
-        }
-    }
-}
-
-impl FromStr for Variant {
-    type Err = StrategyError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "paper" | "crisp" => Ok(Self::Paper),
-            "fuzzyq" | "fuzzy-q" | "fuzzy" => Ok(Self::FuzzyQ),
-            other => Err(StrategyError::InvalidConfig(format!(
-                "unknown learning variant `{other}` (expected paper or fuzzyq)"
-            ))),
-        }
-    }
-}
-
-/// The learning blocker: encodes each observation, lets the learner choose (Boltzmann, eq. 7) and learns
-/// from every step's reward. It borrows the learner for one trial.
-pub struct LearningBlocker<'a> {
-    learner: &'a mut Learner,
-    encoder: &'a StateEncoder,
-    heading: HeadingActionConfig,
-    gate: Vec2,
-    variant: Variant,
-    step_limit: u32,
-    steps: u32,
-    scratch: SparseActivation,
-    /// The decision being held: its state, action and command, the steps it has run and their reward.
-    pending: Option<Pending>,
-    error: Option<StrategyError>,
-}
-
-/// A decision of the learning blocker that has not been learned from yet.
-struct Pending {
-    state: Activation,
-    action: Action,
-    change: f64,
-    steps: u32,
-    reward: f64,
-}
-
-impl<'a> LearningBlocker<'a> {
-    /// A learning blocker for one trial whose step limit is `step_limit` control steps: a trial that
-    /// ends before it ended in a goal (terminal, no bootstrap); one that reaches it was cut off by time
-    /// (not terminal).
-    pub fn new(
-        learner: &'a mut Learner,
-        encoder: &'a StateEncoder,
-        heading: HeadingActionConfig,
-        gate: Vec2,
-        variant: Variant,
-        step_limit: u32,
-    ) -> Self {
+impl<'b> RewardMeter<'b> {
+    /// Wraps `brain`, scoring with `reward`.
+    pub fn new(brain: &'b mut dyn BlockerBrain, reward: RewardConfig) -> Self {
         Self {
-            learner,
-            encoder,
-            heading,
-            gate,
-            variant,
-            step_limit,
-            steps: 0,
-            scratch: SparseActivation::new(),
-            pending: None,
-            error: None,
+            brain,
+            tracker: RewardTracker::new(reward),
+            total: 0.0,
+            paper: 0.0,
         }
     }
 
-    /// The first error met during the trial (the trainer reports it after the trial).
-    pub fn take_error(&mut self) -> Option<StrategyError> {
-        self.error.take()
+    /// Sum of the reward terms so far.
+    pub fn total(&self) -> f64 {
+        self.total
     }
 
-    fn activation(&mut self, obs: &Observation) -> Result<Activation, StrategyError> {
-        let inputs = observation_inputs(self.encoder, obs, self.gate)?;
-        self.encoder.activate_into(&inputs, &mut self.scratch);
-        let pairs: Vec<(usize, f64)> = self.scratch.iter().collect();
-        match self.variant {
-            Variant::Paper => {
-                let (state, _) = self.scratch.argmax().ok_or_else(|| {
-                    StrategyError::InvalidInput("blocker state activates no cell".into())
-                })?;
-                Ok(Activation::crisp(state))
-            }
-            Variant::FuzzyQ => Ok(Activation::fuzzy(pairs)?),
-        }
+    /// Sum of the paper's four terms so far.
+    pub fn paper_total(&self) -> f64 {
+        self.paper
     }
+}
 
-    fn try_act(
+impl BlockerBrain for RewardMeter<'_> {
+    fn act(
         &mut self,
         obs: &Observation,
         rng: &mut Xoshiro256PlusPlus,
     ) -> Result<FishCommand, StrategyError> {
-        if let Some(pending) = &self.pending {
-            return Ok(command_toward(&self.heading, obs, pending.change));
-        }
-        let state = self.activation(obs)?;
-        let action = self.learner.act(&state, rng)?;
-        let weights = action.action_weights(&state, BLOCKER_ACTIONS)?;
-        let change: f64 = HeadingAction::ALL
-            .iter()
-            .zip(&weights)
-            .map(|(a, w)| w * a.heading_change())
-            .sum();
-        let command = command_toward(&self.heading, obs, change);
-        self.pending = Some(Pending {
-            state,
-            action,
-            change,
-            steps: 0,
-            reward: 0.0,
-        });
-        Ok(command)
+        self.brain.act(obs, rng)
     }
 
-    /// Adds a step's reward to the held decision and learns from it once the hold or the trial ends:
-    /// the transition's reward is the sum over the hold, and gamma discounts once per decision.
-    fn try_learn(
-        &mut self,
-        reward: f64,
-        next: &Observation,
-        done: bool,
-    ) -> Result<(), StrategyError> {
-        self.steps += 1;
-        let hold_steps = self.heading.hold_steps;
-        let Some(pending) = self.pending.as_mut() else {
-            return Ok(());
-        };
-        pending.steps += 1;
-        pending.reward += reward;
-        if pending.steps < hold_steps && !done {
-            return Ok(());
-        }
-        let Some(Pending {
-            state,
-            action,
-            reward,
-            ..
-        }) = self.pending.take()
-        else {
-            return Ok(());
-        };
-        let terminal = done && self.steps < self.step_limit;
-        let next_state = self.activation(next)?;
-        self.learner.learn(&Transition::new(
-            state, action, reward, next_state, terminal,
-        ))?;
-        Ok(())
-    }
-
-    fn record(&mut self, result: Result<(), StrategyError>) {
-        if let Err(e) = result
-            && self.error.is_none()
-        {
-            self.error = Some(e);
-        }
-    }
-}
-
-impl BlockerBrain for LearningBlocker<'_> {
-    fn act(&mut self, obs: &Observation, rng: &mut Xoshiro256PlusPlus) -> FishCommand {
-        if self.error.is_some() {
-            return command_toward(&self.heading, obs, 0.0);
-        }
-        match self.try_act(obs, rng) {
-            Ok(command) => command,
-            Err(e) => {
-                self.record(Err(e));
-                command_toward(&self.heading, obs, 0.0)
-            }
-        }
-    }
-
-    fn feedback(&mut self, reward: f64, next: &Observation, done: bool) {
-        if self.error.is_some() {
-            return;
-        }
-        let result = self.try_learn(reward, next, done);
-        self.record(result);
+    fn feedback(&mut self, step: &StepFeedback<'_>) -> Result<(), StrategyError> {
+        let terms = self.tracker.step(step.before, step.after, step.outcome);
+        self.total += terms.total();
+        self.paper += terms.paper_total();
+        self.brain.feedback(step)
     }
 
     fn end_trial(&mut self) {
-        self.pending = None;
-        self.steps = 0;
-        self.learner.end_episode();
+        self.brain.end_trial();
     }
 }

@@ -2,7 +2,8 @@
 //!
 //! - [`state`]: blocker and defender in the disk frame, fuzzified into 72 x 72 = 5184 joint states.
 //! - [`heading`]: the five fuzzy heading changes SHARP-LEFT .. SHARP-RIGHT and their gait commands.
-//! - [`reward`]: the reinforcement signal of section IV-B item 4 ([`RewardConfig`], [`step_reward`]).
+//! - [`learning`]: the learning blocker (crisp or fuzzy Q-learning, held decisions, shaping, n-step).
+//! - the reinforcement signal of section IV-B item 4 lives in [`crate::reward`] (re-exported here).
 //! - [`controller`]: the Mamdani min + centroid controller built from the learned greedy actions.
 //! - [`policy`]: the learned greedy table and its settings, saved and loaded as a checked file.
 //! - [`brains`]: the learning blocker, the controller blocker and the baselines (none, random, hand-coded).
@@ -12,23 +13,24 @@
 pub mod brains;
 pub mod controller;
 pub mod heading;
+pub mod learning;
 pub mod policy;
-pub mod reward;
 pub mod state;
 pub(crate) mod storage;
 
+pub use crate::reward::{
+    RewardConfig, RewardEvents, RewardScene, RewardTerms, RewardTracker, approach_potential,
+    scene_reward, scene_reward_terms, step_reward, step_reward_terms,
+};
 pub use brains::{
     BlockerKind, ControllerBlocker, IdleBlocker, InterceptorBlocker, InterceptorConfig,
-    LearningBlocker, RandomBlocker, Variant, command_for, command_toward, make_brain,
+    RandomBlocker, RewardMeter, SHUFFLE_SEED, command_for, command_toward, make_brain,
     observation_inputs,
 };
 pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
-pub use policy::Policy;
-pub use reward::{
-    RewardConfig, RewardEvents, RewardScene, RewardTerms, scene_reward, scene_reward_terms,
-    step_reward,
-};
+pub use learning::{Credit, LearningBlocker, LearningSetup, TrialRewards, Variant};
+pub use policy::{Policy, RuleBuilding};
 pub use state::{
     BlockerFrame, JOINT_STATES, ORIENTATION_STATES, POSITION_STATES, ROBOT_STATES, StateConfig,
     StateEncoder,

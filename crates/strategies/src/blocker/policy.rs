@@ -2,9 +2,12 @@
 
 use std::path::Path;
 
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use rl::QTable;
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::heading::{BLOCKER_ACTIONS, HeadingActionConfig};
+use crate::blocker::heading::{BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 use crate::blocker::state::{JOINT_STATES, StateConfig};
 use crate::blocker::storage::{read_checked, write_checked};
 use crate::error::StrategyError;
@@ -14,6 +17,62 @@ use crate::frame::Vec2;
 const POLICY_MAGIC: [u8; 8] = *b"FPBLKPOL";
 /// Format version of a saved policy.
 const POLICY_VERSION: u32 = 1;
+
+/// How the learned table becomes the controller's rules (end of the paper's section IV-B).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub enum RuleBuilding {
+    /// The paper's: every visited state gets its greedy action.
+    #[default]
+    Greedy,
+    /// A visited state departs from FORWARD only where the evidence says so: its greedy action `a` was
+    /// tried at least `min_visits` times, FORWARD too, and `Q(s, a) - Q(s, FORWARD) > margin`; otherwise
+    /// its rule is FORWARD. With `ActionReference::BlockingPoint` FORWARD is the hand-coded interceptor,
+    /// so noise in rarely visited states cannot pull the controller away from it.
+    Conservative {
+        /// Visits both the greedy action and FORWARD need, >= 1.
+        min_visits: u64,
+        /// Value gap (reward units) the greedy action must beat FORWARD by, >= 0.
+        margin: f64,
+    },
+}
+
+impl RuleBuilding {
+    /// Checks the thresholds.
+    pub fn validate(&self) -> Result<(), StrategyError> {
+        if let Self::Conservative { min_visits, margin } = *self
+            && (min_visits == 0 || !(margin.is_finite() && margin >= 0.0))
+        {
+            return Err(StrategyError::InvalidConfig(format!(
+                "conservative rules need min_visits >= 1 and a finite margin >= 0 (got {min_visits}, \
+                 {margin})"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The rule of one state of `q`: `None` for a state never visited.
+    pub fn rule(&self, q: &QTable, state: usize) -> Result<Option<u8>, StrategyError> {
+        if q.state_visits(state)? == 0 {
+            return Ok(None);
+        }
+        let greedy = q.greedy(state)?;
+        let forward = HeadingAction::Forward.index();
+        let action = match *self {
+            Self::Greedy => greedy,
+            Self::Conservative { min_visits, margin } => {
+                let tried = q.visits(state, greedy)? >= min_visits
+                    && q.visits(state, forward)? >= min_visits;
+                let gap = q.get(state, greedy)? - q.get(state, forward)?;
+                if greedy != forward && tried && gap > margin {
+                    greedy
+                } else {
+                    forward
+                }
+            }
+        };
+        Ok(Some(action as u8))
+    }
+}
 
 /// What a blocker learned, ready to drive the Mamdani controller (see
 /// [`BlockerController`](crate::blocker::BlockerController)).
@@ -61,6 +120,71 @@ impl Policy {
     /// Number of states that have a rule.
     pub fn rules(&self) -> usize {
         self.greedy.iter().flatten().count()
+    }
+
+    /// The rules of a learned table, one per visited state, built by `rules`.
+    pub fn from_table(
+        q: &QTable,
+        rules: RuleBuilding,
+        state: StateConfig,
+        heading: HeadingActionConfig,
+        gate: Vec2,
+    ) -> Result<Self, StrategyError> {
+        rules.validate()?;
+        if q.states() != JOINT_STATES || q.actions() != BLOCKER_ACTIONS {
+            return Err(StrategyError::InvalidConfig(format!(
+                "a policy needs a {JOINT_STATES} x {BLOCKER_ACTIONS} table, got {} x {}",
+                q.states(),
+                q.actions()
+            )));
+        }
+        let greedy = (0..JOINT_STATES)
+            .map(|s| rules.rule(q, s))
+            .collect::<Result<_, _>>()?;
+        Ok(Self {
+            greedy,
+            state,
+            heading,
+            gate,
+        })
+    }
+
+    /// Number of rules whose action is not FORWARD.
+    pub fn departures(&self) -> usize {
+        let forward = HeadingAction::Forward.index() as u8;
+        self.greedy
+            .iter()
+            .flatten()
+            .filter(|&&a| a != forward)
+            .count()
+    }
+
+    /// Control: the same settings with FORWARD in every one of the 5184 states.
+    pub fn forward_everywhere(&self) -> Self {
+        Self {
+            greedy: vec![Some(HeadingAction::Forward.index() as u8); JOINT_STATES],
+            ..self.clone()
+        }
+    }
+
+    /// Control: the same rules with their actions permuted among them (Fisher-Yates, seeded), so the
+    /// action frequencies are the learned ones but their placement is random.
+    pub fn shuffled(&self, seed: u64) -> Self {
+        let mut actions: Vec<u8> = self.greedy.iter().flatten().copied().collect();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        for i in (1..actions.len()).rev() {
+            actions.swap(i, rng.random_range(0..=i));
+        }
+        let mut next = actions.into_iter();
+        let greedy = self
+            .greedy
+            .iter()
+            .map(|rule| rule.and_then(|_| next.next()))
+            .collect();
+        Self {
+            greedy,
+            ..self.clone()
+        }
     }
 
     /// Writes the policy atomically (temp file + rename) with a checksummed header.

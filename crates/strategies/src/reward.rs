@@ -6,10 +6,19 @@
 //! 3. the defender holds the disk: negative;
 //! 4. the attacker pushes the disk into the gate: positive.
 //!
-//! [`RewardConfig`] makes each situation precise and gives it a magnitude. The reward of one control
-//! step is a pure function of the scene before and after the step and of what happened during it, so the
-//! game can compute it from two snapshots ([`step_reward`]) and tests can compute it from hand-built
-//! scenes ([`scene_reward`]).
+//! [`RewardConfig`] makes each situation precise and gives it a magnitude. The raw terms of one control
+//! step are a pure function of the scene before and after the step and of what happened during it
+//! ([`scene_reward_terms`] on hand-built scenes, [`step_reward`] on snapshots). A [`RewardTracker`]
+//! adds what needs memory: a crossing is credited at most once per `cross_cooldown` steps and at most
+//! `max_crossings` times per trial, so swimming back and forth across the defender-disk segment cannot
+//! be farmed.
+//!
+//! The approach term is potential-based shaping (Ng, Harada & Russell 1999): the potential
+//! [`approach_potential`] is `-approach_defender x distance to the blocking point`, and the learner adds
+//! `gamma^k Phi(s') - Phi(s)` to each transition of `k` steps with its own discount
+//! (`rl::potential_shaping`), which is what keeps the optimal policy unchanged. It is not a per-step term.
+//!
+//! Only learning brains compute rewards; the game only reports what happened.
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -44,12 +53,11 @@ pub struct RewardConfig {
     pub hold_distance: f64,
     /// Reward when the attacker scores during the step.
     pub goal: f64,
-    /// Reward per metre by which the blocker closes on the defender's blocking point (negative when
-    /// it falls back): the point `block_ahead` in front of the defender's nose, which lies between the
-    /// defender and the disk whenever the defender heads for the disk (item 1's "between"). Not one of
-    /// the paper's items: a potential-based shaping term (Ng, Harada & Russell 1999) whose sum over a
-    /// trial is `approach_defender * (initial - final distance)`, so it cannot be farmed and leaves the
-    /// best policy unchanged, while telling the blocker early where blocking happens. 0 switches it off.
+    /// Weight (reward per metre) of the approach shaping: the potential is `-approach_defender x` the
+    /// blocker's distance to the defender's blocking point ([`approach_potential`]), and the learner adds
+    /// `gamma^k Phi(s') - Phi(s)` per transition. Not one of the paper's items; potential-based (Ng, Harada
+    /// & Russell 1999), so it cannot be farmed and leaves the best policy unchanged, while telling the
+    /// blocker early where blocking happens. 0 switches it off.
     pub approach_defender: f64,
     /// Distance (m) of the blocking point ahead of the defender's centre along its heading. Default
     /// 0.4 m: a body length, just outside the defender's nose, where a fish in the way makes it turn.
@@ -59,6 +67,22 @@ pub struct RewardConfig {
     /// the attacker's pushing line (the paper forbids touching the disk from the wrong side, section V,
     /// Overshot Region). 0 switches it off.
     pub blocker_touches_disk: f64,
+    /// Control steps after a credited crossing during which further crossings earn nothing. Default 20
+    /// (2 s): a real blocking manoeuvre takes longer than that, a back-and-forth wiggle does not.
+    #[serde(default = "default_cross_cooldown")]
+    pub cross_cooldown: u32,
+    /// Crossings credited per trial at most. Default 3: enough for the blocking manoeuvres of a trial,
+    /// and it bounds what crossing can earn (1.5) below the goal (5).
+    #[serde(default = "default_max_crossings")]
+    pub max_crossings: u32,
+}
+
+fn default_cross_cooldown() -> u32 {
+    20
+}
+
+fn default_max_crossings() -> u32 {
+    3
 }
 
 impl Default for RewardConfig {
@@ -74,6 +98,22 @@ impl Default for RewardConfig {
             approach_defender: 0.5,
             block_ahead: 0.4,
             blocker_touches_disk: -0.05,
+            cross_cooldown: default_cross_cooldown(),
+            max_crossings: default_max_crossings(),
+        }
+    }
+}
+
+impl RewardConfig {
+    /// The paper's four terms only (section IV-B item 4): crossing, forced turn, defender holding, goal;
+    /// no shaping, no disk-touch penalty, crossings undebounced.
+    pub fn paper() -> Self {
+        Self {
+            approach_defender: 0.0,
+            blocker_touches_disk: 0.0,
+            cross_cooldown: 0,
+            max_crossings: u32::MAX,
+            ..Self::default()
         }
     }
 }
@@ -151,7 +191,7 @@ pub struct RewardEvents {
     pub blocker_touched_disk: bool,
 }
 
-/// The four reward terms of one step, before they are summed (useful for logs and tests).
+/// The reward terms of one step, before they are summed (useful for logs and tests).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RewardTerms {
     /// Term 1: the blocker crossed between the defender and the disk.
@@ -162,21 +202,19 @@ pub struct RewardTerms {
     pub defender_holds_disk: f64,
     /// Term 4: the attacker scored.
     pub goal: f64,
-    /// Shaping: the blocker closed on the defender's blocking point.
-    pub approach_defender: f64,
-    /// The blocker touched the disk.
+    /// The blocker touched the disk (not one of the paper's terms).
     pub blocker_touches_disk: f64,
 }
 
 impl RewardTerms {
-    /// Sum of the terms: the reward of the step.
+    /// Sum of the terms: the reward of the step (shaping aside, see [`approach_potential`]).
     pub fn total(&self) -> f64 {
-        self.crossed_between
-            + self.defender_turned_away
-            + self.defender_holds_disk
-            + self.goal
-            + self.approach_defender
-            + self.blocker_touches_disk
+        self.paper_total() + self.blocker_touches_disk
+    }
+
+    /// Sum of the paper's four terms only: the reward Fig. 14 plots.
+    pub fn paper_total(&self) -> f64 {
+        self.crossed_between + self.defender_turned_away + self.defender_holds_disk + self.goal
     }
 }
 
@@ -202,9 +240,6 @@ pub fn scene_reward_terms(
     if events.goal {
         terms.goal = cfg.goal;
     }
-    let closed = before.blocker.distance(blocking_point(cfg, before))
-        - after.blocker.distance(blocking_point(cfg, after));
-    terms.approach_defender = cfg.approach_defender * closed;
     if events.blocker_touched_disk {
         terms.blocker_touches_disk = cfg.blocker_touches_disk;
     }
@@ -219,6 +254,13 @@ pub fn scene_reward(
     events: &RewardEvents,
 ) -> f64 {
     scene_reward_terms(cfg, before, after, events).total()
+}
+
+/// The shaping potential of a scene: `-approach_defender x` the blocker's distance (m) to the
+/// defender's blocking point. Highest (0) on the point; the learner's shaping reward is
+/// `gamma^k Phi(s') - Phi(s)` per transition.
+pub fn approach_potential(cfg: &RewardConfig, scene: &RewardScene) -> f64 {
+    -cfg.approach_defender * scene.blocker.distance(blocking_point(cfg, scene))
 }
 
 /// The point `block_ahead` in front of the defender's centre along its heading (m, world frame).
@@ -287,7 +329,7 @@ fn wrap_angle(angle: f64) -> f64 {
 /// The reward scene of a snapshot: true positions and headings (the reward is computed by the game from
 /// the true state, not from the players' noisy observation).
 pub fn snapshot_scene(snapshot: &polo_sim::Snapshot) -> RewardScene {
-    use crate::game::{BLOCKER, DEFENDER};
+    use crate::player::{BLOCKER, DEFENDER};
     RewardScene {
         blocker: snapshot.fish[BLOCKER].pose.position,
         defender: snapshot.fish[DEFENDER].pose.position,
@@ -302,10 +344,10 @@ pub fn outcome_events(outcome: &polo_sim::StepOutcome) -> RewardEvents {
     let mut events = RewardEvents::default();
     for event in &outcome.events {
         match *event {
-            Event::DiskTouch { fish, .. } if fish == crate::game::DEFENDER => {
+            Event::DiskTouch { fish, .. } if fish == crate::player::DEFENDER => {
                 events.defender_touched_disk = true
             }
-            Event::DiskTouch { fish, .. } if fish == crate::game::BLOCKER => {
+            Event::DiskTouch { fish, .. } if fish == crate::player::BLOCKER => {
                 events.blocker_touched_disk = true
             }
             Event::Goal => events.goal = true,
@@ -315,8 +357,83 @@ pub fn outcome_events(outcome: &polo_sim::StepOutcome) -> RewardEvents {
     events
 }
 
-/// The blocker's reward for one control step, from the true snapshots before and after it and the step's
-/// outcome (its events). This is what the game calls every step.
+/// The raw reward terms of one control step (crossings not debounced), from the true snapshots before
+/// and after it and the step's outcome (its events).
+pub fn step_reward_terms(
+    cfg: &RewardConfig,
+    before: &polo_sim::Snapshot,
+    after: &polo_sim::Snapshot,
+    outcome: &polo_sim::StepOutcome,
+) -> RewardTerms {
+    scene_reward_terms(
+        cfg,
+        &snapshot_scene(before),
+        &snapshot_scene(after),
+        &outcome_events(outcome),
+    )
+}
+
+/// The rewards of a trial, step by step, with the memory the debounced crossing needs.
+#[derive(Clone, Debug)]
+pub struct RewardTracker {
+    config: RewardConfig,
+    steps: u32,
+    last_credited_cross: Option<u32>,
+    credited_crosses: u32,
+}
+
+impl RewardTracker {
+    /// A tracker at the start of a trial.
+    pub fn new(config: RewardConfig) -> Self {
+        Self {
+            config,
+            steps: 0,
+            last_credited_cross: None,
+            credited_crosses: 0,
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &RewardConfig {
+        &self.config
+    }
+
+    /// The terms of the next control step, with the crossing credited only outside the cooldown of the
+    /// last credited one and while fewer than `max_crossings` were credited this trial.
+    pub fn step(
+        &mut self,
+        before: &polo_sim::Snapshot,
+        after: &polo_sim::Snapshot,
+        outcome: &polo_sim::StepOutcome,
+    ) -> RewardTerms {
+        self.steps = self.steps.saturating_add(1);
+        let mut terms = step_reward_terms(&self.config, before, after, outcome);
+        if terms.crossed_between != 0.0 {
+            let cooled = self
+                .last_credited_cross
+                .is_none_or(|last| self.steps - last > self.config.cross_cooldown);
+            if cooled && self.credited_crosses < self.config.max_crossings {
+                self.last_credited_cross = Some(self.steps);
+                self.credited_crosses += 1;
+            } else {
+                terms.crossed_between = 0.0;
+            }
+        }
+        terms
+    }
+
+    /// The shaping potential of a snapshot ([`approach_potential`]).
+    pub fn potential(&self, snapshot: &polo_sim::Snapshot) -> f64 {
+        approach_potential(&self.config, &snapshot_scene(snapshot))
+    }
+
+    /// Back to the start of a trial.
+    pub fn reset(&mut self) {
+        *self = Self::new(self.config.clone());
+    }
+}
+
+/// The blocker's raw reward for one control step (the sum of [`step_reward_terms`], shaping aside).
 pub fn step_reward(
     cfg: &RewardConfig,
     before: &polo_sim::Snapshot,

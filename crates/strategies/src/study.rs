@@ -1,0 +1,199 @@
+//! A multi-seed study: every replica of a training run evaluated on the same seeds, with its learning
+//! trends (Figs. 14 and 15, slopes and standard errors) and paired comparisons against the hand-coded
+//! interceptor and the two control rows (FORWARD everywhere and a shuffled table through the same
+//! controller). A learned policy that does not beat both controls has learned nothing.
+
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
+
+use crate::blocker::{BlockerKind, Policy};
+use crate::error::StrategyError;
+use crate::evaluation::{EvalRow, PairedComparison, TrialResult, play};
+use crate::game::GameConfig;
+use crate::training::TrialSummary;
+use crate::trend::TrendLine;
+
+/// Standard errors a trend must clear to count as rising or falling.
+pub const TREND_SE: f64 = 2.0;
+/// Significance level of the paired McNemar tests.
+pub const ALPHA: f64 = 0.05;
+
+/// A replica's learning curves, trial by trial.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LearningCurve {
+    /// Everything the learner received per trial (Fig. 14 as trained).
+    pub total_reward: Vec<f64>,
+    /// The paper's four reward terms only per trial (Fig. 14 without shaping).
+    pub paper_reward: Vec<f64>,
+    /// Steps to win per trial, the step limit when defended (Fig. 15).
+    pub steps_to_win: Vec<u32>,
+}
+
+impl LearningCurve {
+    /// The curves of a training history with step limit `max_steps`.
+    pub fn from_history(history: &[TrialSummary], max_steps: u32) -> Self {
+        Self {
+            total_reward: history.iter().map(|t| t.total_reward).collect(),
+            paper_reward: history.iter().map(|t| t.paper_reward).collect(),
+            steps_to_win: history.iter().map(|t| t.steps_to_win(max_steps)).collect(),
+        }
+    }
+}
+
+fn trend(values: impl Iterator<Item = f64>) -> Result<TrendLine, StrategyError> {
+    let points: Vec<(f64, f64)> = values.enumerate().map(|(i, y)| (i as f64, y)).collect();
+    TrendLine::fit(&points)
+}
+
+/// One replica of the study.
+#[derive(Clone, Debug)]
+pub struct ReplicaStudy {
+    /// The replica's training seed.
+    pub seed: u64,
+    /// Fig. 14 trend (per trial) of everything the learner received.
+    pub fig14: TrendLine,
+    /// Fig. 14 trend with the paper's four reward terms only.
+    pub fig14_paper: TrendLine,
+    /// Fig. 15 trend of steps to win (per trial).
+    pub fig15: TrendLine,
+    /// The learned blocker on the evaluation seeds.
+    pub learned: EvalRow,
+    /// Learned minus the hand-coded interceptor.
+    pub vs_handcoded: PairedComparison,
+    /// Learned minus FORWARD everywhere.
+    pub vs_forward: PairedComparison,
+    /// Learned minus the shuffled table.
+    pub vs_shuffled: PairedComparison,
+}
+
+impl ReplicaStudy {
+    /// Beats both controls with `p < ALPHA`.
+    pub fn beats_controls(&self) -> bool {
+        self.vs_forward.first_better(ALPHA) && self.vs_shuffled.first_better(ALPHA)
+    }
+}
+
+/// Evaluation results shared by every replica: the interceptor's trials on the study's seeds.
+#[derive(Clone, Debug)]
+pub struct StudyBaseline {
+    /// The game evaluated.
+    pub game: GameConfig,
+    /// The evaluation seeds.
+    pub seeds: Range<u64>,
+    /// The hand-coded interceptor on those seeds.
+    pub handcoded: Vec<TrialResult>,
+    /// Worker threads of the evaluations.
+    pub threads: usize,
+}
+
+impl StudyBaseline {
+    /// Plays the interceptor on `seeds`.
+    ///
+    /// # Errors
+    /// As [`play`].
+    pub fn new(game: GameConfig, seeds: Range<u64>, threads: usize) -> Result<Self, StrategyError> {
+        let handcoded = play(&game, BlockerKind::HandCoded, None, seeds.clone(), threads)?;
+        Ok(Self {
+            game,
+            seeds,
+            handcoded,
+            threads,
+        })
+    }
+
+    /// Evaluates one replica: its policy and controls on the shared seeds, and its learning trends.
+    ///
+    /// # Errors
+    /// Curves of fewer than two trials, or any evaluation error.
+    pub fn study(
+        &self,
+        seed: u64,
+        policy: &Policy,
+        curve: &LearningCurve,
+    ) -> Result<ReplicaStudy, StrategyError> {
+        let run = |kind| {
+            play(
+                &self.game,
+                kind,
+                Some(policy),
+                self.seeds.clone(),
+                self.threads,
+            )
+        };
+        let learned = run(BlockerKind::Learned)?;
+        let forward = run(BlockerKind::Forward)?;
+        let shuffled = run(BlockerKind::Shuffled)?;
+        let paired = |other: &[TrialResult], name: &str| {
+            PairedComparison::new("learned", &learned, name, other)
+        };
+        Ok(ReplicaStudy {
+            seed,
+            fig14: trend(curve.total_reward.iter().copied())?,
+            fig14_paper: trend(curve.paper_reward.iter().copied())?,
+            fig15: trend(curve.steps_to_win.iter().map(|&s| f64::from(s)))?,
+            learned: EvalRow::from_results("learned", &learned)?,
+            vs_handcoded: paired(&self.handcoded, "handcoded")?,
+            vs_forward: paired(&forward, "forward")?,
+            vs_shuffled: paired(&shuffled, "shuffled")?,
+        })
+    }
+}
+
+/// What the study found over its replicas (the counts are of replicas).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudySummary {
+    /// Replicas studied.
+    pub replicas: usize,
+    /// Replicas whose learned blocker beats the interceptor with `p < ALPHA`.
+    pub beat_handcoded: usize,
+    /// Mean paired difference learned minus interceptor (win-rate points as a fraction).
+    pub mean_difference: f64,
+    /// Smallest and largest paired difference.
+    pub difference_range: (f64, f64),
+    /// Replicas beating both controls with `p < ALPHA`.
+    pub beat_controls: usize,
+    /// Replicas whose Fig. 15 trend falls below `-TREND_SE` standard errors.
+    pub fig15_falls: usize,
+    /// Replicas whose Fig. 14 trend with the paper's terms only rises above `+TREND_SE` standard errors.
+    pub fig14_paper_rises: usize,
+    /// Replicas whose Fig. 14 trend as trained (with shaping) rises above `+TREND_SE` standard errors.
+    pub fig14_rises: usize,
+    /// Mean learned win rate.
+    pub mean_win_rate: f64,
+    /// The interceptor's win rate on the same seeds.
+    pub handcoded_win_rate: f64,
+}
+
+impl StudySummary {
+    /// The summary of `replicas` against `baseline`.
+    ///
+    /// # Errors
+    /// No replica.
+    pub fn new(baseline: &StudyBaseline, replicas: &[ReplicaStudy]) -> Result<Self, StrategyError> {
+        if replicas.is_empty() {
+            return Err(StrategyError::InvalidInput(
+                "a study needs at least one replica".into(),
+            ));
+        }
+        let n = replicas.len();
+        let count = |f: &dyn Fn(&ReplicaStudy) -> bool| replicas.iter().filter(|r| f(r)).count();
+        let diffs: Vec<f64> = replicas.iter().map(|r| r.vs_handcoded.difference).collect();
+        let hand = EvalRow::from_results("handcoded", &baseline.handcoded)?;
+        Ok(Self {
+            replicas: n,
+            beat_handcoded: count(&|r| r.vs_handcoded.first_better(ALPHA)),
+            mean_difference: diffs.iter().sum::<f64>() / n as f64,
+            difference_range: (
+                diffs.iter().copied().fold(f64::INFINITY, f64::min),
+                diffs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ),
+            beat_controls: count(&|r| r.beats_controls()),
+            fig15_falls: count(&|r| r.fig15.falls_beyond(TREND_SE)),
+            fig14_paper_rises: count(&|r| r.fig14_paper.rises_beyond(TREND_SE)),
+            fig14_rises: count(&|r| r.fig14.rises_beyond(TREND_SE)),
+            mean_win_rate: replicas.iter().map(|r| r.learned.win_rate).sum::<f64>() / n as f64,
+            handcoded_win_rate: hand.win_rate,
+        })
+    }
+}

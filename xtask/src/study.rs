@@ -1,0 +1,163 @@
+//! `cargo xtask study RUN_DIR`: every replica of a multi-seed run evaluated on the same seeds, with its
+//! Fig. 14 / Fig. 15 trends and paired comparisons against the interceptor and the controls.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use polo_report::{
+    TRIALS_CSV_FILE, parse_trials_csv, study_summary_markdown, study_table, write_atomic,
+};
+use strategies::blocker::Policy;
+use strategies::evaluation::{REPORTING_SEEDS, TUNING_SEEDS};
+use strategies::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
+use strategies::training::TrainConfig;
+
+use crate::common::{POLICY_FILE, TaskResult, thread_count};
+
+/// Which evaluation seeds the study plays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SeedRange {
+    /// The tuning range: compare settings here while developing.
+    Tuning,
+    /// The reporting range: the tables in the docs, never used to choose a setting.
+    Reporting,
+}
+
+/// Options of `cargo xtask study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// The run folder written by `cargo xtask train --seeds ...` (one `seed-<s>/` per replica).
+    pub run: PathBuf,
+    /// Evaluation seed range.
+    #[arg(long, value_enum, default_value_t = SeedRange::Reporting)]
+    pub range: SeedRange,
+    /// Evaluation trials per blocker (at most the range's 1000).
+    #[arg(long, default_value_t = 1000)]
+    pub trials: u64,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Folder for study.md and study.csv [default: the run folder].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs the task.
+pub fn run(args: &StudyArgs) -> TaskResult {
+    let range = match args.range {
+        SeedRange::Tuning => TUNING_SEEDS,
+        SeedRange::Reporting => REPORTING_SEEDS,
+    };
+    let available = range.end - range.start;
+    if args.trials == 0 || args.trials > available {
+        return Err(format!("--trials must be in 1..={available}").into());
+    }
+    let seeds = range.start..range.start + args.trials;
+    let config = read_config(&args.run)?;
+    let replicas = replica_dirs(&args.run, &config)?;
+    let threads = thread_count(args.threads);
+    println!(
+        "study of {} replica(s) in {} on seeds {}..{} ({:?} range), {threads} threads",
+        replicas.len(),
+        args.run.display(),
+        seeds.start,
+        seeds.end,
+        args.range
+    );
+    let started = Instant::now();
+    let baseline = StudyBaseline::new(config.game.clone(), seeds, threads)?;
+    let mut studies: Vec<ReplicaStudy> = Vec::new();
+    for (seed, dir) in &replicas {
+        let policy = Policy::load(&dir.join(POLICY_FILE))?;
+        let curve = read_curve(dir, config.game.max_steps)?;
+        let study = baseline.study(*seed, &policy, &curve)?;
+        println!(
+            "  seed {seed}: learned {:.3}, vs handcoded {:+.3} (p {:.4}), vs forward {:+.3}, vs shuffled \
+             {:+.3}",
+            study.learned.win_rate,
+            study.vs_handcoded.difference,
+            study.vs_handcoded.mcnemar_p,
+            study.vs_forward.difference,
+            study.vs_shuffled.difference,
+        );
+        studies.push(study);
+    }
+    let summary = StudySummary::new(&baseline, &studies)?;
+    let table = study_table(&studies)?;
+    let summary_md = study_summary_markdown(&summary);
+    println!("\n{}\n{summary_md}", table.to_text());
+    let out = args.out.clone().unwrap_or_else(|| args.run.clone());
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let heading = format!(
+        "Study of {}: {} replica(s), {} evaluation trials per blocker on the {:?} seed range \
+         ({}..{}).\n\n",
+        args.run.display(),
+        studies.len(),
+        args.trials,
+        args.range,
+        baseline.seeds.start,
+        baseline.seeds.end
+    );
+    let markdown = heading + &table.to_markdown() + "\n" + &summary_md;
+    write_atomic(&out.join("study.md"), markdown.as_bytes())?;
+    write_atomic(&out.join("study.csv"), table.to_csv().as_bytes())?;
+    println!(
+        "wrote {} and {} in {:.0} s",
+        out.join("study.md").display(),
+        out.join("study.csv").display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn read_config(run: &Path) -> TaskResult<TrainConfig> {
+    let path = run.join("config.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    Ok(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?)
+}
+
+/// The replica folders of a run: `seed-<s>/` for each seed of a multi-seed run, else the run itself.
+fn replica_dirs(run: &Path, config: &TrainConfig) -> TaskResult<Vec<(u64, PathBuf)>> {
+    let mut replicas = Vec::new();
+    let entries = std::fs::read_dir(run).map_err(|e| format!("{}: {e}", run.display()))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| format!("{}: {e}", run.display()))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if let Some(seed) = name
+            .strip_prefix("seed-")
+            .and_then(|s| s.parse::<u64>().ok())
+            && entry.path().is_dir()
+        {
+            replicas.push((seed, entry.path()));
+        }
+    }
+    if replicas.is_empty() {
+        replicas.push((config.seed, run.to_path_buf()));
+    }
+    replicas.sort();
+    Ok(replicas)
+}
+
+fn read_curve(dir: &Path, max_steps: u32) -> TaskResult<LearningCurve> {
+    let path = dir.join(TRIALS_CSV_FILE);
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let points = parse_trials_csv(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let paper_reward = points
+        .iter()
+        .map(|p| p.paper_reward)
+        .collect::<Option<Vec<f64>>>()
+        .ok_or_else(|| {
+            format!(
+                "{} has no paper_reward column (written by an older version): retrain",
+                path.display()
+            )
+        })?;
+    Ok(LearningCurve {
+        total_reward: points.iter().map(|p| p.total_reward).collect(),
+        paper_reward,
+        steps_to_win: points.iter().map(|p| p.steps_to_win(max_steps)).collect(),
+    })
+}
