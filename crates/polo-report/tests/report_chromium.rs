@@ -1,8 +1,11 @@
 //! Opens a replay page in headless Chromium and checks it loads without console errors and draws frames.
 //!
-//! Needs Debian's `chromium` (run `.ci/install-chromium.sh`). Set `FISHPOLO_SKIP_BROWSER=1` to skip on a
-//! machine without a browser; set `FISHPOLO_CHROMIUM=/path/to/chromium` to use another binary.
+//! Needs Debian's `chromium`: `bash scripts/test.sh` (the README's test command) installs it when run as
+//! root. Without a browser the tests are skipped with one message, unless `FISHPOLO_REQUIRE_BROWSER=1`
+//! (set by the script). `FISHPOLO_SKIP_BROWSER=1` skips them; `FISHPOLO_CHROMIUM=/path/to/chromium` uses
+//! another binary.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -24,20 +27,44 @@ const BROWSER_TIMEOUT: Duration = Duration::from_secs(90);
 /// Virtual time the page may run before its DOM is dumped, ms: enough for many timer ticks.
 const VIRTUAL_TIME_BUDGET_MS: u32 = 3000;
 
+/// How to get a browser, printed once when none is found.
+const NO_BROWSER: &str = "headless Chromium not found: run `bash scripts/test.sh` as root (it installs Debian's \
+                          chromium), or install it yourself (apt-get install --no-install-recommends chromium \
+                          fonts-dejavu-core), or set FISHPOLO_CHROMIUM=/path/to/chromium";
+
+/// The browser to use: `FISHPOLO_CHROMIUM`, else `chromium` on `PATH`, else `/usr/bin/chromium`.
+///
+/// `None` skips the test: with `FISHPOLO_SKIP_BROWSER=1`, or when no browser is found (one message for all
+/// the tests of this file). With `FISHPOLO_REQUIRE_BROWSER=1` (set by `scripts/test.sh`, which provisions
+/// the browser first) a missing browser fails the test instead.
 fn chromium() -> Option<PathBuf> {
     if std::env::var_os("FISHPOLO_SKIP_BROWSER").is_some_and(|v| v == "1") {
         return None;
     }
-    let candidate = std::env::var_os("FISHPOLO_CHROMIUM")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
-    assert!(
-        candidate.exists(),
-        "headless Chromium not found at {}: run .ci/install-chromium.sh (or set FISHPOLO_CHROMIUM, \
-         or FISHPOLO_SKIP_BROWSER=1 to skip this browser test)",
-        candidate.display()
-    );
-    Some(candidate)
+    let found = match std::env::var_os("FISHPOLO_CHROMIUM") {
+        Some(path) => Some(PathBuf::from(path)).filter(|p| p.exists()),
+        None => on_path("chromium")
+            .or_else(|| Some(PathBuf::from("/usr/bin/chromium")).filter(|p| p.exists())),
+    };
+    if found.is_none() {
+        assert!(
+            std::env::var_os("FISHPOLO_REQUIRE_BROWSER").is_none_or(|v| v != "1"),
+            "{NO_BROWSER}"
+        );
+        static SAID: std::sync::Once = std::sync::Once::new();
+        // Straight to stderr: the test harness captures `eprintln!`, and a skip must be seen.
+        SAID.call_once(|| {
+            let _ = writeln!(std::io::stderr(), "browser tests skipped: {NO_BROWSER}");
+        });
+    }
+    found
+}
+
+/// The first executable file called `name` in a directory of `PATH`.
+fn on_path(name: &str) -> Option<PathBuf> {
+    std::env::split_paths(&std::env::var_os("PATH")?)
+        .map(|dir| dir.join(name))
+        .find(|p| p.is_file())
 }
 
 fn scratch_dir(tag: &str) -> PathBuf {
@@ -122,7 +149,6 @@ fn console_lines(log: &str) -> Vec<&str> {
 
 fn check_scene_in_browser(tag: &str, scene: &ReplayScene) {
     let Some(browser) = chromium() else {
-        eprintln!("FISHPOLO_SKIP_BROWSER=1: browser test skipped");
         return;
     };
     let dir = scratch_dir(tag);
