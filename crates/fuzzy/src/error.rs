@@ -136,10 +136,20 @@ pub(crate) fn finite(what: &str, name: &str, value: f64) -> Result<f64, FuzzyErr
     }
 }
 
-/// Validates a `[min, max]` range with `min < max`, both finite.
+/// Largest accepted magnitude of a range bound: sums of `x mu(x)` over a range (sampled centroids add up to
+/// 10^6 such products) stay far from overflow.
+pub const MAX_RANGE_MAGNITUDE: f64 = 1e300;
+
+/// Validates a `[min, max]` range with `min < max`, both finite and within [`MAX_RANGE_MAGNITUDE`].
 pub(crate) fn check_range(what: &str, min: f64, max: f64) -> Result<(), FuzzyError> {
     finite(what, "min", min)?;
     finite(what, "max", max)?;
+    if min.abs().max(max.abs()) > MAX_RANGE_MAGNITUDE {
+        return Err(FuzzyError::invalid(
+            what,
+            format!("range [{min}, {max}] exceeds +-{MAX_RANGE_MAGNITUDE:e}"),
+        ));
+    }
     if min < max {
         Ok(())
     } else {

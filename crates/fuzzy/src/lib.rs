@@ -67,6 +67,7 @@
 
 mod activation;
 mod circular;
+pub mod engine;
 mod error;
 mod exact;
 pub mod fll;
@@ -79,6 +80,7 @@ mod product_rule_base;
 mod rule;
 mod ruspini;
 mod settings;
+pub mod tolerance;
 mod variable;
 
 pub use activation::SparseActivation;

@@ -304,6 +304,9 @@ impl MamdaniSystem {
                 .map(atom)
                 .fold(1.0, |acc, mu| if mu < acc { mu } else { acc }),
             (Connective::And, crate::TNorm::Product) => atoms.map(atom).product(),
+            (Connective::And, t) => {
+                atoms.fold(crate::TNorm::IDENTITY, |acc, a| t.apply(acc, atom(a)))
+            }
             (Connective::Or, _) => atoms.fold(crate::SNorm::IDENTITY, |acc, a| {
                 self.settings.or.apply(acc, atom(a))
             }),

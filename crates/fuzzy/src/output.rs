@@ -359,13 +359,27 @@ impl AggregatedOutput<'_> {
 
     /// Centroid: exact for piecewise-linear terms, otherwise the midpoint rule with the variable's fallback
     /// resolution. A zero-area aggregate of fired singletons gives their strength-weighted mean.
+    ///
+    /// The integrals are taken in the range's unit coordinate `u = (x - min) / (max - min)`, so they cannot
+    /// overflow however large the range (`x^2` would pass f64's limit near 1e154).
     pub fn centroid(&self) -> Option<f64> {
-        let (area, moment) = match self.exact_area_and_moment() {
-            Some(am) => am,
-            None => return self.sampled_centroid(self.var.fallback_resolution),
-        };
+        let (min, max) = self.var.range();
+        let width = max - min;
+        let (mut area, mut moment) = (0.0, 0.0);
+        let exact = self.for_each_piece(|p| {
+            let unit = Piece {
+                x0: (p.x0 - min) / width,
+                x1: (p.x1 - min) / width,
+                ..p
+            };
+            area += unit.area();
+            moment += unit.moment();
+        });
+        if !exact {
+            return self.sampled_centroid(self.var.fallback_resolution);
+        }
         if area > 0.0 {
-            Some(self.clamp(moment / area))
+            Some(self.clamp(min + width * (moment / area)))
         } else {
             self.point_masses().map(|(mean, _, _)| mean)
         }

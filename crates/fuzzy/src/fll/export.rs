@@ -5,7 +5,7 @@ use std::fmt::Write;
 use crate::error::FuzzyError;
 use crate::mamdani::MamdaniSystem;
 use crate::membership::{MembershipFunction, MembershipKind};
-use crate::norms::{Aggregation, Implication, SNorm, TNorm};
+use crate::norms::{Aggregation, Implication};
 use crate::output::Defuzzifier;
 use crate::rule::Connective;
 
@@ -125,15 +125,8 @@ pub fn export(name: &str, system: &MamdaniSystem) -> Result<String, FuzzyError> 
     }
     let _ = writeln!(s, "RuleBlock: rules");
     let _ = writeln!(s, "  enabled: true");
-    let and = match settings.and {
-        TNorm::Min => "Minimum",
-        TNorm::Product => "AlgebraicProduct",
-    };
-    let or = match settings.or {
-        SNorm::Max => "Maximum",
-        SNorm::ProbabilisticSum => "AlgebraicSum",
-        SNorm::BoundedSum => "BoundedSum",
-    };
+    let and = settings.and.fll_name();
+    let or = settings.or.fll_name();
     let implication = match settings.implication {
         Implication::Min => "Minimum",
         Implication::Product => "AlgebraicProduct",

@@ -24,11 +24,14 @@
 //! `Centroid <fallback resolution>` and a sampled one as `Centroid <resolution>` followed by the comment
 //! `# sampled`, which fuzzylite ignores and [`import`] honours, so round trips are lossless in either mode.
 
+mod builder;
 mod export;
-mod import;
+mod lexer;
+mod parser;
+mod rules;
 
 pub use export::export;
-pub use import::{CentroidImport, FllEngine, FllOptions, import};
+pub use parser::{CentroidImport, FllEngine, FllOptions, import};
 
 /// Marker comment after a sampled centroid's resolution.
 pub(crate) const SAMPLED_MARK: &str = "sampled";

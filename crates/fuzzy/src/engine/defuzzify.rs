@@ -1,0 +1,246 @@
+//! Defuzzification of an engine output: fuzzylite's sampled algorithms, and the exact (or adaptive) centroid
+//! and bisector.
+
+use crate::norms::{Aggregation, Implication, SNorm, TNorm};
+use crate::output::{FiredTerm, OutputVariable};
+use crate::tolerance::{is_eq, is_gt, is_le, is_lt};
+
+use super::quadrature;
+use super::shape::Context;
+use super::variable::{EngineDefuzzifier, EngineOutput, WeightedType};
+
+/// A fired term: which term, with which degree, under which implication (that of the rule's block).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Activated {
+    pub term: usize,
+    pub degree: f64,
+    pub implication: Option<TNorm>,
+}
+
+/// How centroids and bisectors are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum IntegralMode {
+    /// Analytic integration when the fired terms are piecewise linear under min or product implication and
+    /// max, sum or bounded-sum aggregation; adaptive Gauss-Kronrod quadrature (relative error estimate
+    /// below 1e-12) for other centroids; fuzzylite's sampling for the other bisectors.
+    #[default]
+    Exact,
+    /// fuzzylite's midpoint sampling at the defuzzifier's resolution: reproduces fuzzylite's numbers.
+    Sampled,
+}
+
+/// The aggregated fuzzy set of one output.
+pub(crate) struct FuzzyOutput<'a> {
+    pub var: &'a EngineOutput,
+    pub fired: &'a [Activated],
+    pub ctx: Context<'a>,
+    /// The output as piecewise-linear terms, when all its terms are.
+    pub linear: Option<&'a OutputVariable>,
+}
+
+impl FuzzyOutput<'_> {
+    /// The aggregated degree at `x` (fuzzylite's `Aggregated::membership`).
+    fn membership(&self, x: f64) -> f64 {
+        let aggregation = self.var.aggregation.unwrap_or(SNorm::Max);
+        self.fired.iter().fold(0.0, |mu, a| {
+            let term = &self.var.terms[a.term];
+            let implied = a
+                .implication
+                .unwrap_or(TNorm::Min)
+                .apply(term.membership(x, self.ctx), a.degree);
+            aggregation.apply(mu, implied)
+        })
+    }
+
+    /// The crisp value (NaN where fuzzylite gives NaN, e.g. a zero area).
+    pub fn defuzzify(&self, mode: IntegralMode) -> f64 {
+        let (min, max) = self.var.range;
+        match self.var.defuzzifier {
+            EngineDefuzzifier::Centroid { resolution } => match mode {
+                IntegralMode::Sampled => self.sampled_centroid(resolution),
+                IntegralMode::Exact => self.exact_centroid(),
+            },
+            EngineDefuzzifier::Bisector { resolution } => match mode {
+                IntegralMode::Exact => self
+                    .with_linear(|agg| agg.bisector())
+                    .unwrap_or_else(|| self.sampled_bisector(resolution)),
+                IntegralMode::Sampled => self.sampled_bisector(resolution),
+            },
+            EngineDefuzzifier::SmallestOfMaximum { resolution } => {
+                self.first_maximum(resolution, |i, dx| min + (i as f64 + 0.5) * dx)
+            }
+            EngineDefuzzifier::LargestOfMaximum { resolution } => {
+                self.first_maximum(resolution, |i, dx| max - (i as f64 + 0.5) * dx)
+            }
+            EngineDefuzzifier::MeanOfMaximum { resolution } => self.mean_of_maximum(resolution),
+            EngineDefuzzifier::WeightedAverage(t) => {
+                let (sum, weights) = self.weighted(t);
+                sum / weights
+            }
+            EngineDefuzzifier::WeightedSum(t) => self.weighted(t).0,
+        }
+    }
+
+    /// `(sum w z, sum w)`: `z` is the term's value at `w` (Takagi-Sugeno) or its Tsukamoto inverse.
+    fn weighted(&self, kind: WeightedType) -> (f64, f64) {
+        let kind = match kind {
+            WeightedType::Automatic => match self.fired.first() {
+                Some(a) if self.var.terms[a.term].shape.ignores_height() => {
+                    WeightedType::TakagiSugeno
+                }
+                _ => WeightedType::Tsukamoto,
+            },
+            k => k,
+        };
+        let (mut sum, mut weights) = (0.0, 0.0);
+        for a in self.fired {
+            let term = &self.var.terms[a.term];
+            let w = a.degree;
+            let z = match kind {
+                WeightedType::TakagiSugeno => term.membership(w, self.ctx),
+                _ => term.tsukamoto(w, self.var.range, self.ctx),
+            };
+            sum += w * z;
+            weights += w;
+        }
+        (sum, weights)
+    }
+
+    fn sampled_centroid(&self, resolution: usize) -> f64 {
+        let (min, max) = self.var.range;
+        let dx = (max - min) / resolution as f64;
+        let (mut area, mut moment) = (0.0, 0.0);
+        for i in 0..resolution {
+            let x = min + (i as f64 + 0.5) * dx;
+            let y = self.membership(x);
+            moment += y * x;
+            area += y;
+        }
+        moment / area
+    }
+
+    /// fuzzylite's bisector: grows the area from both ends, always on the smaller side, and interpolates.
+    fn sampled_bisector(&self, resolution: usize) -> f64 {
+        let (min, max) = self.var.range;
+        let dx = (max - min) / resolution as f64;
+        let (mut left, mut right) = (0usize, 0usize);
+        let (mut left_area, mut right_area) = (0.0, 0.0);
+        let (mut x_left, mut x_right) = (min, max);
+        for _ in 0..resolution {
+            if is_le(left_area, right_area) {
+                x_left = min + (left as f64 + 0.5) * dx;
+                left_area += self.membership(x_left);
+                left += 1;
+            } else {
+                x_right = max - (right as f64 + 0.5) * dx;
+                right_area += self.membership(x_right);
+                right += 1;
+            }
+        }
+        (left_area * x_right + right_area * x_left) / (left_area + right_area)
+    }
+
+    /// The first sample (in `x_at` order) of strictly greatest degree.
+    fn first_maximum(&self, resolution: usize, x_at: impl Fn(usize, f64) -> f64) -> f64 {
+        let (min, max) = self.var.range;
+        let dx = (max - min) / resolution as f64;
+        let (mut best_x, mut best_y) = (x_at(0, dx), -1.0);
+        for i in 0..resolution {
+            let x = x_at(i, dx);
+            let y = self.membership(x);
+            if is_gt(y, best_y) {
+                (best_x, best_y) = (x, y);
+            }
+        }
+        best_x
+    }
+
+    /// Midpoint of the first plateau of maximal degree (fuzzylite 6: a later plateau of equal height does
+    /// not count).
+    fn mean_of_maximum(&self, resolution: usize) -> f64 {
+        let (min, max) = self.var.range;
+        let dx = (max - min) / resolution as f64;
+        let (mut y_max, mut smallest, mut largest) = (-1.0, min, max);
+        let mut same_plateau = false;
+        for i in 0..resolution {
+            let x = min + (i as f64 + 0.5) * dx;
+            let y = self.membership(x);
+            if is_gt(y, y_max) {
+                (y_max, smallest, largest) = (y, x, x);
+                same_plateau = true;
+            } else if is_eq(y, y_max) && same_plateau {
+                largest = x;
+            } else if is_lt(y, y_max) {
+                same_plateau = false;
+            }
+        }
+        0.5 * (largest + smallest)
+    }
+
+    /// Runs `f` on the piecewise-linear aggregate when one exists for these fired terms.
+    fn with_linear(
+        &self,
+        f: impl FnOnce(crate::output::AggregatedOutput<'_>) -> Option<f64>,
+    ) -> Option<f64> {
+        let linear = self.linear?;
+        let implication = match self.common_implication()? {
+            TNorm::Min => Implication::Min,
+            TNorm::Product => Implication::Product,
+            _ => return None,
+        };
+        let aggregation = match self.var.aggregation? {
+            SNorm::Max => Aggregation::Max,
+            SNorm::UnboundedSum => Aggregation::Sum,
+            SNorm::BoundedSum => Aggregation::BoundedSum,
+            _ => return None,
+        };
+        let fired = self.merged_fired(aggregation == Aggregation::Max);
+        Some(f(linear.aggregate(&fired, implication, aggregation)).unwrap_or(f64::NAN))
+    }
+
+    /// The fired terms as [`FiredTerm`]s, one per term when `merge` (max aggregation: the max of clips is
+    /// the clip at the max degree).
+    fn merged_fired(&self, merge: bool) -> Vec<FiredTerm> {
+        let mut out: Vec<FiredTerm> = Vec::with_capacity(self.fired.len());
+        for a in self.fired {
+            match out.iter_mut().find(|f| merge && f.term == a.term) {
+                Some(f) => f.strength = f.strength.max(a.degree),
+                None => out.push(FiredTerm {
+                    term: a.term,
+                    strength: a.degree,
+                }),
+            }
+        }
+        out
+    }
+
+    fn common_implication(&self) -> Option<TNorm> {
+        let first = self.fired.first()?.implication.unwrap_or(TNorm::Min);
+        self.fired
+            .iter()
+            .all(|a| a.implication.unwrap_or(TNorm::Min) == first)
+            .then_some(first)
+    }
+
+    /// The centroid by exact integration where possible, otherwise by adaptive quadrature.
+    fn exact_centroid(&self) -> f64 {
+        if let Some(c) = self.with_linear(|agg| agg.centroid()) {
+            return c;
+        }
+        let (min, max) = self.var.range;
+        let width = max - min;
+        let mut breaks = Vec::new();
+        for a in self.fired {
+            for x in self.var.terms[a.term].shape.feature_points() {
+                breaks.push((x - min) / width);
+            }
+        }
+        let (area, moment, _) =
+            quadrature::integrate(|u| self.membership(min + width * u), (0.0, 1.0), &breaks);
+        if area > 0.0 {
+            min + width * (moment / area)
+        } else {
+            f64::NAN
+        }
+    }
+}

@@ -1,0 +1,145 @@
+//! Consistency checks of an engine's parts: everything fuzzylite would reject at run time (a missing
+//! operator, an index out of range) is an error at construction.
+
+use crate::error::FuzzyError;
+
+use super::RuleBlock;
+use super::rule::{Antecedent, EngineRule, VariableRef};
+use super::shape::EngineTerm;
+use super::variable::{EngineInput, EngineOutput, check_engine_range};
+
+pub(super) fn engine(
+    inputs: &[EngineInput],
+    outputs: &[EngineOutput],
+    blocks: &[RuleBlock],
+) -> Result<(), FuzzyError> {
+    let mut names: Vec<&str> = Vec::new();
+    for (name, range, terms) in inputs
+        .iter()
+        .map(|v| (&v.name, v.range, &v.terms))
+        .chain(outputs.iter().map(|v| (&v.name, v.range, &v.terms)))
+    {
+        if names.contains(&name.as_str()) {
+            return Err(FuzzyError::DuplicateName {
+                what: "engine variables".into(),
+                name: name.clone(),
+            });
+        }
+        names.push(name);
+        check_engine_range(&format!("variable `{name}`"), range)?;
+        unique_terms(name, terms)?;
+    }
+    for o in outputs {
+        output(o)?;
+    }
+    for (b, block) in blocks.iter().enumerate() {
+        for (r, rule) in block.rules.iter().enumerate() {
+            let what = format!("rule block {b}, rule {r}");
+            rule_refs(&what, rule, inputs, outputs)?;
+            operators(&what, block, rule, outputs)?;
+        }
+    }
+    Ok(())
+}
+
+fn unique_terms(var: &str, terms: &[EngineTerm]) -> Result<(), FuzzyError> {
+    for (i, t) in terms.iter().enumerate() {
+        if terms[..i].iter().any(|o| o.name == t.name) {
+            return Err(FuzzyError::DuplicateName {
+                what: format!("terms of `{var}`"),
+                name: t.name.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn output(o: &EngineOutput) -> Result<(), FuzzyError> {
+    if let Some(d) = o.default {
+        crate::error::finite(&o.name, "default", d)?;
+    }
+    match o.defuzzifier.resolution() {
+        Some(0) => Err(FuzzyError::invalid(&o.name, "resolution must be >= 1")),
+        Some(_) if o.aggregation.is_none() => Err(FuzzyError::invalid(
+            &o.name,
+            "an integral defuzzifier needs an aggregation",
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn rule_refs(
+    what: &str,
+    rule: &EngineRule,
+    inputs: &[EngineInput],
+    outputs: &[EngineOutput],
+) -> Result<(), FuzzyError> {
+    crate::error::finite(what, "weight", rule.weight)?;
+    if rule.conclusions.is_empty() {
+        return Err(FuzzyError::too_few(&format!("{what} conclusions"), 1, 0));
+    }
+    let mut result = Ok(());
+    rule.antecedent.for_each_proposition(&mut |p| {
+        let terms = match p.variable {
+            VariableRef::Input(v) => inputs.get(v).map(|x| x.terms.len()),
+            VariableRef::Output(o) => outputs.get(o).map(|x| x.terms.len()),
+        };
+        let ok = match (terms, p.term) {
+            (None, _) => false,
+            (Some(n), Some(t)) => t < n,
+            (Some(_), None) => p.hedges.last() == Some(&super::Hedge::Any),
+        };
+        if !ok && result.is_ok() {
+            result = Err(FuzzyError::invalid(
+                what,
+                "a proposition names no valid variable and term",
+            ));
+        }
+    });
+    result?;
+    for c in &rule.conclusions {
+        let n = outputs
+            .get(c.output)
+            .ok_or_else(|| {
+                FuzzyError::out_of_range(&format!("{what} output"), c.output, outputs.len())
+            })?
+            .terms
+            .len();
+        if c.term >= n {
+            return Err(FuzzyError::out_of_range(&format!("{what} term"), c.term, n));
+        }
+    }
+    Ok(())
+}
+
+fn operators(
+    what: &str,
+    block: &RuleBlock,
+    rule: &EngineRule,
+    outputs: &[EngineOutput],
+) -> Result<(), FuzzyError> {
+    let a: &Antecedent = &rule.antecedent;
+    if a.uses(true) && block.conjunction.is_none() {
+        return Err(FuzzyError::invalid(
+            what,
+            "`and` needs the block's conjunction",
+        ));
+    }
+    if a.uses(false) && block.disjunction.is_none() {
+        return Err(FuzzyError::invalid(
+            what,
+            "`or` needs the block's disjunction",
+        ));
+    }
+    let integral = rule
+        .conclusions
+        .iter()
+        .any(|c| outputs[c.output].defuzzifier.resolution().is_some());
+    if integral && block.implication.is_none() {
+        return Err(FuzzyError::invalid(
+            what,
+            "a conclusion on an integral-defuzzified output needs the block's implication",
+        ));
+    }
+    Ok(())
+}
