@@ -85,7 +85,7 @@ mod variable;
 
 pub use activation::SparseActivation;
 pub use circular::CircularPartition;
-pub use error::FuzzyError;
+pub use error::{FuzzyError, MAX_RANGE_MAGNITUDE};
 pub use exact::Piece;
 pub use mamdani::MamdaniSystem;
 pub use membership::{MembershipFunction, MembershipKind, Vertices};

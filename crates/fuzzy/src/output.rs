@@ -539,7 +539,7 @@ struct SampledStats {
 }
 
 /// Distance s from `p.x0` where the area under the piece reaches `target` (0 < target <= area).
-fn offset_for_area(p: &Piece, target: f64) -> f64 {
+pub(crate) fn offset_for_area(p: &Piece, target: f64) -> f64 {
     let h = p.x1 - p.x0;
     let slope = (p.m1 - p.m0) / h;
     // m0 s + slope s^2 / 2 = target, solved in the cancellation-free form.

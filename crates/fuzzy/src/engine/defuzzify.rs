@@ -62,7 +62,7 @@ impl FuzzyOutput<'_> {
             },
             EngineDefuzzifier::Bisector { resolution } => match mode {
                 IntegralMode::Exact => self
-                    .with_linear(|agg| agg.bisector())
+                    .with_linear(|agg| agg.pieces().and_then(|p| rightmost_bisector(&p)))
                     .unwrap_or_else(|| self.sampled_bisector(resolution)),
                 IntegralMode::Sampled => self.sampled_bisector(resolution),
             },
@@ -243,4 +243,28 @@ impl FuzzyOutput<'_> {
             f64::NAN
         }
     }
+}
+
+/// The largest x with half the area on its left. Where a gap of zero degree separates two halves every x
+/// in it bisects; fuzzylite's sampling lands at the gap's right end, and so does this.
+fn rightmost_bisector(pieces: &[crate::exact::Piece]) -> Option<f64> {
+    let total: f64 = pieces.iter().map(|p| p.area()).sum();
+    if total <= 0.0 {
+        return None;
+    }
+    let half = 0.5 * total;
+    let slack = 1e-12 * total;
+    let mut left = 0.0;
+    for p in pieces {
+        let a = p.area();
+        if a > 0.0 && left + a > half + slack {
+            let need = half - left;
+            if need <= 0.0 {
+                return Some(p.x0);
+            }
+            return Some(p.x0 + crate::output::offset_for_area(p, need));
+        }
+        left += a;
+    }
+    pieces.last().map(|p| p.x1)
 }

@@ -43,6 +43,12 @@ use defuzzify::{Activated, FuzzyOutput};
 use rule::apply_hedges;
 use sparse::SparseIndex;
 
+/// Checks a variable range as [`Engine::new`] does (finite, `min < max`, within
+/// [`MAX_RANGE_MAGNITUDE`](crate::error::MAX_RANGE_MAGNITUDE)).
+pub fn check_range_of(name: &str, range: (f64, f64)) -> Result<(), FuzzyError> {
+    variable::check_engine_range(&format!("variable `{name}`"), range)
+}
+
 /// A rule block: operators, an activation method and rules.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RuleBlock {

@@ -25,11 +25,15 @@
 //! `# sampled`, which fuzzylite ignores and [`import`] honours, so round trips are lossless in either mode.
 
 mod builder;
+mod engine_import;
 mod export;
 mod lexer;
 mod parser;
+mod rule_tree;
 mod rules;
+mod shapes;
 
+pub use engine_import::{EngineImportOptions, import_engine};
 pub use export::export;
 pub use parser::{CentroidImport, FllEngine, FllOptions, import};
 

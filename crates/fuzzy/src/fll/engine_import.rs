@@ -1,0 +1,484 @@
+//! FLL into a fuzzylite-compatible [`Engine`]: every statement of fuzzylite 6 (and fuzzylite 5's
+//! `accumulation`, `lock-valid` and implication-valued `activation`).
+
+use crate::engine::{
+    Activation, Comparison, Engine, EngineDefuzzifier, EngineInput, EngineOutput, IntegralMode,
+    RuleBlock, Source, WeightedType,
+};
+use crate::error::FuzzyError;
+use crate::norms::{SNorm, TNorm};
+
+use super::lexer::{
+    Pos, Statement, Tok, boolean, err, exactly, finite_number, identifier, number, statement,
+};
+use super::rule_tree::{Names, parse_engine_rule};
+use super::shapes::{TermDecl, term_decl};
+
+/// Options of [`import_engine`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct EngineImportOptions {
+    /// How centroids and bisectors are computed.
+    pub mode: IntegralMode,
+}
+
+#[derive(Debug)]
+struct VarDecl {
+    name: String,
+    pos: Pos,
+    range: Option<(f64, f64)>,
+    enabled: bool,
+    lock_range: bool,
+    terms: Vec<TermDecl>,
+    aggregation: Option<SNorm>,
+    defuzzifier: Option<(EngineDefuzzifier, Pos)>,
+    default: Option<f64>,
+    lock_previous: bool,
+}
+
+#[derive(Debug)]
+struct BlockDecl {
+    block: RuleBlock,
+    rules: Vec<(String, usize, usize)>,
+}
+
+#[derive(Default)]
+struct Doc {
+    name: String,
+    inputs: Vec<VarDecl>,
+    outputs: Vec<VarDecl>,
+    blocks: Vec<BlockDecl>,
+}
+
+enum Section {
+    None,
+    Input,
+    Output,
+    Block,
+}
+
+/// Reads an FLL engine with everything fuzzylite 6 writes; errors carry the line and column.
+pub fn import_engine(text: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
+    let mut doc = Doc::default();
+    let mut section = Section::None;
+    for (i, raw) in text.lines().enumerate() {
+        let Some(st) = statement(i + 1, raw) else {
+            continue;
+        };
+        let st = st?;
+        section = doc.statement(section, &st)?;
+    }
+    doc.build(options)
+}
+
+fn var_decl(name: String, pos: Pos) -> VarDecl {
+    VarDecl {
+        name,
+        pos,
+        range: None,
+        enabled: true,
+        lock_range: false,
+        terms: Vec::new(),
+        aggregation: None,
+        defuzzifier: None,
+        default: None,
+        lock_previous: false,
+    }
+}
+
+impl Doc {
+    fn statement(&mut self, section: Section, st: &Statement<'_>) -> Result<Section, FuzzyError> {
+        let line = st.pos.line;
+        Ok(match st.key {
+            "Engine" => {
+                self.name = st.rest.to_owned();
+                Section::None
+            }
+            "description" => section,
+            "InputVariable" => {
+                self.inputs
+                    .push(var_decl(identifier(line, &st.value, st.key)?, st.pos));
+                Section::Input
+            }
+            "OutputVariable" => {
+                self.outputs
+                    .push(var_decl(identifier(line, &st.value, st.key)?, st.pos));
+                Section::Output
+            }
+            "RuleBlock" => {
+                self.blocks.push(BlockDecl {
+                    block: RuleBlock {
+                        name: st.rest.to_owned(),
+                        enabled: true,
+                        conjunction: None,
+                        disjunction: None,
+                        implication: None,
+                        activation: Activation::General,
+                        rules: Vec::new(),
+                    },
+                    rules: Vec::new(),
+                });
+                Section::Block
+            }
+            _ => {
+                match section {
+                    Section::None => {
+                        return Err(err(
+                            line,
+                            st.pos.col,
+                            format!("unknown or misplaced keyword `{}`", st.key),
+                        ));
+                    }
+                    Section::Input => variable_statement(last(&mut self.inputs), false, st)?,
+                    Section::Output => variable_statement(last(&mut self.outputs), true, st)?,
+                    Section::Block => block_statement(last(&mut self.blocks), st)?,
+                }
+                section
+            }
+        })
+    }
+
+    fn build(self, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
+        let resolve = |name: &str| {
+            if let Some(i) = self.inputs.iter().position(|v| v.name == name) {
+                return Some(Source::Input(i));
+            }
+            self.outputs
+                .iter()
+                .position(|v| v.name == name)
+                .map(Source::Output)
+        };
+        let mut inputs = Vec::new();
+        for v in &self.inputs {
+            inputs.push(EngineInput {
+                name: v.name.clone(),
+                range: v.range()?,
+                terms: v.build_terms(&resolve)?,
+                enabled: v.enabled,
+                lock_range: v.lock_range,
+            });
+        }
+        let mut outputs = Vec::new();
+        for v in &self.outputs {
+            outputs.push(v.build_output(&resolve)?);
+        }
+        let names = Names {
+            inputs: self
+                .inputs
+                .iter()
+                .map(|v| (v.name.as_str(), v.term_names()))
+                .collect(),
+            outputs: self
+                .outputs
+                .iter()
+                .map(|v| (v.name.as_str(), v.term_names()))
+                .collect(),
+        };
+        let mut blocks = Vec::new();
+        for b in &self.blocks {
+            let mut block = b.block.clone();
+            for (text, line, col) in &b.rules {
+                block
+                    .rules
+                    .push(parse_engine_rule(text, *line, *col, &names)?);
+            }
+            blocks.push(block);
+        }
+        let first = self
+            .inputs
+            .first()
+            .or(self.outputs.first())
+            .map_or(Pos { line: 1, col: 1 }, |v| v.pos);
+        Engine::new(self.name, inputs, outputs, blocks)
+            .map(|e| e.with_mode(options.mode))
+            .map_err(|e| err(first.line, first.col, format!("inconsistent engine: {e}")))
+    }
+}
+
+fn last<T>(v: &mut [T]) -> &mut T {
+    let n = v.len();
+    &mut v[n - 1]
+}
+
+impl VarDecl {
+    fn range(&self) -> Result<(f64, f64), FuzzyError> {
+        let range = self.range.ok_or_else(|| {
+            err(
+                self.pos.line,
+                self.pos.col,
+                format!("`{}` has no range", self.name),
+            )
+        })?;
+        crate::engine::check_range_of(&self.name, range)
+            .map_err(|e| err(self.pos.line, self.pos.col, e.to_string()))?;
+        Ok(range)
+    }
+
+    fn term_names(&self) -> Vec<&str> {
+        self.terms.iter().map(|t| t.name.as_str()).collect()
+    }
+
+    fn build_terms(
+        &self,
+        resolve: &dyn Fn(&str) -> Option<Source>,
+    ) -> Result<Vec<crate::engine::EngineTerm>, FuzzyError> {
+        let mut out: Vec<crate::engine::EngineTerm> = Vec::new();
+        for t in &self.terms {
+            if out.iter().any(|o| o.name == t.name) {
+                return Err(err(
+                    t.line,
+                    t.kind_col,
+                    format!("duplicate term `{}` in `{}`", t.name, self.name),
+                ));
+            }
+            out.push(t.build(resolve)?);
+        }
+        Ok(out)
+    }
+
+    fn build_output(
+        &self,
+        resolve: &dyn Fn(&str) -> Option<Source>,
+    ) -> Result<EngineOutput, FuzzyError> {
+        let (defuzzifier, at) = self.defuzzifier.ok_or_else(|| {
+            err(
+                self.pos.line,
+                self.pos.col,
+                format!("output `{}` has no defuzzifier", self.name),
+            )
+        })?;
+        if defuzzifier.resolution().is_some() && self.aggregation.is_none() {
+            return Err(err(
+                at.line,
+                at.col,
+                "an integral defuzzifier needs an aggregation (not `none`)",
+            ));
+        }
+        Ok(EngineOutput {
+            name: self.name.clone(),
+            range: self.range()?,
+            terms: self.build_terms(resolve)?,
+            enabled: self.enabled,
+            lock_range: self.lock_range,
+            aggregation: self.aggregation,
+            defuzzifier,
+            default: self.default,
+            lock_previous: self.lock_previous,
+        })
+    }
+}
+
+fn end_of_key(st: &Statement<'_>) -> usize {
+    st.pos.col + st.key.len() + 1
+}
+
+fn one<'a>(st: &Statement<'a>) -> Result<Tok<'a>, FuzzyError> {
+    let [t] = exactly::<1>(st.pos.line, st.key, &st.value, end_of_key(st))?;
+    Ok(t)
+}
+
+fn variable_statement(
+    var: &mut VarDecl,
+    is_output: bool,
+    st: &Statement<'_>,
+) -> Result<(), FuzzyError> {
+    let line = st.pos.line;
+    match st.key {
+        "enabled" => var.enabled = boolean(line, one(st)?)?,
+        "range" => {
+            let [a, b] = exactly::<2>(line, st.key, &st.value, end_of_key(st))?;
+            var.range = Some((finite_number(line, a)?, finite_number(line, b)?));
+        }
+        "lock-range" => var.lock_range = boolean(line, one(st)?)?,
+        "term" | "Term" => var
+            .terms
+            .push(term_decl(line, &st.value, st.rest, end_of_key(st))?),
+        "aggregation" | "accumulation" if is_output => var.aggregation = snorm(line, one(st)?)?,
+        "defuzzifier" if is_output => var.defuzzifier = Some((defuzzifier(st)?, st.pos)),
+        "default" if is_output => {
+            let v = number(line, one(st)?)?;
+            var.default = (!v.is_nan()).then_some(v);
+            if let Some(d) = var.default {
+                crate::error::finite("default", "value", d)
+                    .map_err(|e| err(line, st.rest_col, e.to_string()))?;
+            }
+        }
+        "lock-previous" | "lock-valid" if is_output => var.lock_previous = boolean(line, one(st)?)?,
+        key => {
+            return Err(err(
+                line,
+                st.pos.col,
+                format!("unknown keyword `{key}` in a variable"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn snorm(line: usize, t: Tok<'_>) -> Result<Option<SNorm>, FuzzyError> {
+    if t.text == "none" {
+        return Ok(None);
+    }
+    SNorm::from_fll_name(t.text)
+        .map(Some)
+        .ok_or_else(|| err(line, t.col, format!("unknown S-norm `{}`", t.text)))
+}
+
+fn tnorm(line: usize, t: Tok<'_>) -> Result<Option<TNorm>, FuzzyError> {
+    if t.text == "none" {
+        return Ok(None);
+    }
+    TNorm::from_fll_name(t.text)
+        .map(Some)
+        .ok_or_else(|| err(line, t.col, format!("unknown T-norm `{}`", t.text)))
+}
+
+fn resolution(line: usize, t: Option<&Tok<'_>>) -> Result<usize, FuzzyError> {
+    let Some(t) = t else {
+        return Ok(100);
+    };
+    let r = finite_number(line, *t)?;
+    if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
+        return Err(err(
+            line,
+            t.col,
+            format!("resolution must be a positive integer, found `{}`", t.text),
+        ));
+    }
+    Ok(r as usize)
+}
+
+fn defuzzifier(st: &Statement<'_>) -> Result<EngineDefuzzifier, FuzzyError> {
+    let line = st.pos.line;
+    let Some(kind) = st.value.first() else {
+        return Err(err(line, end_of_key(st), "`defuzzifier` needs a value"));
+    };
+    if let Some(extra) = st.value.get(2) {
+        return Err(err(
+            line,
+            extra.col,
+            "unexpected value after the defuzzifier",
+        ));
+    }
+    let arg = st.value.get(1);
+    let weighted = || -> Result<WeightedType, FuzzyError> {
+        Ok(match arg.map(|t| t.text) {
+            None | Some("Automatic") => WeightedType::Automatic,
+            Some("TakagiSugeno") => WeightedType::TakagiSugeno,
+            Some("Tsukamoto") => WeightedType::Tsukamoto,
+            Some(s) => {
+                return Err(err(
+                    line,
+                    arg.map_or(1, |t| t.col),
+                    format!("unknown weighted type `{s}`"),
+                ));
+            }
+        })
+    };
+    Ok(match kind.text {
+        "Centroid" => EngineDefuzzifier::Centroid {
+            resolution: resolution(line, arg)?,
+        },
+        "Bisector" => EngineDefuzzifier::Bisector {
+            resolution: resolution(line, arg)?,
+        },
+        "LargestOfMaximum" => EngineDefuzzifier::LargestOfMaximum {
+            resolution: resolution(line, arg)?,
+        },
+        "MeanOfMaximum" => EngineDefuzzifier::MeanOfMaximum {
+            resolution: resolution(line, arg)?,
+        },
+        "SmallestOfMaximum" => EngineDefuzzifier::SmallestOfMaximum {
+            resolution: resolution(line, arg)?,
+        },
+        "WeightedAverage" => EngineDefuzzifier::WeightedAverage(weighted()?),
+        "WeightedSum" => EngineDefuzzifier::WeightedSum(weighted()?),
+        s => return Err(err(line, kind.col, format!("unknown defuzzifier `{s}`"))),
+    })
+}
+
+fn block_statement(decl: &mut BlockDecl, st: &Statement<'_>) -> Result<(), FuzzyError> {
+    let line = st.pos.line;
+    let block = &mut decl.block;
+    match st.key {
+        "enabled" => block.enabled = boolean(line, one(st)?)?,
+        "conjunction" => block.conjunction = tnorm(line, one(st)?)?,
+        "disjunction" => block.disjunction = snorm(line, one(st)?)?,
+        "implication" => block.implication = tnorm(line, one(st)?)?,
+        "activation" => activation(block, st)?,
+        "rule" | "Rule" => decl.rules.push((st.rest.to_owned(), line, st.rest_col)),
+        key => {
+            return Err(err(
+                line,
+                st.pos.col,
+                format!("unknown keyword `{key}` in a rule block"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn count(line: usize, t: Option<&Tok<'_>>) -> Result<usize, FuzzyError> {
+    let Some(t) = t else {
+        return Ok(1);
+    };
+    let n = finite_number(line, *t)?;
+    if n < 0.0 || n.fract() != 0.0 || n > 1e9 {
+        return Err(err(
+            line,
+            t.col,
+            format!("expected a number of rules, found `{}`", t.text),
+        ));
+    }
+    Ok(n as usize)
+}
+
+fn activation(block: &mut RuleBlock, st: &Statement<'_>) -> Result<(), FuzzyError> {
+    let line = st.pos.line;
+    let Some(kind) = st.value.first() else {
+        return Err(err(line, end_of_key(st), "`activation` needs a value"));
+    };
+    let (a1, a2) = (st.value.get(1), st.value.get(2));
+    let threshold = |t: Option<&Tok<'_>>| t.map_or(Ok(0.0), |t| finite_number(line, *t));
+    block.activation = match kind.text {
+        "General" | "none" => Activation::General,
+        "First" => Activation::First {
+            rules: count(line, a1)?,
+            threshold: threshold(a2)?,
+        },
+        "Last" => Activation::Last {
+            rules: count(line, a1)?,
+            threshold: threshold(a2)?,
+        },
+        "Highest" => Activation::Highest {
+            rules: count(line, a1)?,
+        },
+        "Lowest" => Activation::Lowest {
+            rules: count(line, a1)?,
+        },
+        "Proportional" => Activation::Proportional,
+        "Threshold" => {
+            let comparison = match a1 {
+                Some(t) => Comparison::from_fll(t.text)
+                    .ok_or_else(|| err(line, t.col, format!("unknown comparison `{}`", t.text)))?,
+                None => Comparison::GreaterOrEqual,
+            };
+            Activation::Threshold {
+                comparison,
+                threshold: threshold(a2)?,
+            }
+        }
+        // fuzzylite 5: `activation:` named the implication operator.
+        s if TNorm::from_fll_name(s).is_some() => {
+            block.implication = TNorm::from_fll_name(s);
+            return Ok(());
+        }
+        s => {
+            return Err(err(
+                line,
+                kind.col,
+                format!("unknown activation method `{s}`"),
+            ));
+        }
+    };
+    Ok(())
+}
