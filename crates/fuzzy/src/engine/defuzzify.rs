@@ -194,24 +194,30 @@ impl FuzzyOutput<'_> {
             SNorm::BoundedSum => Aggregation::BoundedSum,
             _ => return None,
         };
-        let fired = self.merged_fired(aggregation == Aggregation::Max);
-        Some(f(linear.aggregate(&fired, implication, aggregation)).unwrap_or(f64::NAN))
-    }
-
-    /// The fired terms as [`FiredTerm`]s, one per term when `merge` (max aggregation: the max of clips is
-    /// the clip at the max degree).
-    fn merged_fired(&self, merge: bool) -> Vec<FiredTerm> {
-        let mut out: Vec<FiredTerm> = Vec::with_capacity(self.fired.len());
-        for a in self.fired {
-            match out.iter_mut().find(|f| merge && f.term == a.term) {
-                Some(f) => f.strength = f.strength.max(a.degree),
-                None => out.push(FiredTerm {
-                    term: a.term,
-                    strength: a.degree,
-                }),
-            }
+        let mut stack = [FiredTerm {
+            term: 0,
+            strength: 0.0,
+        }; 16];
+        let mut heap = Vec::new();
+        let fired: &mut [FiredTerm] = if self.fired.len() <= stack.len() {
+            &mut stack[..self.fired.len()]
+        } else {
+            heap.resize(
+                self.fired.len(),
+                FiredTerm {
+                    term: 0,
+                    strength: 0.0,
+                },
+            );
+            &mut heap
+        };
+        for (f, a) in fired.iter_mut().zip(self.fired) {
+            *f = FiredTerm {
+                term: a.term,
+                strength: a.degree,
+            };
         }
-        out
+        Some(f(linear.aggregate(fired, implication, aggregation)).unwrap_or(f64::NAN))
     }
 
     fn common_implication(&self) -> Option<TNorm> {

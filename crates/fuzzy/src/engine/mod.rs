@@ -93,6 +93,12 @@ pub struct Engine {
     offsets: Vec<usize>,
     linear: Vec<Option<OutputVariable>>,
     sparse: Vec<Option<SparseIndex>>,
+    /// Per output: fired entries of one term merge into the largest degree as they fire (max aggregation
+    /// and an integral defuzzifier: the maximum of `T(mu, s_i)` is `T(mu, max s_i)` for every monotone
+    /// T-norm, and the degree chained rules read is that maximum too).
+    merges: Vec<bool>,
+    /// Per block: the order in which its rules fire cannot change any result (every conclusion merges).
+    order_free: Vec<bool>,
 }
 
 impl Engine {
@@ -123,6 +129,19 @@ impl Engine {
                     .filter(SparseIndex::is_useful)
             })
             .collect();
+        let merges: Vec<bool> = outputs
+            .iter()
+            .map(|o| o.defuzzifier.resolution().is_some() && o.aggregation == Some(SNorm::Max))
+            .collect();
+        let order_free = blocks
+            .iter()
+            .map(|b| {
+                b.rules
+                    .iter()
+                    .flat_map(|r| &r.conclusions)
+                    .all(|c| merges[c.output])
+            })
+            .collect();
         Ok(Self {
             name: name.into(),
             inputs,
@@ -132,6 +151,8 @@ impl Engine {
             offsets,
             linear,
             sparse,
+            merges,
+            order_free,
         })
     }
 
@@ -139,6 +160,11 @@ impl Engine {
     pub fn with_mode(mut self, mode: IntegralMode) -> Self {
         self.mode = mode;
         self
+    }
+
+    /// Per rule block, whether it is evaluated sparsely (see the [module docs](self)).
+    pub fn sparse_blocks(&self) -> Vec<bool> {
+        self.sparse.iter().map(Option::is_some).collect()
     }
 
     /// The integration mode.
@@ -277,7 +303,7 @@ impl Engine {
             return self.activate_batch(block, state);
         }
         if let Some(index) = &self.sparse[b] {
-            return self.activate_sparse(block, index, state);
+            return self.activate_sparse(block, index, self.order_free[b], state);
         }
         let n = block.rules.len();
         let mut fired = 0;
@@ -296,9 +322,21 @@ impl Engine {
     }
 
     /// General activation over the candidates of the sparse index only (the others have degree 0).
-    fn activate_sparse(&self, block: &RuleBlock, index: &SparseIndex, state: &mut EngineState) {
+    fn activate_sparse(
+        &self,
+        block: &RuleBlock,
+        index: &SparseIndex,
+        order_free: bool,
+        state: &mut EngineState,
+    ) {
         let mut candidates = std::mem::take(&mut state.candidates);
-        index.candidates(&state.degrees, &self.offsets, &self.inputs, &mut candidates);
+        index.candidates(
+            &state.degrees,
+            &self.offsets,
+            &self.inputs,
+            !order_free,
+            &mut candidates,
+        );
         let and = block.conjunction.unwrap_or_default();
         for &r in &candidates {
             let r = r as usize;
@@ -394,11 +432,20 @@ impl Engine {
                 continue;
             }
             degree = apply_hedges(&c.hedges, degree);
-            state.fired[c.output].push(Activated {
-                term: c.term,
-                degree,
-                implication: block.implication,
-            });
+            let fired = &mut state.fired[c.output];
+            let same = |a: &&mut Activated| a.term == c.term && a.implication == block.implication;
+            match fired
+                .iter_mut()
+                .find(same)
+                .filter(|_| self.merges[c.output])
+            {
+                Some(a) => a.degree = a.degree.max(degree),
+                None => fired.push(Activated {
+                    term: c.term,
+                    degree,
+                    implication: block.implication,
+                }),
+            }
         }
     }
 
@@ -426,11 +473,8 @@ impl Engine {
         };
     }
 
-    fn defuzzify_fired(&self, o: usize, state: &mut EngineState) -> f64 {
+    fn defuzzify_fired(&self, o: usize, state: &EngineState) -> f64 {
         let var = &self.outputs[o];
-        if var.defuzzifier.resolution().is_some() && var.aggregation == Some(SNorm::Max) {
-            merge_per_term(&mut state.fired[o]);
-        }
         let fuzzy = FuzzyOutput {
             var,
             fired: &state.fired[o],
@@ -442,26 +486,6 @@ impl Engine {
         };
         fuzzy.defuzzify(self.mode)
     }
-}
-
-/// Under max aggregation, fired entries of one term and implication merge into the largest degree: the
-/// maximum of `T(mu, s_i)` is `T(mu, max s_i)` for every T-norm, which is monotone.
-fn merge_per_term(fired: &mut Vec<Activated>) {
-    let mut kept = 0;
-    for i in 0..fired.len() {
-        let a = fired[i];
-        match fired[..kept]
-            .iter_mut()
-            .find(|k| k.term == a.term && k.implication == a.implication)
-        {
-            Some(k) => k.degree = k.degree.max(a.degree),
-            None => {
-                fired[kept] = a;
-                kept += 1;
-            }
-        }
-    }
-    fired.truncate(kept);
 }
 
 fn reads_outputs(block: &RuleBlock) -> bool {

@@ -106,12 +106,13 @@ impl SparseIndex {
         !self.groups.is_empty()
     }
 
-    /// Rules that may fire given the flat input term `degrees`, ascending (the block's order).
+    /// Rules that may fire given the flat input term `degrees`; in the block's order when `ordered`.
     pub fn candidates(
         &self,
         degrees: &[f64],
         offsets: &[usize],
         inputs: &[EngineInput],
+        ordered: bool,
         out: &mut Vec<u32>,
     ) {
         out.clear();
@@ -119,7 +120,9 @@ impl SparseIndex {
             g.collect(degrees, offsets, inputs, out);
         }
         out.extend_from_slice(&self.always);
-        out.sort_unstable();
+        if ordered {
+            out.sort_unstable();
+        }
     }
 }
 
