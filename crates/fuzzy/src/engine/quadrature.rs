@@ -1,9 +1,10 @@
 //! Adaptive Gauss-Kronrod quadrature for centroids of smooth (not piecewise-linear) aggregates.
 //!
-//! Each interval gets the 15-point Kronrod rule and its embedded 7-point Gauss rule; `|K15 - G7|` estimates
-//! the error (for smooth integrands it overestimates it by orders of magnitude). The interval with the
-//! largest estimate is halved until the summed estimate is below `REL_TOL` times the integral, or
-//! `MAX_INTERVALS` intervals exist. Starting intervals are split at the terms' characteristic points, where
+//! Each interval is integrated by the 15-point Kronrod rule on each of its halves; its error estimate is the
+//! larger of `|K15(interval) - K15(left) - K15(right)|` and the halves' `|K15 - G7|` (the embedded 7-point
+//! Gauss rule). Two independent estimates: a kink can make one of them vanish by accident, hardly both.
+//! The interval with the largest estimate is halved until the summed estimate is below `REL_TOL` times the
+//! integral, or `MAX_INTERVALS` intervals exist. Starting intervals are split at the terms' characteristic points, where
 //! kinks and peaks sit, so the rule rarely integrates across a kink.
 
 /// Target for the summed error estimate, relative to the integral's magnitude.
@@ -81,6 +82,22 @@ fn kronrod(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> Interval {
     }
 }
 
+/// An interval integrated on its halves, the whole-interval rule as a check.
+fn refined(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> Interval {
+    let mid = 0.5 * (a + b);
+    let whole = kronrod(f, a, b);
+    let (l, r) = (kronrod(f, a, mid), kronrod(f, mid, b));
+    let (area, moment) = (l.area + r.area, l.moment + r.moment);
+    let halving = (whole.area - area).abs() + (whole.moment - moment).abs();
+    Interval {
+        a,
+        b,
+        area,
+        moment,
+        error: halving.max(l.error + r.error),
+    }
+}
+
 /// `(int f, int x f, error estimate)` over `[a, b]` split first at `breaks` (any order, outside points
 /// ignored).
 pub fn integrate(
@@ -119,7 +136,42 @@ pub fn integrate(
             intervals[worst].error = 0.0;
             continue;
         }
-        intervals[worst] = kronrod(&mut f, a, mid);
-        intervals.push(kronrod(&mut f, mid, b));
+        intervals[worst] = refined(&mut f, a, mid);
+        intervals.push(refined(&mut f, mid, b));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polynomials_up_to_degree_22_are_exact() {
+        // K15 is exact to degree 22 (the moment adds one degree).
+        let (area, moment, _) = integrate(|x| x.powi(21), (0.0, 1.0), &[]);
+        assert!((area - 1.0 / 22.0).abs() < 1e-15, "{area}");
+        assert!((moment - 1.0 / 23.0).abs() < 1e-15, "{moment}");
+    }
+
+    #[test]
+    fn a_clipped_sigmoid_converges_across_its_kink() {
+        let f = |x: f64| (1.0 / (1.0 + (-1.7 * (x - 4.0)).exp())).min(0.3);
+        let (area, moment, error) = integrate(f, (0.0, 10.0), &[4.0]);
+        // Area in closed form: the sigmoid's antiderivative ln(1 + e^(k (x - c))) / k up to the kink.
+        let (k, c) = (1.7f64, 4.0f64);
+        let kink = c + (0.3f64 / 0.7).ln() / k;
+        let g = |x: f64| (1.0 + (k * (x - c)).exp()).ln() / k;
+        let want = g(kink) - g(0.0) + 0.3 * (10.0 - kink);
+        assert!(
+            (area - want).abs() < 1e-13,
+            "{area} vs {want} (estimate {error})"
+        );
+        assert!(error < 1e-11, "{error}");
+        // Centroid: a midpoint rule with 10^7 samples (its rounding, about 1e-9, dominates).
+        assert!(
+            (moment / area - 6.374_747_969_301_423).abs() < 1e-8,
+            "{}",
+            moment / area
+        );
     }
 }

@@ -1,0 +1,270 @@
+//! The fuzzylite-compatible engine beyond the fuzzylite fixtures: exactness of the integration and of the
+//! sparse evaluation, properties of norms, hedges and Tsukamoto inverses, typed errors, no panics.
+
+use fuzzy::engine::{Context, EngineTerm, Hedge, IntegralMode, Shape};
+use fuzzy::fll::{EngineImportOptions, import_engine};
+use fuzzy::{FuzzyError, SNorm, TNorm};
+use proptest::prelude::*;
+
+fn engine(text: &str, mode: IntegralMode) -> fuzzy::engine::Engine {
+    import_engine(text, EngineImportOptions { mode }).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// One input `a` over [0, 1] firing output `y`'s term `t` with degree `a`.
+fn one_term(term: &str, defuzzifier: &str, resolution: &str) -> String {
+    format!(
+        "Engine: e\nInputVariable: a\n  range: 0 1\n  term: up Ramp 0 1\nOutputVariable: y\n  range: 0 10\n  \
+         aggregation: Maximum\n  defuzzifier: {defuzzifier} {resolution}\n  default: nan\n  term: t {term}\n\
+         RuleBlock: r\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: Minimum\n  activation: General\n  \
+         rule: if a is up then y is t\n"
+    )
+}
+
+#[test]
+fn adaptive_centroid_of_smooth_terms_matches_a_fine_midpoint_rule() {
+    // Midpoint rule with 10^6 samples: error below 1e-10 for these smooth (clipped) shapes.
+    for term in [
+        "Gaussian 3 1.3",
+        "Bell 6 2 2.5",
+        "Sigmoid 4 1.7",
+        "SShape 1 8",
+        "PiShape 1 3 4 9",
+        "Cosine 4 5",
+        "Spike 6 3",
+    ] {
+        for a in [1.0, 0.62, 0.3] {
+            let exact = engine(&one_term(term, "Centroid", "100"), IntegralMode::Exact)
+                .evaluate(&[a])
+                .unwrap()[0]
+                .unwrap();
+            let fine = engine(
+                &one_term(term, "Centroid", "1000000"),
+                IntegralMode::Sampled,
+            )
+            .evaluate(&[a])
+            .unwrap()[0]
+                .unwrap();
+            assert!(
+                (exact - fine).abs() < 1e-8,
+                "{term} at {a}: adaptive {exact}, sampled 1e6 {fine}"
+            );
+        }
+    }
+}
+
+#[test]
+fn exact_centroid_of_piecewise_linear_terms_matches_a_fine_midpoint_rule() {
+    for term in [
+        "Triangle 1 4 8",
+        "Trapezoid 0 2 5 9",
+        "Rectangle 2 7",
+        "Ramp 1 9",
+        "Discrete 0 0 3 1 6 0.2 9 0.8 10 0",
+    ] {
+        for a in [1.0, 0.55] {
+            let exact = engine(&one_term(term, "Centroid", "100"), IntegralMode::Exact)
+                .evaluate(&[a])
+                .unwrap()[0]
+                .unwrap();
+            let fine = engine(
+                &one_term(term, "Centroid", "1000000"),
+                IntegralMode::Sampled,
+            )
+            .evaluate(&[a])
+            .unwrap()[0]
+                .unwrap();
+            assert!(
+                (exact - fine).abs() < 1e-6,
+                "{term} at {a}: exact {exact}, sampled 1e6 {fine}"
+            );
+        }
+    }
+}
+
+#[test]
+fn huge_ranges_give_finite_centroids_and_too_huge_ones_a_typed_error() {
+    let text = one_term("Triangle -1e200 2e200 5e200", "Centroid", "100")
+        .replace("range: 0 10", "range: -1e200 1e200");
+    let out = engine(&text, IntegralMode::Exact).evaluate(&[1.0]).unwrap()[0].unwrap();
+    // Centroid of the triangle clipped to the range [-1e200, 1e200]: between its peak and the range end.
+    assert!(out.is_finite() && out > 0.0 && out < 1e200, "{out}");
+    let too_big = text.replace("range: -1e200 1e200", "range: -1e301 1e301");
+    assert!(import_engine(&too_big, EngineImportOptions::default()).is_err());
+}
+
+/// A 3-input engine with a full rule table; `activation` decides whether it runs sparsely.
+fn table(activation: &str, conjunction: &str) -> String {
+    let mut s = String::from("Engine: t\n");
+    let terms = [
+        "Triangle -1.5 -1 0",
+        "Triangle -1 -0.2 0.6",
+        "Trapezoid -0.5 0 0.3 1",
+        "Gaussian 0.8 0.2",
+    ];
+    for v in ["a", "b", "c"] {
+        s += &format!("InputVariable: {v}\n  range: -1 1\n");
+        for (k, t) in terms.iter().enumerate() {
+            s += &format!("  term: t{k} {t}\n");
+        }
+    }
+    s += "OutputVariable: y\n  range: -1 1\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  default: 0\n";
+    s += "  term: lo Triangle -1 -1 0\n  term: mid Triangle -1 0 1\n  term: hi Triangle 0 1 1\n";
+    s += "OutputVariable: w\n  range: -1 1\n  aggregation: none\n  defuzzifier: WeightedAverage\n  default: nan\n";
+    s += "  term: lo Constant -0.7\n  term: hi Constant 0.9\n";
+    s += &format!(
+        "RuleBlock: r\n  conjunction: {conjunction}\n  disjunction: Maximum\n  implication: Minimum\n  activation: {activation}\n"
+    );
+    let mut k = 0;
+    for i in 0..4 {
+        for j in 0..4 {
+            for l in 0..4 {
+                let o = ["lo", "mid", "hi"][(i * 5 + j * 3 + l) % 3];
+                let w = ["lo", "hi"][(i + j + l) % 2];
+                s += &format!(
+                    "  rule: if a is t{i} and b is t{j} and c is t{l} then y is {o} and w is {w} with {}\n",
+                    0.5 + 0.5 * ((k % 3) as f64) / 2.0
+                );
+                k += 1;
+            }
+        }
+    }
+    s
+}
+
+proptest! {
+    #[test]
+    fn sparse_evaluation_equals_visiting_every_rule(a in -1.0..1.0f64, b in -1.0..1.0f64, c in -1.0..1.0f64) {
+        for conjunction in ["Minimum", "AlgebraicProduct", "EinsteinProduct"] {
+            let sparse = engine(&table("General", conjunction), IntegralMode::Exact);
+            // `Threshold > 0` fires exactly the rules General fires, but rule by rule (no index).
+            let dense = engine(&table("Threshold > 0", conjunction), IntegralMode::Exact);
+            prop_assert_eq!(sparse.sparse_blocks(), vec![true]);
+            prop_assert_eq!(dense.sparse_blocks(), vec![false]);
+            prop_assert_eq!(sparse.evaluate(&[a, b, c]).unwrap(), dense.evaluate(&[a, b, c]).unwrap());
+        }
+    }
+
+    #[test]
+    fn outputs_are_never_nan_and_respect_lock_range(a in -10.0..10.0f64, b in -10.0..10.0f64) {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/locks.fll")).unwrap();
+        for mode in [IntegralMode::Exact, IntegralMode::Sampled] {
+            let e = engine(&text, mode);
+            let out = e.evaluate(&[a, b, 0.5]).unwrap();
+            for (o, v) in e.outputs().iter().zip(&out) {
+                if let Some(v) = v {
+                    prop_assert!(!v.is_nan());
+                    if o.lock_range {
+                        prop_assert!(*v >= o.range.0 && *v <= o.range.1, "{} = {v}", o.name);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn t_norms_and_s_norms_are_commutative_with_their_identities(a in 0.001..1.0f64, b in 0.001..1.0f64) {
+        for t in TNorm::ALL {
+            prop_assert!((t.apply(a, b) - t.apply(b, a)).abs() < 1e-15, "{t:?}");
+            prop_assert!(t.apply(a, b) <= a.min(b) + 1e-15, "{t:?} above min");
+            if t != TNorm::NilpotentMinimum {
+                prop_assert!((t.apply(a, 1.0) - a).abs() < 1e-15, "{t:?} identity");
+            }
+        }
+        for s in SNorm::ALL {
+            prop_assert!((s.apply(a, b) - s.apply(b, a)).abs() < 1e-15, "{s:?}");
+            prop_assert!(s.apply(a, b) >= a.max(b) - 1e-15, "{s:?} below max");
+            prop_assert!((s.apply(a, 0.0) - a).abs() < 1e-15, "{s:?} identity");
+        }
+    }
+
+    #[test]
+    fn tsukamoto_inverts_ramps_and_sigmoids(w in 0.01..0.99f64, p in -10.0..10.0f64, q in 0.5..10.0f64) {
+        for shape in [
+            Shape::Ramp { start: p, end: p + q },
+            Shape::Ramp { start: p + q, end: p },
+            Shape::Sigmoid { inflection: p, slope: q },
+            Shape::Sigmoid { inflection: p, slope: -q },
+        ] {
+            let t = EngineTerm::new("t", shape.clone()).unwrap();
+            let z = t.tsukamoto(w, (-100.0, 100.0), Context::EMPTY);
+            prop_assert!((t.membership(z, Context::EMPTY) - w).abs() < 1e-9, "{shape:?}: z {z}");
+        }
+    }
+
+    #[test]
+    fn hedges_map_degrees_into_the_unit_interval(x in 0.0..1.0f64) {
+        for h in [Hedge::Any, Hedge::Extremely, Hedge::Not, Hedge::Seldom, Hedge::Somewhat, Hedge::Very] {
+            let y = h.apply(x);
+            prop_assert!((0.0..=1.0).contains(&y), "{h:?}({x}) = {y}");
+        }
+        prop_assert!(Hedge::Very.apply(x) <= x && Hedge::Somewhat.apply(x) >= x);
+    }
+
+    #[test]
+    fn random_text_never_panics(text in "[A-Za-z0-9:#. ()\\-\n]{0,300}") {
+        let _ = import_engine(&text, EngineImportOptions::default());
+    }
+
+    #[test]
+    fn mutated_fixtures_never_panic(file in 0..4usize, cut in 0..4000usize, at in 0..4000usize, insert in "[a-z0-9 :.#()\\-\n]{0,6}") {
+        let name = ["chained", "functions", "sugeno_tsukamoto", "locks"][file];
+        let text = std::fs::read_to_string(format!("{}/tests/fixtures/{name}.fll", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let mut t: Vec<char> = text.chars().collect();
+        let cut = cut.min(t.len());
+        t.truncate(t.len() - cut / 4);
+        let at = at.min(t.len());
+        t.splice(at..at, insert.chars());
+        let s: String = t.into_iter().collect();
+        if let Ok(e) = import_engine(&s, EngineImportOptions::default()) {
+            let n = e.inputs().len();
+            let _ = e.evaluate(&vec![0.3; n]);
+        }
+    }
+}
+
+fn error_at(text: &str) -> (usize, usize, String) {
+    match import_engine(text, EngineImportOptions::default()) {
+        Err(FuzzyError::Fll {
+            line,
+            column,
+            message,
+        }) => (line, column, message),
+        other => panic!("expected an FLL error, got {other:?}"),
+    }
+}
+
+#[test]
+fn bad_files_give_typed_errors_at_the_right_place() {
+    let good = one_term("Triangle 1 4 8", "Centroid", "100");
+    assert!(import_engine(&good, EngineImportOptions::default()).is_ok());
+    let (line, col, msg) = error_at(&good.replace("Triangle 1 4 8", "Hexagon 1 4 8"));
+    assert_eq!((line, col), (10, 11), "{msg}");
+    assert!(msg.contains("Hexagon"), "{msg}");
+    let (line, col, msg) = error_at(&good.replace("Triangle 1 4 8", "Bell 5 0 2"));
+    assert_eq!((line, col), (10, 11), "{msg}");
+    assert!(msg.contains("width"), "{msg}");
+    let (line, col, msg) = error_at(&good.replace("Triangle 1 4 8", "Triangle 1 4"));
+    assert_eq!((line, col), (10, 11), "{msg}");
+    assert!(msg.contains("expects 3"), "{msg}");
+    let (line, col, msg) = error_at(&good.replace("if a is up", "if b is up"));
+    assert_eq!((line, col), (16, 12), "{msg}");
+    assert!(msg.contains("unknown variable `b`"), "{msg}");
+    let (line, col, msg) = error_at(&good.replace("a is up then", "a is very then"));
+    // After the hedge `very`, `then` is no term of `a`.
+    assert_eq!((line, col), (16, 22), "{msg}");
+    let (line, _, msg) = error_at(&good.replace("aggregation: Maximum", "aggregation: none"));
+    assert_eq!(line, 8, "{msg}");
+    assert!(msg.contains("aggregation"), "{msg}");
+    let (line, col, msg) = error_at(&good.replace("activation: General", "activation: Sometimes"));
+    assert_eq!((line, col), (15, 15), "{msg}");
+    let (line, col, msg) = error_at(&good.replace("range: 0 10", "range: 0 nan"));
+    assert_eq!((line, col), (6, 12), "{msg}");
+    let (line, _, msg) =
+        error_at(&good.replace("term: t Triangle 1 4 8", "term: t Function 1 +* x"));
+    assert_eq!(line, 10, "{msg}");
+    assert!(msg.contains("Function"), "{msg}");
+    let (line, _, msg) =
+        error_at(&good.replace("term: t Triangle 1 4 8", "term: t Function x + nowhere"));
+    assert_eq!(line, 10, "{msg}");
+    assert!(msg.contains("nowhere"), "{msg}");
+}
