@@ -19,7 +19,8 @@ pub enum Defuzzifier {
     Centroid,
     /// The x splitting the area in two halves, exact for piecewise-linear terms.
     Bisector,
-    /// Midpoint of the smallest and largest maximisers (as fuzzylite defines it).
+    /// Midpoint of the first plateau where the aggregate is maximal (fuzzylite 6's definition: a later
+    /// plateau of the same height does not count).
     MeanOfMaximum,
     /// Smallest x where the aggregate is maximal.
     SmallestOfMaximum,
@@ -349,7 +350,7 @@ impl AggregatedOutput<'_> {
         match d {
             Defuzzifier::Centroid => self.centroid(),
             Defuzzifier::Bisector => self.bisector(),
-            Defuzzifier::MeanOfMaximum => self.maxima().map(|(lo, hi)| 0.5 * (lo + hi)),
+            Defuzzifier::MeanOfMaximum => self.first_plateau().map(|(lo, hi)| 0.5 * (lo + hi)),
             Defuzzifier::SmallestOfMaximum => self.maxima().map(|m| m.0),
             Defuzzifier::LargestOfMaximum => self.maxima().map(|m| m.1),
             Defuzzifier::WeightedAverage => self.weighted_average(),
@@ -435,6 +436,35 @@ impl AggregatedOutput<'_> {
         Some((lo, hi))
     }
 
+    /// `(start, end)` of the first (smallest-x) interval where the aggregate is maximal: exact for
+    /// piecewise-linear terms (relative tolerance 1e-12 on the maximum), otherwise sampled.
+    pub fn first_plateau(&self) -> Option<(f64, f64)> {
+        let Some(pieces) = self.pieces() else {
+            return self
+                .sampled(self.var.fallback_resolution, false)
+                .and_then(|s| s.first_plateau);
+        };
+        let top = pieces.iter().map(|p| p.m0.max(p.m1)).fold(0.0, f64::max);
+        if top <= 0.0 {
+            return self.point_masses().map(|(_, lo, _)| (lo, lo));
+        }
+        let at_top = |m: f64| m >= top * (1.0 - 1e-12);
+        let mut plateau: Option<(f64, f64)> = None;
+        for p in &pieces {
+            match plateau {
+                None if at_top(p.m0) && at_top(p.m1) => plateau = Some((p.x0, p.x1)),
+                None if at_top(p.m0) => return Some((p.x0, p.x0)),
+                None if at_top(p.m1) => plateau = Some((p.x1, p.x1)),
+                None => {}
+                Some((lo, hi)) if at_top(p.m0) && at_top(p.m1) && p.x0 <= hi => {
+                    plateau = Some((lo, p.x1));
+                }
+                Some(_) => break,
+            }
+        }
+        plateau
+    }
+
     /// Strength-weighted average of the fired terms' centres.
     pub fn weighted_average(&self) -> Option<f64> {
         let (mut w, mut wx) = (0.0, 0.0);
@@ -461,15 +491,22 @@ impl AggregatedOutput<'_> {
         let x_at = |i: usize| min + (i as f64 + 0.5) * h;
         let (mut area, mut moment, mut top) = (0.0, 0.0, 0.0f64);
         let (mut first, mut last) = (0, 0);
+        // End of the first plateau at the running maximum, and whether the scan is still on it.
+        let (mut plateau_end, mut on_plateau) = (0, false);
         for i in 0..resolution {
             let x = x_at(i);
             let mu = self.degree(x);
             area += mu;
             moment += x * mu;
             if mu > top {
-                (top, first, last) = (mu, i, i);
+                (top, first, last, plateau_end, on_plateau) = (mu, i, i, i, true);
             } else if mu == top {
                 last = i;
+                if on_plateau {
+                    plateau_end = i;
+                }
+            } else {
+                on_plateau = false;
             }
         }
         if area <= 0.0 {
@@ -478,6 +515,7 @@ impl AggregatedOutput<'_> {
                 centroid: Some(pm.0),
                 bisector: Some(pm.0),
                 maxima: Some((pm.1, pm.2)),
+                first_plateau: Some((pm.1, pm.1)),
             });
         }
         let mut bisector = None;
@@ -496,6 +534,7 @@ impl AggregatedOutput<'_> {
             centroid: Some(self.clamp(moment / area)),
             bisector,
             maxima: Some((x_at(first), x_at(last))),
+            first_plateau: Some((x_at(first), x_at(plateau_end))),
         })
     }
 
@@ -536,6 +575,7 @@ struct SampledStats {
     centroid: Option<f64>,
     bisector: Option<f64>,
     maxima: Option<(f64, f64)>,
+    first_plateau: Option<(f64, f64)>,
 }
 
 /// Distance s from `p.x0` where the area under the piece reaches `target` (0 < target <= area).

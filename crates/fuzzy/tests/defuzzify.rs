@@ -97,7 +97,10 @@ fn overlapping_clipped_terms_cross_where_computed_by_hand() {
     assert!((agg.exact_area_and_moment().unwrap().0 - 1.75).abs() < 1e-15);
     assert!((agg.bisector().unwrap() - 1.5).abs() < 1e-14);
     assert_eq!(agg.maxima(), Some((1.0, 2.0)));
-    assert_eq!(agg.defuzzify(Defuzzifier::MeanOfMaximum), Some(1.5));
+    // Two separate maxima: the mean of maximum is the first plateau's (here the single point 1), as in
+    // fuzzylite 6, not the midpoint of the smallest and largest maximiser.
+    assert_eq!(agg.first_plateau(), Some((1.0, 1.0)));
+    assert_eq!(agg.defuzzify(Defuzzifier::MeanOfMaximum), Some(1.0));
 }
 
 #[test]
@@ -391,7 +394,9 @@ proptest! {
         let (a, b) = (scale * -6.0 + offset, scale * 6.0 + offset);
         let out_moved = output(a.min(b), a.max(b), moved);
         let f = fired(&s);
-        for d in [Defuzzifier::Centroid, Defuzzifier::Bisector, Defuzzifier::MeanOfMaximum, Defuzzifier::WeightedAverage] {
+        // Not the mean of maximum: it takes the first plateau, which a mirror turns into the last one, and
+        // which of two plateaus of equal height comes first can flip with the rounding of the transform.
+        for d in [Defuzzifier::Centroid, Defuzzifier::Bisector, Defuzzifier::WeightedAverage] {
             let c = out.aggregate(&f, imp, agg).defuzzify(d).unwrap();
             let cm = out_moved.aggregate(&f, imp, agg).defuzzify(d).unwrap();
             prop_assert!((scale * c + offset - cm).abs() < 1e-9 * (1.0 + scale.abs() * 6.0 + offset.abs()), "{d:?}: {} vs {cm}", scale * c + offset);

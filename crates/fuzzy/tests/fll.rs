@@ -477,6 +477,21 @@ fn any_system() -> impl Strategy<Value = MamdaniSystem> {
                 .into_iter()
                 .enumerate()
                 .map(|(i, (terms, d, default, lock))| {
+                    // fuzzylite reads a weighted average over a monotonic term as Tsukamoto, which a
+                    // Mamdani system cannot express: such files are refused, so none is generated.
+                    let monotonic = terms.iter().any(|t| {
+                        matches!(
+                            t.mf.kind(),
+                            MembershipKind::LeftShoulder { .. }
+                                | MembershipKind::RightShoulder { .. }
+                                | MembershipKind::Sigmoid { .. }
+                        )
+                    });
+                    let d = if monotonic && d == Defuzzifier::WeightedAverage {
+                        Defuzzifier::Centroid
+                    } else {
+                        d
+                    };
                     OutputVariable::new(format!("out{i}"), -6.0, 6.0, terms)
                         .unwrap()
                         .with_defuzzifier(d)

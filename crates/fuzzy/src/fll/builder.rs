@@ -148,6 +148,12 @@ fn build_output(v: VarBuilder) -> Result<OutputVariable, FuzzyError> {
         .terms
         .into_iter()
         .map(|(n, raw, p)| match raw {
+            RawTerm::Mf(mf) if weighted && is_monotonic(&mf) => Err(err(
+                p.line,
+                p.col,
+                "fuzzylite evaluates WeightedAverage over a monotonic term (Ramp, Sigmoid) as Tsukamoto, \
+                 which a Mamdani system cannot represent: read this file with `fll::import_engine`",
+            )),
             RawTerm::Mf(mf) => Ok(Term::new(n, mf)),
             RawTerm::Constant(c) if weighted => MembershipFunction::singleton(c)
                 .map(|mf| Term::new(n, mf))
@@ -179,4 +185,13 @@ fn build_output(v: VarBuilder) -> Result<OutputVariable, FuzzyError> {
     out.with_default(v.default)
         .map(|o| o.with_lock_range(v.lock_range))
         .map_err(at)
+}
+
+/// Ramps (imported as shoulders) and sigmoids: the terms fuzzylite inverts under a weighted average.
+fn is_monotonic(mf: &MembershipFunction) -> bool {
+    use crate::membership::MembershipKind as K;
+    matches!(
+        mf.kind(),
+        K::LeftShoulder { .. } | K::RightShoulder { .. } | K::Sigmoid { .. }
+    )
 }
