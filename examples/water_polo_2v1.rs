@@ -17,6 +17,7 @@ use polo_sim::WorldConfig;
 use strategies::blocker::{BlockerKind, Policy, make_brain};
 use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{DEFAULT_MAX_STEPS, GameConfig, Outcome, run_trial};
+use strategies::run_folder::ensure_writable_dir;
 
 /// Where `cargo xtask train` leaves the most recent policy, relative to the workspace root.
 const DEFAULT_POLICY: &str = "runs/latest/policy.bin";
@@ -66,7 +67,8 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     if args.steps == 0 || args.steps > DEFAULT_MAX_STEPS {
         return Err(format!("--steps must be in 1..={DEFAULT_MAX_STEPS}").into());
     }
-    let (kind, policy) = choose_blocker(args)?;
+    // The replay folder is checked before the match is played, not after.
+    ensure_writable_dir(&args.out)?;
     let game = GameConfig {
         world: match args.noise {
             Noise::Calm => WorldConfig::calm(),
@@ -75,6 +77,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         max_steps: args.steps,
         ..GameConfig::default()
     };
+    let (kind, policy) = choose_blocker(args, &game)?;
     let mut brain = make_brain(kind, policy.as_ref())?;
     let period = game.world.physics.control_period;
     let water = match args.noise {
@@ -120,7 +123,6 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         .ok_or("the game returned no recording")?;
     let title = format!("fishpolo 2 vs 1, seed {}, {kind} blocker", args.seed);
     let scene = scene_from_recording(recording, &title, &result)?;
-    std::fs::create_dir_all(&args.out)?;
     let stem = args.out.join(format!("match-{}-{kind}", args.seed));
     let html = stem.with_extension("html");
     let svg = stem.with_extension("svg");
@@ -137,6 +139,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
 /// The blocker to play and its policy, telling the user which one plays when it was not asked for.
 fn choose_blocker(
     args: &Args,
+    game: &GameConfig,
 ) -> Result<(BlockerKind, Option<Policy>), Box<dyn std::error::Error>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
@@ -149,8 +152,8 @@ fn choose_blocker(
         .map(str::parse::<BlockerKind>)
         .transpose()?;
     let load = |path: &Path| -> Result<Policy, Box<dyn std::error::Error>> {
-        let policy = Policy::load(path)
-            .map_err(|e| format!("cannot load the policy {}: {e}", path.display()))?;
+        let policy =
+            Policy::load_for(path, game).map_err(|e| format!("cannot load the policy: {e}"))?;
         println!(
             "learned blocker: policy {} ({} rules)",
             path.display(),

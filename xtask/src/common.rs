@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 
 use clap::ValueEnum;
 use polo_sim::WorldConfig;
@@ -16,7 +16,7 @@ pub const RUNS_DIR: &str = "runs";
 /// Name of the link (or folder) pointing at the most recent training run inside [`RUNS_DIR`].
 pub const LATEST: &str = "latest";
 /// File name of the learned policy in a run folder.
-pub const POLICY_FILE: &str = "policy.bin";
+pub use strategies::run_folder::POLICY_FILE;
 
 /// Water disturbances of the world.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -53,11 +53,13 @@ pub fn game_config(noise: Noise, max_steps: u32) -> TaskResult<GameConfig> {
     })
 }
 
-/// Worker threads: the requested count, or every core.
-pub fn thread_count(requested: Option<usize>) -> usize {
-    requested
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1)
+/// Worker threads: the requested count (at least 1), or every core.
+pub fn thread_count(requested: Option<usize>) -> TaskResult<usize> {
+    match requested {
+        Some(0) => Err("--threads must be at least 1".into()),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
 }
 
 /// The workspace root (xtask runs from anywhere inside it through `cargo xtask`).
@@ -76,44 +78,110 @@ pub fn default_policy_path() -> PathBuf {
 }
 
 /// Set in the environment of the release child so it never re-executes itself again.
-const RELEASE_CHILD: &str = "FISHPOLO_XTASK_RELEASE_CHILD";
+pub const RELEASE_CHILD: &str = "FISHPOLO_XTASK_RELEASE_CHILD";
+/// Test-only: the executable to run as the release child instead of `cargo run --release` (the
+/// process tests point it at the built binary to check signal forwarding without a release build).
+pub const CHILD_EXE: &str = "FISHPOLO_XTASK_CHILD_EXE";
+
+/// Process id of the release child once started (0 before), for the signal forwarder.
+static CHILD_PID: AtomicU32 = AtomicU32::new(0);
+/// A stop signal arrived before the child was started: forward it as soon as it is.
+static STOP_PENDING: AtomicBool = AtomicBool::new(false);
 
 /// `cargo xtask` builds in the dev profile, where the simulation is many times slower: training and
 /// evaluation re-run themselves as `cargo run --release -p xtask -- <same arguments>` and exit with its
-/// status. Ctrl-C reaches both processes; this one ignores it and lets the child save its checkpoint.
+/// status. A stop signal (SIGINT, SIGTERM, SIGHUP) sent to this process is forwarded to the child as
+/// SIGINT (a terminal's Ctrl-C reaches both), and this process waits for the child to save its
+/// checkpoints and exit.
 pub fn rerun_in_release_if_debug() {
     if !cfg!(debug_assertions) || std::env::var_os(RELEASE_CHILD).is_some() {
         return;
     }
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    // The child handles Ctrl-C; the parent only notes it (see `interrupted`) and waits.
-    let _ = interrupted();
-    eprintln!("(re-running in the release profile for simulation speed)");
-    let status = std::process::Command::new(cargo)
-        .args(["run", "--release", "--quiet", "--package", "xtask", "--"])
+    if let Err(err) = ctrlc::set_handler(|| {
+        STOP_PENDING.store(true, Ordering::SeqCst);
+        forward_stop(CHILD_PID.load(Ordering::SeqCst));
+    }) {
+        eprintln!("warning: stop signals will not reach the release build ({err})");
+    }
+    let mut command = match std::env::var_os(CHILD_EXE) {
+        Some(exe) => std::process::Command::new(exe),
+        None => {
+            eprintln!("(re-running in the release profile for simulation speed)");
+            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+            let mut c = std::process::Command::new(cargo);
+            c.args(["run", "--release", "--quiet", "--package", "xtask", "--"]);
+            c
+        }
+    };
+    command
         .args(std::env::args_os().skip(1))
-        .env(RELEASE_CHILD, "1")
-        .status();
-    match status {
-        Ok(status) => std::process::exit(status.code().unwrap_or(1)),
+        .env(RELEASE_CHILD, "1");
+    let mut child = match command.spawn() {
+        Ok(child) => child,
         Err(err) => {
             eprintln!(
                 "error: cannot run the release build ({err}); continuing in this debug build"
             );
+            return;
+        }
+    };
+    CHILD_PID.store(child.id(), Ordering::SeqCst);
+    if STOP_PENDING.load(Ordering::SeqCst) {
+        forward_stop(child.id());
+    }
+    match child.wait() {
+        Ok(status) => std::process::exit(exit_code(status)),
+        Err(err) => {
+            eprintln!("error: lost the release build ({err})");
+            std::process::exit(1);
         }
     }
 }
 
-/// Set by Ctrl-C once [`interrupted`] has installed the handler.
+/// The exit code mirroring a child's status (128 + signal when it was killed by one).
+fn exit_code(status: std::process::ExitStatus) -> i32 {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(signal) = status.signal() {
+            return 128 + signal;
+        }
+    }
+    status.code().unwrap_or(1)
+}
+
+/// Sends SIGINT to the child `pid` (0: not started yet; the pending flag covers it).
+#[cfg(unix)]
+fn forward_stop(pid: u32) {
+    use nix::sys::signal::{Signal, kill};
+    use nix::unistd::Pid;
+    if let Ok(raw) = i32::try_from(pid)
+        && raw > 0
+    {
+        // The child may have exited already: nothing to stop then.
+        let _ = kill(Pid::from_raw(raw), Signal::SIGINT);
+    }
+}
+
+/// Without Unix signals the console's Ctrl-C reaches the child directly.
+#[cfg(not(unix))]
+fn forward_stop(_pid: u32) {}
+
+/// Set by a stop signal once [`interrupted`] has installed the handler.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-/// The Ctrl-C flag: the first call installs the handler (later calls share it); the flag turns true on
-/// Ctrl-C, and long tasks check it between trials.
+/// The stop flag: the first call installs the handler of SIGINT, SIGTERM and SIGHUP (Ctrl-C and
+/// Ctrl-Break elsewhere); the flag turns true on any of them, and long tasks check it between trials.
 pub fn interrupted() -> &'static AtomicBool {
     static INSTALLED: OnceLock<()> = OnceLock::new();
     INSTALLED.get_or_init(|| {
-        if let Err(err) = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)) {
-            eprintln!("warning: Ctrl-C will not save a checkpoint ({err})");
+        let handler = || {
+            if !INTERRUPTED.swap(true, Ordering::SeqCst) {
+                eprintln!("\nstopping after the trials in progress; saving checkpoints");
+            }
+        };
+        if let Err(err) = ctrlc::set_handler(handler) {
+            eprintln!("warning: a stop signal will not save a checkpoint ({err})");
         }
     });
     &INTERRUPTED

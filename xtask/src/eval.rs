@@ -60,6 +60,17 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         )
         .into());
     }
+    let Some(end_seed) = args.first_seed.checked_add(args.trials) else {
+        return Err(format!(
+            "--first-seed {} plus --trials {} overflows the seed range (at most {})",
+            args.first_seed,
+            args.trials,
+            u64::MAX
+        )
+        .into());
+    };
+    let game = game_config(args.noise, args.max_steps)?;
+    let threads = thread_count(args.threads)?;
     let kinds = args
         .blockers
         .iter()
@@ -75,7 +86,7 @@ pub fn run(args: &EvalArgs) -> TaskResult {
             )
             .into());
         }
-        let policy = Policy::load(&policy_path)?;
+        let policy = Policy::load_for(&policy_path, &game)?;
         println!(
             "learned blocker: {} ({} rules)",
             policy_path.display(),
@@ -88,9 +99,7 @@ pub fn run(args: &EvalArgs) -> TaskResult {
     if let Some(fll) = &args.export_fll {
         crate::export_fll::export(&policy_path, fll)?;
     }
-    let game = game_config(args.noise, args.max_steps)?;
-    let threads = thread_count(args.threads);
-    let seeds = args.first_seed..args.first_seed + args.trials;
+    let seeds = args.first_seed..end_seed;
     println!(
         "evaluating {} blocker(s) on seeds {}..{} ({} trials each, max {} steps, {threads} threads)",
         kinds.len(),
@@ -125,7 +134,7 @@ pub fn run(args: &EvalArgs) -> TaskResult {
             workspace_root().join("runs").join("eval")
         }
     });
-    std::fs::create_dir_all(&out)?;
+    strategies::run_folder::ensure_writable_dir(&out)?;
     let heading = format!(
         "Offence win rate with each blocker: {} held-out seeds from {}, at most {} steps, noise {:?}.\n\n",
         args.trials, args.first_seed, args.max_steps, args.noise

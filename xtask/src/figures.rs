@@ -8,6 +8,8 @@ use polo_report::{
     write_atomic,
 };
 
+use strategies::run_folder::{RunManifest, ensure_writable_dir};
+
 use crate::common::{LATEST, RUNS_DIR, TaskResult, workspace_root};
 
 /// Options of `cargo xtask figures`.
@@ -31,17 +33,9 @@ pub fn run(args: &FiguresArgs) -> TaskResult {
     let csv = std::fs::read_to_string(&csv_path)
         .map_err(|e| format!("cannot read {}: {e}", csv_path.display()))?;
     let points = parse_trials_csv(&csv)?;
-    let config_path = run.join("config.json");
-    let config: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(&config_path)
-            .map_err(|e| format!("cannot read {}: {e}", config_path.display()))?,
-    )?;
-    let max_steps = config["game"]["max_steps"]
-        .as_u64()
-        .and_then(|v| u32::try_from(v).ok())
-        .ok_or_else(|| format!("{}: no game.max_steps", config_path.display()))?;
+    let max_steps = RunManifest::read(&run)?.config.game.max_steps;
     let out = args.out.clone().unwrap_or_else(|| run.clone());
-    std::fs::create_dir_all(&out)?;
+    ensure_writable_dir(&out)?;
     write_atomic(
         &out.join(FIG14_FILE),
         fig14_chart(&points).to_svg()?.as_bytes(),

@@ -1,27 +1,36 @@
-//! `cargo xtask train`: train blocker replicas in parallel with a progress bar, Ctrl-C checkpoints and
-//! resume, then write the run folder.
+//! `cargo xtask train`: train blocker replicas in parallel with a progress bar, checkpoints (periodic
+//! and on a stop signal) and resume, then write the run folder. The run folder's layout, the
+//! manifest checks and the replica engine are `strategies`' (`run_folder`, `replicas`).
 
 use std::collections::VecDeque;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use polo_report::{TrialPoint, write_atomic, write_learning_curves};
-use rl::{Clock, Exploration, Schedule};
+use polo_report::{TrialPoint, write_learning_curves};
+use strategies::StrategyError;
 use strategies::TrendLine;
 use strategies::blocker::{ActionReference, BlockerFrame};
+use strategies::replicas::{ReplicaOptions, run_replicas};
+use strategies::run_folder::{RunFolder, RunManifest, check_seeds};
+use strategies::schedules::{LearnerOverrides, ScheduleRange};
 use strategies::training::{LearnerSettings, TrainConfig, Trainer, TrialSummary, Variant};
 
 use crate::common::{
-    LATEST, Noise, POLICY_FILE, RUNS_DIR, TaskResult, game_config, thread_count, workspace_root,
+    LATEST, Noise, RUNS_DIR, TaskResult, game_config, thread_count, workspace_root,
 };
 
 /// Trials in the live statistics window of the progress bar.
 const WINDOW: usize = 100;
+/// Test-only: after this many checkpoint files the process exits with [`TEST_STOP_EXIT`], as if it
+/// had been killed between two checkpoint writes.
+pub const TEST_STOP_AFTER_CHECKPOINTS: &str = "FISHPOLO_TEST_STOP_AFTER_CHECKPOINTS";
+/// Exit code of a process stopped by [`TEST_STOP_AFTER_CHECKPOINTS`].
+pub const TEST_STOP_EXIT: i32 = 75;
 
 /// Options of `cargo xtask train`.
 #[derive(Debug, Args)]
@@ -38,16 +47,18 @@ pub struct TrainArgs {
     /// Learning algorithm: the paper's crisp Q-learning or fuzzy Q-learning.
     #[arg(long, value_enum, default_value_t = VariantArg::Paper)]
     pub variant: VariantArg,
-    /// Learning rate schedule START:END, exponential decay over the run [default: by visit count,
-    /// 1/(1+n)^0.7 with floor 0.02].
-    #[arg(long, value_parser = parse_range)]
-    pub alpha: Option<(f64, f64)>,
-    /// Discount schedule START:END, linear ramp over the first half of the run [default: 0.3:0.6].
-    #[arg(long, value_parser = parse_range)]
-    pub gamma: Option<(f64, f64)>,
-    /// Boltzmann temperature START:END, exponential decay over 80% of the run [default: 0.5:0.005].
-    #[arg(long, value_parser = parse_range)]
-    pub temperature: Option<(f64, f64)>,
+    /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
+    /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
+    #[arg(long)]
+    pub alpha: Option<ScheduleRange>,
+    /// Discount schedule START:END (each at most 1), linear ramp over the first half of the run
+    /// [default: 0.3:0.6].
+    #[arg(long)]
+    pub gamma: Option<ScheduleRange>,
+    /// Boltzmann temperature START:END (END <= START), exponential decay over 80% of the run
+    /// [default: 0.5:0.005].
+    #[arg(long)]
+    pub temperature: Option<ScheduleRange>,
     /// Extra initial Q of FORWARD in every state (reward units; 0 = off): start from the reference
     /// behaviour and let learning depart from it.
     #[arg(long, default_value_t = 0.0)]
@@ -62,14 +73,21 @@ pub struct TrainArgs {
     /// Water disturbances.
     #[arg(long, value_enum, default_value_t = Noise::Default)]
     pub noise: Noise,
-    /// Worker threads [default: all cores].
+    /// Worker threads, at least 1 [default: all cores].
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Trials between two checkpoints of a replica (0 = only on a stop signal): a run killed outright
+    /// loses at most this many trials per replica.
+    #[arg(long, default_value_t = 100)]
+    pub checkpoint_every: usize,
     /// Run folder [default: runs/<variant>-s<seeds>-t<trials>].
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace the files of another run found in the run folder (without it such a folder is refused).
+    #[arg(long, conflicts_with = "resume")]
+    pub overwrite: bool,
     /// Continue the interrupted run in this folder from its checkpoints (other options are ignored
-    /// except --threads).
+    /// except --threads and --checkpoint-every).
     #[arg(long)]
     pub resume: Option<PathBuf>,
 }
@@ -110,74 +128,22 @@ pub enum ReferenceArg {
     OwnHeading,
 }
 
-fn parse_range(text: &str) -> Result<(f64, f64), String> {
-    let (a, b) = text
-        .split_once(':')
-        .ok_or_else(|| format!("expected START:END, got `{text}`"))?;
-    let parse = |s: &str| {
-        s.trim()
-            .parse::<f64>()
-            .map_err(|e| format!("`{s}`: {e}"))
-            .and_then(|v| {
-                if v.is_finite() && v > 0.0 {
-                    Ok(v)
-                } else {
-                    Err(format!("`{s}` must be positive"))
-                }
-            })
-    };
-    Ok((parse(a)?, parse(b)?))
-}
-
-/// Exponential decay from `initial` to `floor` over `span` episodes (rising values are held constant).
-fn decay(initial: f64, floor: f64, span: f64) -> Schedule {
-    if floor >= initial {
-        return Schedule::Constant { value: initial };
-    }
-    Schedule::ExponentialDecay {
-        initial,
-        decay: (floor / initial).powf(1.0 / span.max(1.0)),
-        floor,
-        clock: Clock::Episode,
-    }
-}
-
-/// The training configuration of the options (seed set per replica later).
+/// The training configuration of the options (the seed is set per replica by the manifest). Every
+/// value is checked here, before the run folder is touched.
 fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
     if args.trials < 2 {
         return Err("--trials must be at least 2 (a trend line needs two trials)".into());
     }
-    if args.seeds.is_empty() {
-        return Err("--seeds needs at least one seed".into());
-    }
+    check_seeds(&args.seeds).map_err(|e| format!("--seeds: {e}"))?;
     let game = game_config(args.noise, args.max_steps)?;
     let mut cfg = TrainConfig::new(game, args.trials, args.seeds[0], args.variant.into());
-    let t = args.trials as f64;
-    let mut learner: LearnerSettings = cfg.learner;
-    if let Some((a, b)) = args.alpha {
-        learner.alpha = decay(a, b, t);
-    }
-    if let Some((a, b)) = args.gamma {
-        if a > 1.0 || b > 1.0 {
-            return Err("--gamma values must be at most 1".into());
-        }
-        learner.gamma = Schedule::LinearRamp {
-            initial: a,
-            target: b,
-            duration: (0.5 * t).max(1.0),
-            clock: Clock::Episode,
-        };
-    }
-    if let Some((a, b)) = args.temperature {
-        learner.exploration = Exploration::Boltzmann {
-            temperature: decay(a, b, 0.8 * t),
-        };
-    }
-    if !args.forward_prior.is_finite() {
-        return Err("--forward-prior must be finite".into());
-    }
-    learner.forward_prior = args.forward_prior;
-    cfg.learner = learner;
+    let overrides = LearnerOverrides {
+        alpha: args.alpha,
+        gamma: args.gamma,
+        temperature: args.temperature,
+        forward_prior: args.forward_prior,
+    };
+    cfg.learner = LearnerSettings::with_overrides(args.trials, &overrides)?;
     cfg.state.frame = match args.blocker_frame {
         FrameArg::Disk => BlockerFrame::Disk,
         FrameArg::Defender => BlockerFrame::Defender,
@@ -186,6 +152,7 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
         ReferenceArg::BlockingPoint => ActionReference::BlockingPoint,
         ReferenceArg::OwnHeading => ActionReference::OwnHeading,
     };
+    cfg.validate()?;
     Ok(cfg)
 }
 
@@ -216,27 +183,22 @@ impl Live {
 
 /// Runs the task.
 pub fn run(args: &TrainArgs) -> TaskResult {
-    let (dir, mut trainers) = match &args.resume {
-        Some(dir) => (dir.clone(), load_checkpoints(dir)?),
+    let threads = thread_count(args.threads)?;
+    let (mut folder, mut trainers) = match &args.resume {
+        Some(dir) => resume(dir)?,
         None => fresh_run(args)?,
     };
-    std::fs::create_dir_all(&dir)?;
-    let config = trainers[0].config().clone();
-    write_atomic(
-        &dir.join("config.json"),
-        run_config_json(&config, &trainers)?.as_bytes(),
-    )?;
-
-    let threads = thread_count(args.threads).min(trainers.len());
+    let manifest = folder.manifest().clone();
+    let threads = threads.min(trainers.len());
     let total: u64 = trainers.iter().map(|t| t.config().trials as u64).sum();
     let done: u64 = trainers.iter().map(|t| t.history().len() as u64).sum();
     println!(
         "training {} replica(s) x {} trials ({}, max {} steps) on {threads} thread(s) -> {}",
         trainers.len(),
-        config.trials,
-        config.variant.name(),
-        config.game.max_steps,
-        dir.display()
+        manifest.config.trials,
+        manifest.config.variant.name(),
+        manifest.config.game.max_steps,
+        folder.dir().display()
     );
 
     let stop = crate::common::interrupted();
@@ -252,48 +214,95 @@ pub fn run(args: &TrainArgs) -> TaskResult {
     // Without a terminal the bar is hidden: print a line every tenth of the run instead.
     let plain = !std::io::stderr().is_terminal();
     let tenth = (total / 10).max(1);
-    let failures = run_replicas(&mut trainers, threads, stop, &|summary| {
+    let on_trial = |_: usize, summary: &TrialSummary| {
         let message = live.lock().map(|mut l| l.push(summary)).unwrap_or_default();
         bar.inc(1);
         if plain && bar.position().is_multiple_of(tenth) {
             eprintln!("{}/{total} trials, {message}", bar.position());
         }
         bar.set_message(message);
-    });
+    };
+    let writer = CheckpointWriter::new(&folder)?;
+    let save = |trainer: &Trainer| writer.save(trainer);
+    let options = ReplicaOptions {
+        threads,
+        stop,
+        checkpoint_every: args.checkpoint_every,
+    };
+    let result = run_replicas(&mut trainers, &options, &on_trial, &save);
     bar.finish();
     let elapsed = started.elapsed();
-    if let Some(err) = failures {
-        return Err(err.into());
-    }
+    result?;
 
     if trainers.iter().any(|t| !t.finished()) {
         for trainer in &trainers {
-            trainer.save_checkpoint(&checkpoint_path(&dir, trainer.config().seed))?;
+            writer.save(trainer)?;
         }
         println!(
-            "interrupted after {:.1} s: checkpoints saved; continue with\n  cargo xtask train --resume {}",
+            "stopped after {:.1} s: checkpoints saved; continue with\n  cargo xtask train --resume {}",
             elapsed.as_secs_f64(),
-            dir.display()
+            folder.dir().display()
         );
         return Ok(());
     }
     println!("trained in {:.1} s", elapsed.as_secs_f64());
-    write_outputs(&dir, &trainers)?;
-    for trainer in &trainers {
-        let path = checkpoint_path(&dir, trainer.config().seed);
-        if path.exists() {
-            std::fs::remove_file(path)?;
-        }
-    }
-    point_latest_at(&dir)?;
+    write_outputs(&mut folder, &trainers)?;
+    point_latest_at(folder.dir())?;
     Ok(())
 }
 
-fn fresh_run(args: &TrainArgs) -> TaskResult<(PathBuf, Vec<Trainer>)> {
+/// Writes checkpoints into the run folder; honours [`TEST_STOP_AFTER_CHECKPOINTS`].
+struct CheckpointWriter<'a> {
+    folder: &'a RunFolder,
+    written: AtomicUsize,
+    stop_after: Option<usize>,
+}
+
+impl<'a> CheckpointWriter<'a> {
+    fn new(folder: &'a RunFolder) -> TaskResult<Self> {
+        let stop_after = match std::env::var(TEST_STOP_AFTER_CHECKPOINTS) {
+            Ok(n) => Some(
+                n.parse()
+                    .map_err(|e| format!("{TEST_STOP_AFTER_CHECKPOINTS}={n}: {e}"))?,
+            ),
+            Err(_) => None,
+        };
+        Ok(Self {
+            folder,
+            written: AtomicUsize::new(0),
+            stop_after,
+        })
+    }
+
+    fn save(&self, trainer: &Trainer) -> Result<(), StrategyError> {
+        let path = self.folder.save_checkpoint(trainer)?;
+        let written = self.written.fetch_add(1, Ordering::SeqCst) + 1;
+        if self.stop_after.is_some_and(|n| written >= n) {
+            eprintln!(
+                "{TEST_STOP_AFTER_CHECKPOINTS}: stopping after {written} checkpoint file(s), the last {}",
+                path.display()
+            );
+            std::process::exit(TEST_STOP_EXIT);
+        }
+        Ok(())
+    }
+}
+
+fn resume(dir: &Path) -> TaskResult<(RunFolder, Vec<Trainer>)> {
+    let (folder, trainers) = RunFolder::resume(dir)?;
+    let done: usize = trainers.iter().map(|t| t.history().len()).sum();
+    println!(
+        "resuming {} replica(s) (seeds {:?}) from {done} finished trials",
+        trainers.len(),
+        folder.manifest().seeds
+    );
+    Ok((folder, trainers))
+}
+
+fn fresh_run(args: &TrainArgs) -> TaskResult<(RunFolder, Vec<Trainer>)> {
     let cfg = train_config(args)?;
     let mut seeds = args.seeds.clone();
     seeds.sort_unstable();
-    seeds.dedup();
     let dir = args.out.clone().unwrap_or_else(|| {
         let seeds: Vec<String> = seeds.iter().map(u64::to_string).collect();
         workspace_root().join(RUNS_DIR).join(format!(
@@ -303,92 +312,10 @@ fn fresh_run(args: &TrainArgs) -> TaskResult<(PathBuf, Vec<Trainer>)> {
             cfg.trials
         ))
     });
-    let trainers = seeds
-        .iter()
-        .map(|&seed| {
-            Trainer::new(TrainConfig {
-                seed,
-                ..cfg.clone()
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok((dir, trainers))
-}
-
-fn checkpoint_path(dir: &Path, seed: u64) -> PathBuf {
-    dir.join(format!("checkpoint-seed-{seed}.bin"))
-}
-
-fn load_checkpoints(dir: &Path) -> TaskResult<Vec<Trainer>> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("checkpoint-seed-") && n.ends_with(".bin"))
-        })
-        .collect();
-    if paths.is_empty() {
-        return Err(format!(
-            "no checkpoint-seed-*.bin in {}: nothing to resume",
-            dir.display()
-        )
-        .into());
-    }
-    paths.sort();
-    let mut trainers = paths
-        .iter()
-        .map(|p| Trainer::load_checkpoint(p))
-        .collect::<Result<Vec<_>, _>>()?;
-    trainers.sort_by_key(|t| t.config().seed);
-    let done: usize = trainers.iter().map(|t| t.history().len()).sum();
-    println!(
-        "resuming {} replica(s) from {} finished trials",
-        trainers.len(),
-        done
-    );
-    Ok(trainers)
-}
-
-/// Plays every replica to its end (or until `stop`), replica `i` on worker `i % threads`, so each
-/// replica's trials run in order on one thread: the result does not depend on the thread count.
-/// Returns the first error, if any.
-fn run_replicas(
-    trainers: &mut [Trainer],
-    threads: usize,
-    stop: &AtomicBool,
-    on_trial: &(dyn Fn(&TrialSummary) + Sync),
-) -> Option<String> {
-    let mut lanes: Vec<Vec<&mut Trainer>> = (0..threads).map(|_| Vec::new()).collect();
-    for (i, trainer) in trainers.iter_mut().enumerate() {
-        lanes[i % threads].push(trainer);
-    }
-    let errors: Vec<String> = std::thread::scope(|scope| {
-        let handles: Vec<_> = lanes
-            .into_iter()
-            .map(|lane| {
-                scope.spawn(move || -> Result<(), String> {
-                    for trainer in lane {
-                        while !trainer.finished() && !stop.load(Ordering::SeqCst) {
-                            let summary = trainer.run_trial().map_err(|e| e.to_string())?;
-                            on_trial(&summary);
-                        }
-                    }
-                    Ok(())
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .filter_map(|h| match h.join() {
-                Ok(Ok(())) => None,
-                Ok(Err(e)) => Some(e),
-                Err(_) => Some("a training thread panicked".to_string()),
-            })
-            .collect()
-    });
-    errors.into_iter().next()
+    let manifest = RunManifest::new(&cfg, &seeds)?;
+    let trainers = manifest.trainers()?;
+    let folder = RunFolder::create(&dir, manifest, args.overwrite)?;
+    Ok((folder, trainers))
 }
 
 fn points(history: &[TrialSummary]) -> Vec<TrialPoint> {
@@ -403,27 +330,18 @@ fn points(history: &[TrialSummary]) -> Vec<TrialPoint> {
         .collect()
 }
 
-fn write_outputs(dir: &Path, trainers: &[Trainer]) -> TaskResult {
-    let several = trainers.len() > 1;
-    for (i, trainer) in trainers.iter().enumerate() {
+fn write_outputs(folder: &mut RunFolder, trainers: &[Trainer]) -> TaskResult {
+    for trainer in trainers {
         let seed = trainer.config().seed;
         let pts = points(trainer.history());
         let max_steps = trainer.config().game.max_steps;
-        let policy = trainer.policy();
-        let mut targets = Vec::new();
-        if i == 0 {
-            targets.push(dir.to_path_buf());
+        for dir in folder.output_dirs(seed)? {
+            write_learning_curves(&dir, &pts, max_steps)?;
         }
-        if several {
-            targets.push(dir.join(format!("seed-{seed}")));
-        }
-        for target in &targets {
-            write_learning_curves(target, &pts, max_steps)?;
-            policy.save(&target.join(POLICY_FILE))?;
-        }
-        print_summary(seed, &pts, max_steps, policy.rules());
+        print_summary(seed, &pts, max_steps, trainer.policy().rules());
     }
-    println!("wrote {}", dir.display());
+    folder.finish(trainers)?;
+    println!("wrote {}", folder.dir().display());
     Ok(())
 }
 
@@ -451,17 +369,6 @@ fn print_summary(seed: u64, pts: &[TrialPoint], max_steps: u32, rules: usize) {
     );
 }
 
-/// `config.json`: the training configuration (the first replica's; replicas differ only by seed, listed
-/// in `seeds`). It reads back as a [`TrainConfig`] (`seeds` is ignored).
-fn run_config_json(config: &TrainConfig, trainers: &[Trainer]) -> TaskResult<String> {
-    let seeds: Vec<u64> = trainers.iter().map(|t| t.config().seed).collect();
-    let mut value = serde_json::to_value(config)?;
-    if let Some(fields) = value.as_object_mut() {
-        fields.insert("seeds".to_owned(), serde_json::json!(seeds));
-    }
-    Ok(serde_json::to_string_pretty(&value)? + "\n")
-}
-
 /// Points `runs/latest` at `dir` (a symbolic link, replaced atomically).
 fn point_latest_at(dir: &Path) -> TaskResult {
     let runs = workspace_root().join(RUNS_DIR);
@@ -483,8 +390,10 @@ fn point_latest_at(dir: &Path) -> TaskResult {
 fn link_latest(latest: &Path, target: &Path) -> TaskResult {
     let temp = latest.with_file_name(format!(".{LATEST}.tmp.{}", std::process::id()));
     let _ = std::fs::remove_file(&temp);
-    std::os::unix::fs::symlink(target.file_name().unwrap_or_default(), &temp)?;
-    std::fs::rename(&temp, latest)?;
+    std::os::unix::fs::symlink(target.file_name().unwrap_or_default(), &temp)
+        .map_err(|e| format!("cannot create the link {}: {e}", temp.display()))?;
+    std::fs::rename(&temp, latest)
+        .map_err(|e| format!("cannot replace the link {}: {e}", latest.display()))?;
     Ok(())
 }
 
@@ -495,7 +404,7 @@ fn link_latest(latest: &Path, target: &Path) -> TaskResult {
         "cannot link {} to {} on this platform: pass --policy {}",
         latest.display(),
         target.display(),
-        target.join(POLICY_FILE).display()
+        target.join(crate::common::POLICY_FILE).display()
     )
     .into())
 }
@@ -503,71 +412,47 @@ fn link_latest(latest: &Path, target: &Path) -> TaskResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use strategies::game::GameConfig;
-    use strategies::training::train_replicas;
+    use clap::Parser;
 
-    fn short_config() -> TrainConfig {
-        let game = GameConfig {
-            max_steps: 150,
-            ..GameConfig::default()
-        };
-        TrainConfig::new(game, 4, 7, Variant::Paper)
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        train: TrainArgs,
+    }
+
+    fn config_of(args: &[&str]) -> TaskResult<TrainConfig> {
+        let cli = Cli::try_parse_from(std::iter::once("train").chain(args.iter().copied()))?;
+        train_config(&cli.train)
     }
 
     #[test]
-    fn parallel_lanes_match_the_library_serial_run() {
-        let cfg = short_config();
-        let seeds = [7, 8, 9];
-        let serial = train_replicas(&cfg, &seeds, 1, &|_, _| {}).unwrap();
-        let mut trainers: Vec<Trainer> = seeds
-            .iter()
-            .map(|&seed| {
-                Trainer::new(TrainConfig {
-                    seed,
-                    ..cfg.clone()
-                })
-                .unwrap()
-            })
-            .collect();
-        let stop = AtomicBool::new(false);
-        let count = std::sync::atomic::AtomicUsize::new(0);
-        let failure = run_replicas(&mut trainers, 2, &stop, &|_| {
-            count.fetch_add(1, Ordering::SeqCst);
-        });
-        assert_eq!(failure, None);
-        assert_eq!(count.load(Ordering::SeqCst), 12);
-        for (trainer, (policy, history)) in trainers.iter().zip(&serial) {
-            assert_eq!(trainer.history(), history.as_slice());
-            assert_eq!(&trainer.policy(), policy);
+    fn options_reach_the_configuration() {
+        let cfg = config_of(&[
+            "--trials",
+            "10",
+            "--max-steps",
+            "30",
+            "--temperature",
+            "0.5:0.005",
+        ])
+        .unwrap();
+        assert_eq!(cfg.trials, 10);
+        assert_eq!(cfg.game.max_steps, 30);
+        assert_eq!(cfg.learner, LearnerSettings::for_trials(10));
+    }
+
+    #[test]
+    fn bad_values_are_refused_before_training() {
+        for bad in [
+            &["--alpha", "0.5:2"][..],
+            &["--temperature", "0.005:50"],
+            &["--gamma", "0.3:1.5"],
+            &["--seeds", "1,1"],
+            &["--forward-prior", "1.7e308"],
+            &["--max-steps", "0"],
+            &["--trials", "1"],
+        ] {
+            assert!(config_of(bad).is_err(), "{bad:?} accepted");
         }
-    }
-
-    #[test]
-    fn stop_flag_halts_before_the_next_trial() {
-        let mut trainers = vec![Trainer::new(short_config()).unwrap()];
-        let stop = AtomicBool::new(true);
-        assert_eq!(run_replicas(&mut trainers, 1, &stop, &|_| {}), None);
-        assert!(trainers[0].history().is_empty());
-    }
-
-    #[test]
-    fn config_json_reads_back_as_the_training_configuration() {
-        let mut config = TrainConfig::new(GameConfig::default(), 12, 5, Variant::Paper);
-        config.game.max_steps = 900;
-        let trainers = [Trainer::new(config.clone()).unwrap()];
-        let json = run_config_json(&config, &trainers).unwrap();
-        let value: serde_json::Value = serde_json::from_str(&json).unwrap();
-        assert_eq!(value["seeds"], serde_json::json!([5]));
-        assert_eq!(value["game"]["max_steps"], serde_json::json!(900));
-        let back: TrainConfig = serde_json::from_value(value).unwrap();
-        assert_eq!(back, config);
-    }
-
-    #[test]
-    fn schedule_ranges_parse() {
-        assert_eq!(parse_range("0.5:0.05"), Ok((0.5, 0.05)));
-        assert!(parse_range("0.5").is_err());
-        assert!(parse_range("0.5:-1").is_err());
-        assert!(parse_range("nan:1").is_err());
     }
 }

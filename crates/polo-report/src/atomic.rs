@@ -1,21 +1,19 @@
-//! Atomic file writing: a reader sees either the old file or the complete new one, never half of it.
+//! Atomic file writing for the reports: `rl::checked`'s writer (the one atomic writer of the
+//! workspace), with its errors as [`ReportError`]s. A reader sees either the old file or the complete
+//! new one, never half of it.
 
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 use super::ReportError;
 
-/// Distinguishes temp files of concurrent writers inside one process.
-static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
 /// Writes `contents` to `path` atomically: the bytes go to a temp file in the same directory (so the
-/// rename never crosses file systems), are flushed to disk, then the temp file is renamed over `path`.
+/// rename never crosses file systems) with a name unique per process and call, are flushed to disk,
+/// then the temp file is renamed over `path`.
 ///
 /// The parent directory must exist. On error the temp file is removed and any previous `path` is untouched.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), ReportError> {
-    write_atomic_with(path, |file| file.write_all(contents))
+    rl::checked::write_atomic(path, contents).map_err(|e| report_error(path, e))
 }
 
 /// Like [`write_atomic`], with the contents produced by `fill` writing into the temp file.
@@ -25,35 +23,24 @@ pub fn write_atomic_with(
     path: &Path,
     fill: impl FnOnce(&mut fs::File) -> std::io::Result<()>,
 ) -> Result<(), ReportError> {
-    let temp = temp_path_for(path)?;
-    let result = fs::File::create(&temp)
-        .and_then(|mut file| {
-            fill(&mut file)?;
-            file.flush()?;
-            file.sync_all()
-        })
-        .and_then(|()| fs::rename(&temp, path));
-    if let Err(err) = result {
-        // Best effort: the temp file may not even exist if `create` failed.
-        let _ = fs::remove_file(&temp);
-        return Err(ReportError::io(path, err));
-    }
-    Ok(())
+    rl::checked::write_atomic_with(path, fill).map_err(|e| report_error(path, e))
 }
 
-/// `dir/.name.tmp.<pid>.<n>` beside `path`.
-fn temp_path_for(path: &Path) -> Result<PathBuf, ReportError> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| ReportError::InvalidInput(format!("{} has no file name", path.display())))?;
-    let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-    let temp_name = format!(".{}.tmp.{}.{n}", name.to_string_lossy(), std::process::id());
-    Ok(path.with_file_name(temp_name))
+fn report_error(path: &Path, error: rl::RlError) -> ReportError {
+    match error {
+        rl::RlError::Io { path, source } => ReportError::Io { path, source },
+        other => ReportError::io(path, std::io::Error::other(other.to_string())),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::io::Write;
+    use std::path::PathBuf;
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
     fn scratch_dir(tag: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!(

@@ -111,6 +111,44 @@ pub enum RlError {
     /// Encoding the learner failed (should not happen for valid learners).
     #[error("encoding failed: {0}")]
     Encode(String),
+    /// A file is larger than its kind allows: refused before it is read in full.
+    #[error("{what} file larger than {limit} bytes")]
+    TooLarge {
+        /// What the file holds.
+        what: &'static str,
+        /// The largest size accepted (bytes).
+        limit: u64,
+    },
+    /// An error about the contents of a file, with the file's path.
+    #[error("{}: {source}", path.display())]
+    InFile {
+        /// The file concerned.
+        path: PathBuf,
+        /// What is wrong with it.
+        #[source]
+        source: Box<RlError>,
+    },
+}
+
+impl RlError {
+    /// This error attributed to the file at `path` (errors that already name their path are kept).
+    pub fn in_file(self, path: &std::path::Path) -> Self {
+        match self {
+            e @ (RlError::Io { .. } | RlError::FileMissing { .. } | RlError::InFile { .. }) => e,
+            e => RlError::InFile {
+                path: path.to_path_buf(),
+                source: Box::new(e),
+            },
+        }
+    }
+
+    /// The error itself, without the [`RlError::InFile`] wrappers that name its file.
+    pub fn root(&self) -> &RlError {
+        match self {
+            RlError::InFile { source, .. } => source.root(),
+            e => e,
+        }
+    }
 }
 
 /// Shorthand for results of this crate.

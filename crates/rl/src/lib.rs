@@ -13,7 +13,8 @@
 //! - Action selection: greedy (ties to the lowest index), epsilon-greedy, Boltzmann (eq. 7, computed
 //!   stably), all drawing from a caller-supplied `&mut R where R: Rng + ?Sized`.
 //! - [`Schedule`]s for alpha, gamma, temperature and epsilon, serde-configurable.
-//! - A [`Learner`] tying them together, and [`persist`] to save and load it (checksummed, atomic).
+//! - A [`Learner`] tying them together, and [`persist`] to save and load it in the checked, atomic
+//!   file format of [`checked`] (also used by `strategies` for policies and checkpoints).
 //!
 //! Same seed, same inputs, same bits: nothing here reads a clock, the OS entropy, or a hash map order.
 //!
@@ -91,6 +92,7 @@
 
 mod action;
 mod activation;
+pub mod checked;
 mod double_q;
 mod error;
 mod exploration;

@@ -132,10 +132,9 @@ fn truncation_at_every_byte_is_an_error() {
     for len in [0, 7, HEADER_LEN, bytes.len() - 1] {
         let path = dir.join(format!("cut-{len}.rlq"));
         std::fs::write(&path, &bytes[..len]).unwrap();
-        assert!(matches!(
-            persist::load(&path),
-            Err(RlError::Truncated { .. })
-        ));
+        let err = persist::load(&path).unwrap_err();
+        assert!(matches!(err.root(), RlError::Truncated { .. }), "{err}");
+        assert!(err.to_string().contains(&format!("cut-{len}.rlq")), "{err}");
     }
 }
 
@@ -172,10 +171,8 @@ fn random_multi_byte_damage_is_an_error() {
 
 /// Rewrites the checksum so that damage past the header check reaches the decoder.
 fn reseal(bytes: &mut [u8]) {
-    let mut covered = bytes[..36].to_vec();
-    covered.extend_from_slice(&bytes[HEADER_LEN..]);
-    let checksum = fnv1a64(&covered);
-    bytes[36..44].copy_from_slice(&checksum.to_le_bytes());
+    let checksum = fnv1a64(&bytes[HEADER_LEN..]);
+    bytes[20..28].copy_from_slice(&checksum.to_le_bytes());
 }
 
 #[test]
@@ -201,7 +198,7 @@ fn resealed_garbage_payloads_are_corrupt_not_panics() {
     // A payload of pure noise under a valid header.
     let mut noise = bytes[..HEADER_LEN].to_vec();
     noise.extend((0..200).map(|_| rng.random::<u8>()));
-    noise[28..36].copy_from_slice(&200u64.to_le_bytes());
+    noise[12..20].copy_from_slice(&200u64.to_le_bytes());
     reseal(&mut noise);
     assert!(matches!(
         persist::from_bytes(&noise),
@@ -254,7 +251,7 @@ fn wrong_version_wrong_shape_missing_file_and_bad_magic_are_typed() {
         Err(RlError::Corrupt(_))
     ));
 
-    // Header shape that disagrees with the payload, even with a valid checksum.
+    // A payload length that disagrees with the file, even with a valid checksum.
     let mut bytes = std::fs::read(&path).unwrap();
     bytes[12..20].copy_from_slice(&5u64.to_le_bytes());
     reseal(&mut bytes);

@@ -15,6 +15,9 @@ pub mod regions;
 
 pub mod blocker;
 pub mod evaluation;
+pub mod replicas;
+pub mod run_folder;
+pub mod schedules;
 pub mod training;
 pub mod trend;
 

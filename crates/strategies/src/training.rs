@@ -9,25 +9,29 @@
 
 use std::path::Path;
 
-use rl::{Algorithm, Clock, Exploration, Learner, LearnerConfig, Schedule};
+use rl::checked::{self, FileKind};
+use rl::{Algorithm, Exploration, Learner, LearnerConfig, Schedule};
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::storage::{decode, encode, read_checked, write_checked};
 use crate::blocker::{
     BLOCKER_ACTIONS, HeadingActionConfig, JOINT_STATES, LearningBlocker, Policy, StateConfig,
     StateEncoder,
 };
 use crate::error::StrategyError;
-use crate::evaluation::{HELD_OUT_SEED_BASE, parallel_map};
+use crate::evaluation::HELD_OUT_SEED_BASE;
 use crate::frame::Vec2;
 use crate::game::{GameConfig, Outcome, run_trial};
 
 pub use crate::blocker::Variant;
+pub use crate::replicas::train_replicas;
 
-/// File magic of a trainer checkpoint.
-const CHECKPOINT_MAGIC: [u8; 8] = *b"FPBLKTRN";
-/// Format version of a trainer checkpoint.
-const CHECKPOINT_VERSION: u32 = 1;
+/// The kind of a trainer checkpoint file (version 2: the run id, the configuration as one value).
+pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
+    magic: *b"FPBLKTRN",
+    version: 2,
+    max_len: 1 << 30,
+    what: "trainer checkpoint",
+};
 
 /// The learner's schedules and exploration (paper section IV-B items 1-3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -57,27 +61,16 @@ impl LearnerSettings {
     /// - gamma 0.3 -> 0.6, linear ramp over the first half of the run (per 1.5 s decision, so 0.6 still
     ///   looks several seconds ahead; larger values let bootstrap noise swamp the action gaps).
     pub fn for_trials(trials: usize) -> Self {
-        let t = trials.max(1) as f64;
         Self {
             exploration: Exploration::Boltzmann {
-                temperature: Schedule::ExponentialDecay {
-                    initial: 0.5,
-                    decay: (0.005f64 / 0.5).powf(1.0 / (0.8 * t).max(1.0)),
-                    floor: 0.005,
-                    clock: Clock::Episode,
-                },
+                temperature: crate::schedules::default_temperature(trials),
             },
             alpha: Schedule::VisitPower {
                 initial: 1.0,
                 exponent: 0.7,
                 floor: 0.02,
             },
-            gamma: Schedule::LinearRamp {
-                initial: 0.3,
-                target: 0.6,
-                duration: (0.5 * t).max(1.0),
-                clock: Clock::Episode,
-            },
+            gamma: crate::schedules::default_gamma(trials),
             initial_q: 0.0,
             forward_prior: 0.0,
         }
@@ -115,6 +108,26 @@ impl TrainConfig {
             state: StateConfig::default(),
             heading: HeadingActionConfig::default(),
         }
+    }
+
+    /// Checks every part of the configuration: the game (with its reward), the trial count, the
+    /// schedules and prior, the state encoding and the heading actions.
+    pub fn validate(&self) -> Result<(), StrategyError> {
+        self.game.validate()?;
+        self.game
+            .reward
+            .validate()
+            .map_err(StrategyError::InvalidConfig)?;
+        if self.trials == 0 {
+            return Err(StrategyError::InvalidConfig(
+                "a run needs at least one trial".into(),
+            ));
+        }
+        self.learner.validate()?;
+        self.learner_config().validate()?;
+        self.heading.validate()?;
+        StateEncoder::new(self.state.clone())?;
+        Ok(())
     }
 
     /// The `rl` learner configuration of this run.
@@ -194,100 +207,31 @@ pub struct Trainer {
     history: Vec<TrialSummary>,
 }
 
-/// The serialised form of a trainer (the learner through `rl`'s own checked format).
+/// The serialised form of a trainer checkpoint (the learner through `rl`'s own checked format).
 #[derive(Serialize, Deserialize)]
-struct TrainerFile {
-    game: GameConfigFile,
-    trials: usize,
-    seed: u64,
-    variant: Variant,
-    learner_settings: LearnerSettings,
-    state: StateConfig,
-    heading: HeadingActionConfig,
+struct CheckpointFile {
+    run_id: String,
+    config: TrainConfig,
     history: Vec<TrialSummary>,
     learner: Vec<u8>,
 }
 
-/// The fields of a [`GameConfig`], for checkpoints. Built by exhaustive destructuring, so a field added
-/// to `GameConfig` fails to compile here instead of being silently dropped from checkpoints.
-#[derive(Serialize, Deserialize)]
-struct GameConfigFile {
-    world: polo_sim::WorldConfig,
-    attacker: crate::attacker::AttackerConfig,
-    defender: crate::defender::DefenderConfig,
-    defender_enabled: bool,
-    reward: crate::blocker::RewardConfig,
-    max_steps: u32,
-}
-
-impl From<&GameConfig> for GameConfigFile {
-    fn from(game: &GameConfig) -> Self {
-        let GameConfig {
-            world,
-            attacker,
-            defender,
-            defender_enabled,
-            reward,
-            max_steps,
-        } = game.clone();
-        Self {
-            world,
-            attacker,
-            defender,
-            defender_enabled,
-            reward,
-            max_steps,
-        }
-    }
-}
-
-impl From<GameConfigFile> for GameConfig {
-    fn from(f: GameConfigFile) -> Self {
-        Self {
-            world: f.world,
-            attacker: f.attacker,
-            defender: f.defender,
-            defender_enabled: f.defender_enabled,
-            reward: f.reward,
-            max_steps: f.max_steps,
-        }
-    }
-}
-
-impl TrainerFile {
-    fn new(trainer: &Trainer) -> Result<Self, StrategyError> {
-        let c = &trainer.config;
-        Ok(Self {
-            game: GameConfigFile::from(&c.game),
-            trials: c.trials,
-            seed: c.seed,
-            variant: c.variant,
-            learner_settings: c.learner,
-            state: c.state.clone(),
-            heading: c.heading.clone(),
-            history: trainer.history.clone(),
-            learner: rl::persist::to_bytes(&trainer.learner)?,
-        })
-    }
+/// A trainer read back from a checkpoint, with the id of the run that wrote it.
+#[derive(Clone, Debug)]
+pub struct Checkpoint {
+    /// Id of the run the checkpoint belongs to (see `crate::run_folder::RunManifest`).
+    pub run_id: String,
+    /// The trainer, ready to continue.
+    pub trainer: Trainer,
 }
 
 impl Trainer {
     /// A fresh run; errors on an invalid configuration.
     pub fn new(config: TrainConfig) -> Result<Self, StrategyError> {
-        config
-            .game
-            .reward
-            .validate()
-            .map_err(StrategyError::InvalidConfig)?;
-        config.heading.validate()?;
+        config.validate()?;
         let encoder = StateEncoder::new(config.state.clone())?;
         let mut learner = Learner::new(config.learner_config())?;
         let prior = config.learner.forward_prior;
-        if !prior.is_finite() {
-            return Err(StrategyError::InvalidConfig(format!(
-                "forward_prior {prior} is not finite"
-            )));
-        }
         if prior != 0.0 {
             let forward = crate::blocker::HeadingAction::Forward.index();
             let value = config.learner.initial_q + prior;
@@ -329,7 +273,7 @@ impl Trainer {
         let trial = self.history.len();
         let seed = training_trial_seed(self.config.seed, trial);
         let gate = self.config.gate();
-        let step_limit = self.step_limit();
+        let step_limit = self.config.game.max_steps;
         let mut brain = LearningBlocker::new(
             &mut self.learner,
             &self.encoder,
@@ -365,14 +309,6 @@ impl Trainer {
         Ok(())
     }
 
-    /// The step at which a trial is cut off: the game's or the world's limit, whichever comes first.
-    fn step_limit(&self) -> u32 {
-        self.config
-            .game
-            .max_steps
-            .min(self.config.game.world.physics.max_steps)
-    }
-
     /// The learned policy: the greedy action of every state visited at least once.
     pub fn policy(&self) -> Policy {
         let q = self.learner.q_table();
@@ -390,82 +326,44 @@ impl Trainer {
         }
     }
 
-    /// The trainer as bytes (checksummed header, then the configuration, history and learner).
-    pub fn to_bytes(&self) -> Result<Vec<u8>, StrategyError> {
-        encode(
-            CHECKPOINT_MAGIC,
-            CHECKPOINT_VERSION,
-            &TrainerFile::new(self)?,
-        )
-    }
-
-    /// A trainer from [`Trainer::to_bytes`]; it continues exactly as the saved one would have.
-    pub fn from_bytes(bytes: &[u8]) -> Result<Self, StrategyError> {
-        let file: TrainerFile = decode(
-            Path::new("<checkpoint bytes>"),
-            CHECKPOINT_MAGIC,
-            CHECKPOINT_VERSION,
-            bytes,
-        )?;
-        Self::from_file(file)
-    }
-
-    fn from_file(file: TrainerFile) -> Result<Self, StrategyError> {
-        let learner = rl::persist::from_bytes(&file.learner)?;
-        let config = TrainConfig {
-            game: file.game.into(),
-            trials: file.trials,
-            seed: file.seed,
-            variant: file.variant,
-            learner: file.learner_settings,
-            state: file.state,
-            heading: file.heading,
+    /// Saves a checkpoint of the run `run_id` atomically (temp file + rename).
+    pub fn save_checkpoint(&self, path: &Path, run_id: &str) -> Result<(), StrategyError> {
+        let file = CheckpointFile {
+            run_id: run_id.to_owned(),
+            config: self.config.clone(),
+            history: self.history.clone(),
+            learner: rl::persist::to_bytes(&self.learner)?,
         };
-        let mut trainer = Self::new(config)?;
+        Ok(checked::write(path, &CHECKPOINT_FILE_KIND, &file)?)
+    }
+
+    /// Loads a checkpoint written by [`Trainer::save_checkpoint`]; resuming from it gives bit-identical
+    /// trials and policy to an uninterrupted run. Errors name the file.
+    pub fn load_checkpoint(path: &Path) -> Result<Checkpoint, StrategyError> {
+        let file: CheckpointFile = checked::read(path, &CHECKPOINT_FILE_KIND)?;
+        Self::from_file(file).map_err(|e| e.in_file(path))
+    }
+
+    fn from_file(file: CheckpointFile) -> Result<Checkpoint, StrategyError> {
+        let learner = rl::persist::from_bytes(&file.learner)?;
+        let mut trainer = Self::new(file.config)?;
         if learner.config() != trainer.learner.config() {
             return Err(StrategyError::InvalidInput(
                 "checkpoint learner does not match its training configuration".into(),
             ));
         }
+        if file.history.len() > trainer.config.trials
+            || file.history.iter().enumerate().any(|(i, s)| s.trial != i)
+        {
+            return Err(StrategyError::InvalidInput(
+                "checkpoint history is not the run's first trials in order".into(),
+            ));
+        }
         trainer.learner = learner;
         trainer.history = file.history;
-        Ok(trainer)
+        Ok(Checkpoint {
+            run_id: file.run_id,
+            trainer,
+        })
     }
-
-    /// Saves a checkpoint atomically (temp file + rename).
-    pub fn save_checkpoint(&self, path: &Path) -> Result<(), StrategyError> {
-        write_checked(
-            path,
-            CHECKPOINT_MAGIC,
-            CHECKPOINT_VERSION,
-            &TrainerFile::new(self)?,
-        )
-    }
-
-    /// Loads a checkpoint written by [`Trainer::save_checkpoint`]; resuming from it gives bit-identical
-    /// trials and policy to an uninterrupted run.
-    pub fn load_checkpoint(path: &Path) -> Result<Self, StrategyError> {
-        Self::from_file(read_checked(path, CHECKPOINT_MAGIC, CHECKPOINT_VERSION)?)
-    }
-}
-
-/// Trains one replica per seed in `seeds` (the configuration's seed replaced by each), on `threads`
-/// threads, calling `on_trial(replica index, summary)` after every trial (from the worker threads, so in
-/// no particular order across replicas). Results come back in seed order and are identical to training
-/// the replicas one after the other.
-pub fn train_replicas(
-    cfg: &TrainConfig,
-    seeds: &[u64],
-    threads: usize,
-    on_trial: &(dyn Fn(usize, &TrialSummary) + Sync),
-) -> Result<Vec<(Policy, Vec<TrialSummary>)>, StrategyError> {
-    let indexed: Vec<(usize, u64)> = seeds.iter().copied().enumerate().collect();
-    parallel_map(&indexed, threads, |(replica, seed)| {
-        let mut trainer = Trainer::new(TrainConfig {
-            seed,
-            ..cfg.clone()
-        })?;
-        trainer.run_to_end(&mut |summary| on_trial(replica, summary))?;
-        Ok((trainer.policy(), trainer.history.clone()))
-    })
 }

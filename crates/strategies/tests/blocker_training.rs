@@ -1,6 +1,8 @@
 //! Training is deterministic per seed: same seed, same history and policy; parallel replicas equal serial
 //! ones; a checkpoint resumes bit-identically.
 
+use rl::RlError;
+use strategies::StrategyError;
 use strategies::blocker::Variant;
 use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::GameConfig;
@@ -76,9 +78,11 @@ fn a_checkpoint_resumes_bit_identically() {
     for _ in 0..3 {
         first.run_trial().unwrap();
     }
-    first.save_checkpoint(&path).unwrap();
+    first.save_checkpoint(&path, "run-a").unwrap();
     drop(first);
-    let mut resumed = Trainer::load_checkpoint(&path).unwrap();
+    let checkpoint = Trainer::load_checkpoint(&path).unwrap();
+    assert_eq!(checkpoint.run_id, "run-a");
+    let mut resumed = checkpoint.trainer;
     assert_eq!(resumed.history().len(), 3);
     resumed.run_to_end(&mut |_| {}).unwrap();
     assert_eq!(resumed.history(), whole.history());
@@ -90,7 +94,15 @@ fn a_checkpoint_resumes_bit_identically() {
     let mid = bytes.len() / 2;
     bytes[mid] ^= 0x01;
     std::fs::write(&path, &bytes).unwrap();
-    assert!(Trainer::load_checkpoint(&path).is_err());
+    let err = Trainer::load_checkpoint(&path).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            StrategyError::Rl(ref e) if matches!(e.root(), RlError::Corrupt(_))
+        ),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("trainer.ckpt"), "{err}");
     std::fs::write(&path, &bytes[..10]).unwrap();
     assert!(Trainer::load_checkpoint(&path).is_err());
     std::fs::remove_dir_all(&dir).unwrap();

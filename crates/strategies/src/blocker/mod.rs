@@ -15,7 +15,6 @@ pub mod heading;
 pub mod policy;
 pub mod reward;
 pub mod state;
-pub(crate) mod storage;
 
 pub use brains::{
     BlockerKind, ControllerBlocker, IdleBlocker, InterceptorBlocker, InterceptorConfig,

@@ -4,16 +4,24 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use rl::checked::{self, FileKind};
+
 use crate::blocker::heading::{BLOCKER_ACTIONS, HeadingActionConfig};
-use crate::blocker::state::{JOINT_STATES, StateConfig};
-use crate::blocker::storage::{read_checked, write_checked};
+use crate::blocker::state::{JOINT_STATES, StateConfig, StateEncoder};
 use crate::error::StrategyError;
 use crate::frame::Vec2;
+use crate::game::GameConfig;
 
-/// File magic of a saved policy.
-const POLICY_MAGIC: [u8; 8] = *b"FPBLKPOL";
-/// Format version of a saved policy.
-const POLICY_VERSION: u32 = 1;
+/// The kind of a saved policy file (a policy is about 10 kB; 64 MiB bounds what is read).
+pub const POLICY_FILE_KIND: FileKind = FileKind {
+    magic: *b"FPBLKPOL",
+    version: 1,
+    max_len: 64 << 20,
+    what: "blocker policy",
+};
+
+/// How far (m) a policy's gate may lie from the game's before the policy is refused.
+const GATE_TOLERANCE: f64 = 1e-9;
 
 /// What a blocker learned, ready to drive the Mamdani controller (see
 /// [`BlockerController`](crate::blocker::BlockerController)).
@@ -31,7 +39,7 @@ pub struct Policy {
 }
 
 impl Policy {
-    /// Checks the table's length and actions and the settings.
+    /// Checks the table's length and actions and the settings (state encoding and heading actions).
     pub fn validate(&self) -> Result<(), StrategyError> {
         if self.greedy.len() != JOINT_STATES {
             return Err(StrategyError::InvalidConfig(format!(
@@ -55,7 +63,27 @@ impl Policy {
                 self.gate
             )));
         }
+        StateEncoder::new(self.state.clone())?;
         self.heading.validate()
+    }
+
+    /// [`Policy::validate`], then checks that the policy was learned for the tank and gate of `game`:
+    /// a policy learned with another tank length or a mirrored gate would steer against the wrong goal.
+    pub fn validate_for(&self, game: &GameConfig) -> Result<(), StrategyError> {
+        self.validate()?;
+        let gate = crate::training::gate_centre(game);
+        if !(self.gate - gate)
+            .abs()
+            .cmple(Vec2::splat(GATE_TOLERANCE))
+            .all()
+        {
+            return Err(StrategyError::InvalidConfig(format!(
+                "policy was learned for the gate at {}, but this game's gate is at {gate} (another tank \
+                 length or a mirrored gate)",
+                self.gate
+            )));
+        }
+        Ok(())
     }
 
     /// Number of states that have a rule.
@@ -65,14 +93,23 @@ impl Policy {
 
     /// Writes the policy atomically (temp file + rename) with a checksummed header.
     pub fn save(&self, path: &Path) -> Result<(), StrategyError> {
-        write_checked(path, POLICY_MAGIC, POLICY_VERSION, self)
+        Ok(checked::write(path, &POLICY_FILE_KIND, self)?)
     }
 
-    /// Reads a policy written by [`Policy::save`]; typed errors for missing, truncated, corrupt or
-    /// wrong-version files and for invalid contents.
+    /// Reads a policy written by [`Policy::save`] (at most [`POLICY_FILE_KIND`]'s size); typed errors
+    /// for missing, too large, truncated, corrupt or wrong-version files and for invalid contents,
+    /// each naming the file.
     pub fn load(path: &Path) -> Result<Self, StrategyError> {
-        let policy: Self = read_checked(path, POLICY_MAGIC, POLICY_VERSION)?;
-        policy.validate()?;
+        let policy: Self = checked::read(path, &POLICY_FILE_KIND)?;
+        policy.validate().map_err(|e| e.in_file(path))?;
+        Ok(policy)
+    }
+
+    /// [`Policy::load`], then [`Policy::validate_for`] `game`: the policy can drive the blocker of
+    /// that game.
+    pub fn load_for(path: &Path, game: &GameConfig) -> Result<Self, StrategyError> {
+        let policy = Self::load(path)?;
+        policy.validate_for(game).map_err(|e| e.in_file(path))?;
         Ok(policy)
     }
 }

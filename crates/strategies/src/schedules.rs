@@ -1,0 +1,270 @@
+//! The learner's schedules over a training run: the defaults of [`LearnerSettings::for_trials`] and
+//! the `START:END` ranges that replace them, each checked when it is given.
+
+use std::str::FromStr;
+
+use rl::{Clock, Exploration, Schedule};
+
+use crate::error::StrategyError;
+use crate::training::LearnerSettings;
+
+/// Largest magnitude of the FORWARD prior (reward units): a trial's total reward is of order 10, so
+/// anything near this is already absolute; larger values would overflow the Q updates mid-run.
+pub const MAX_FORWARD_PRIOR: f64 = 1e6;
+
+/// Default Boltzmann temperature range: near-uniform choice at first, near-greedy at the end.
+pub const DEFAULT_TEMPERATURE: ScheduleRange = ScheduleRange {
+    start: 0.5,
+    end: 0.005,
+};
+/// Default discount range.
+pub const DEFAULT_GAMMA: ScheduleRange = ScheduleRange {
+    start: 0.3,
+    end: 0.6,
+};
+/// Fraction of the run over which the temperature decays.
+const TEMPERATURE_SPAN: f64 = 0.8;
+/// Fraction of the run over which gamma ramps.
+const GAMMA_SPAN: f64 = 0.5;
+
+/// A schedule's value at the start and at the end of its span, as given on the command line
+/// (`START:END`). Both are finite and positive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScheduleRange {
+    /// Value at the first trial.
+    pub start: f64,
+    /// Value at the end of the schedule's span.
+    pub end: f64,
+}
+
+impl FromStr for ScheduleRange {
+    type Err = StrategyError;
+
+    /// Parses `START:END`, each a finite positive number.
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let (a, b) = text.split_once(':').ok_or_else(|| {
+            StrategyError::InvalidConfig(format!("expected START:END, got `{text}`"))
+        })?;
+        let parse = |s: &str, name: &'static str| {
+            let v: f64 = s.trim().parse().map_err(|e| {
+                StrategyError::InvalidConfig(format!("{name} `{s}` is not a number: {e}"))
+            })?;
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(invalid(name, v, "must be finite and positive"))
+            }
+        };
+        Ok(Self {
+            start: parse(a, "START")?,
+            end: parse(b, "END")?,
+        })
+    }
+}
+
+fn invalid(name: &'static str, value: f64, reason: &str) -> StrategyError {
+    StrategyError::InvalidValue {
+        name,
+        value,
+        reason: reason.to_owned(),
+    }
+}
+
+/// Exponential decay from `range.start` to `range.end` over `span` episodes (constant if equal).
+fn decay(range: ScheduleRange, span: f64) -> Schedule {
+    if range.end >= range.start {
+        return Schedule::Constant { value: range.start };
+    }
+    Schedule::ExponentialDecay {
+        initial: range.start,
+        decay: (range.end / range.start).powf(1.0 / span.max(1.0)),
+        floor: range.end,
+        clock: Clock::Episode,
+    }
+}
+
+/// Refuses a decaying schedule whose END lies above its START (it would silently stay at START).
+fn check_decays(name: &'static str, range: ScheduleRange) -> Result<(), StrategyError> {
+    if range.end > range.start {
+        return Err(invalid(
+            name,
+            range.end,
+            &format!(
+                "END must be at most START {} (the schedule decays)",
+                range.start
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Learning rate decaying exponentially from START to END over a run of `trials`; both in (0, 1].
+pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+    for v in [range.start, range.end] {
+        if v > 1.0 {
+            return Err(invalid("alpha", v, "must be at most 1"));
+        }
+    }
+    check_decays("alpha", range)?;
+    Ok(decay(range, trials.max(1) as f64))
+}
+
+/// Discount ramping linearly from START to END over the first half of a run of `trials`; both at
+/// most 1 (a falling ramp is allowed).
+pub fn gamma_ramp(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+    for v in [range.start, range.end] {
+        if v > 1.0 {
+            return Err(invalid("gamma", v, "must be at most 1"));
+        }
+    }
+    Ok(Schedule::LinearRamp {
+        initial: range.start,
+        target: range.end,
+        duration: (GAMMA_SPAN * trials.max(1) as f64).max(1.0),
+        clock: Clock::Episode,
+    })
+}
+
+/// Boltzmann temperature decaying exponentially from START to END over the first 80% of a run of
+/// `trials`.
+pub fn temperature_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+    check_decays("temperature", range)?;
+    Ok(decay(range, TEMPERATURE_SPAN * trials.max(1) as f64))
+}
+
+/// The options that replace the default schedules of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LearnerOverrides {
+    /// Learning rate range (default: by visit count).
+    pub alpha: Option<ScheduleRange>,
+    /// Discount range (default [`DEFAULT_GAMMA`]).
+    pub gamma: Option<ScheduleRange>,
+    /// Temperature range (default [`DEFAULT_TEMPERATURE`]).
+    pub temperature: Option<ScheduleRange>,
+    /// Extra initial Q of FORWARD (0 = off), at most [`MAX_FORWARD_PRIOR`] in magnitude.
+    pub forward_prior: f64,
+}
+
+impl LearnerSettings {
+    /// [`LearnerSettings::for_trials`] with `overrides` applied, each checked.
+    pub fn with_overrides(
+        trials: usize,
+        overrides: &LearnerOverrides,
+    ) -> Result<Self, StrategyError> {
+        let mut settings = Self::for_trials(trials);
+        if let Some(range) = overrides.alpha {
+            settings.alpha = alpha_decay(range, trials)?;
+        }
+        if let Some(range) = overrides.gamma {
+            settings.gamma = gamma_ramp(range, trials)?;
+        }
+        if let Some(range) = overrides.temperature {
+            settings.exploration = Exploration::Boltzmann {
+                temperature: temperature_decay(range, trials)?,
+            };
+        }
+        settings.forward_prior = overrides.forward_prior;
+        settings.validate()?;
+        Ok(settings)
+    }
+
+    /// Checks the values the learner does not check itself (the FORWARD prior and initial Q).
+    pub fn validate(&self) -> Result<(), StrategyError> {
+        for (name, value) in [
+            ("forward_prior", self.forward_prior),
+            ("initial_q", self.initial_q),
+        ] {
+            if !value.is_finite() || value.abs() > MAX_FORWARD_PRIOR {
+                return Err(invalid(
+                    name,
+                    value,
+                    &format!("must be finite and at most {MAX_FORWARD_PRIOR:e} in magnitude"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The default schedules of a run of `trials` (see [`LearnerSettings::for_trials`]).
+pub(crate) fn default_temperature(trials: usize) -> Schedule {
+    decay(DEFAULT_TEMPERATURE, TEMPERATURE_SPAN * trials.max(1) as f64)
+}
+
+/// The default discount ramp of a run of `trials`.
+pub(crate) fn default_gamma(trials: usize) -> Schedule {
+    Schedule::LinearRamp {
+        initial: DEFAULT_GAMMA.start,
+        target: DEFAULT_GAMMA.end,
+        duration: (GAMMA_SPAN * trials.max(1) as f64).max(1.0),
+        clock: Clock::Episode,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn range(text: &str) -> Result<ScheduleRange, StrategyError> {
+        text.parse()
+    }
+
+    #[test]
+    fn ranges_parse_and_refuse_bad_text() {
+        assert_eq!(
+            range("0.5:0.05").unwrap(),
+            ScheduleRange {
+                start: 0.5,
+                end: 0.05
+            }
+        );
+        for bad in ["0.5", "0.5:-1", "nan:1", "1:inf", "a:1", "0:1"] {
+            assert!(range(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn rising_decays_and_values_above_one_are_refused() {
+        let up = range("0.5:2").unwrap();
+        assert!(matches!(
+            alpha_decay(up, 100),
+            Err(StrategyError::InvalidValue { name: "alpha", .. })
+        ));
+        let hot = range("0.005:50").unwrap();
+        assert!(matches!(
+            temperature_decay(hot, 100),
+            Err(StrategyError::InvalidValue {
+                name: "temperature",
+                ..
+            })
+        ));
+        assert!(gamma_ramp(range("0.3:1.5").unwrap(), 100).is_err());
+        assert!(alpha_decay(range("0.5:0.5").unwrap(), 100).is_ok());
+        assert!(gamma_ramp(range("0.9:0.3").unwrap(), 100).is_ok());
+    }
+
+    #[test]
+    fn overrides_reach_the_settings_and_huge_priors_are_refused() {
+        let overrides = LearnerOverrides {
+            temperature: Some(range("0.5:0.005").unwrap()),
+            gamma: Some(DEFAULT_GAMMA),
+            ..LearnerOverrides::default()
+        };
+        // The defaults spelled out give the default schedules, bit for bit.
+        assert_eq!(
+            LearnerSettings::with_overrides(2000, &overrides).unwrap(),
+            LearnerSettings::for_trials(2000)
+        );
+        let huge = LearnerOverrides {
+            forward_prior: 1.7e308,
+            ..LearnerOverrides::default()
+        };
+        assert!(matches!(
+            LearnerSettings::with_overrides(10, &huge),
+            Err(StrategyError::InvalidValue {
+                name: "forward_prior",
+                ..
+            })
+        ));
+    }
+}
