@@ -10,10 +10,10 @@ use polo_report::{
 };
 use strategies::blocker::Policy;
 use strategies::evaluation::{REPORTING_SEEDS, TUNING_SEEDS};
+use strategies::run_folder::{POLICY_FILE, RunManifest, replica_dir_name};
 use strategies::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
-use strategies::training::TrainConfig;
 
-use crate::common::{POLICY_FILE, TaskResult, thread_count};
+use crate::common::{TaskResult, thread_count};
 
 /// Which evaluation seeds the study plays.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -54,9 +54,17 @@ pub fn run(args: &StudyArgs) -> TaskResult {
         return Err(format!("--trials must be in 1..={available}").into());
     }
     let seeds = range.start..range.start + args.trials;
-    let config = read_config(&args.run)?;
-    let replicas = replica_dirs(&args.run, &config)?;
-    let threads = thread_count(args.threads);
+    let manifest = RunManifest::read(&args.run)?;
+    if !manifest.finished {
+        return Err(format!(
+            "{} is not a finished run (resume it first): nothing to study",
+            args.run.display()
+        )
+        .into());
+    }
+    let config = &manifest.config;
+    let replicas = replica_dirs(&args.run, &manifest);
+    let threads = thread_count(args.threads)?;
     println!(
         "study of {} replica(s) in {} on seeds {}..{} ({:?} range), {threads} threads",
         replicas.len(),
@@ -69,7 +77,7 @@ pub fn run(args: &StudyArgs) -> TaskResult {
     let baseline = StudyBaseline::new(config.game.clone(), seeds, threads)?;
     let mut studies: Vec<ReplicaStudy> = Vec::new();
     for (seed, dir) in &replicas {
-        let policy = Policy::load(&dir.join(POLICY_FILE))?;
+        let policy = Policy::load_for(&dir.join(POLICY_FILE), &config.game)?;
         let curve = read_curve(dir, config.game.max_steps)?;
         let study = baseline.study(*seed, &policy, &curve)?;
         println!(
@@ -111,33 +119,17 @@ pub fn run(args: &StudyArgs) -> TaskResult {
     Ok(())
 }
 
-fn read_config(run: &Path) -> TaskResult<TrainConfig> {
-    let path = run.join("config.json");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    Ok(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?)
-}
-
-/// The replica folders of a run: `seed-<s>/` for each seed of a multi-seed run, else the run itself.
-fn replica_dirs(run: &Path, config: &TrainConfig) -> TaskResult<Vec<(u64, PathBuf)>> {
-    let mut replicas = Vec::new();
-    let entries = std::fs::read_dir(run).map_err(|e| format!("{}: {e}", run.display()))?;
-    for entry in entries {
-        let entry = entry.map_err(|e| format!("{}: {e}", run.display()))?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if let Some(seed) = name
-            .strip_prefix("seed-")
-            .and_then(|s| s.parse::<u64>().ok())
-            && entry.path().is_dir()
-        {
-            replicas.push((seed, entry.path()));
-        }
+/// The replica folders of a run, from its manifest: `seed-<s>/` for each seed of a multi-seed run,
+/// else the run folder itself.
+fn replica_dirs(run: &Path, manifest: &RunManifest) -> Vec<(u64, PathBuf)> {
+    if manifest.seeds.len() == 1 {
+        return vec![(manifest.seeds[0], run.to_path_buf())];
     }
-    if replicas.is_empty() {
-        replicas.push((config.seed, run.to_path_buf()));
-    }
-    replicas.sort();
-    Ok(replicas)
+    manifest
+        .seeds
+        .iter()
+        .map(|&seed| (seed, run.join(replica_dir_name(seed))))
+        .collect()
 }
 
 fn read_curve(dir: &Path, max_steps: u32) -> TaskResult<LearningCurve> {

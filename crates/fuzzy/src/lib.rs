@@ -67,6 +67,7 @@
 
 mod activation;
 mod circular;
+pub mod engine;
 mod error;
 mod exact;
 pub mod fll;
@@ -79,11 +80,12 @@ mod product_rule_base;
 mod rule;
 mod ruspini;
 mod settings;
+pub mod tolerance;
 mod variable;
 
 pub use activation::SparseActivation;
 pub use circular::CircularPartition;
-pub use error::FuzzyError;
+pub use error::{FuzzyError, MAX_RANGE_MAGNITUDE};
 pub use exact::Piece;
 pub use mamdani::MamdaniSystem;
 pub use membership::{MembershipFunction, MembershipKind, Vertices};

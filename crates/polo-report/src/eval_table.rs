@@ -204,7 +204,9 @@ mod tests {
             ci95: (0.012, 0.068),
             mcnemar_p: 0.0057,
         };
-        let md = paired_table(std::slice::from_ref(&pair)).unwrap().to_markdown();
+        let md = paired_table(std::slice::from_ref(&pair))
+            .unwrap()
+            .to_markdown();
         let row = md.lines().nth(2).unwrap();
         assert_eq!(
             row,

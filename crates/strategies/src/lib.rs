@@ -17,6 +17,9 @@ pub mod reward;
 
 pub mod blocker;
 pub mod evaluation;
+pub mod replicas;
+pub mod run_folder;
+pub mod schedules;
 pub mod study;
 pub mod training;
 pub mod trend;

@@ -24,11 +24,18 @@
 //! `Centroid <fallback resolution>` and a sampled one as `Centroid <resolution>` followed by the comment
 //! `# sampled`, which fuzzylite ignores and [`import`] honours, so round trips are lossless in either mode.
 
+mod builder;
+mod engine_import;
 mod export;
-mod import;
+mod lexer;
+mod parser;
+mod rule_tree;
+mod rules;
+mod shapes;
 
+pub use engine_import::{EngineImportOptions, import_engine};
 pub use export::export;
-pub use import::{CentroidImport, FllEngine, FllOptions, import};
+pub use parser::{CentroidImport, FllEngine, FllOptions, import};
 
 /// Marker comment after a sampled centroid's resolution.
 pub(crate) const SAMPLED_MARK: &str = "sampled";

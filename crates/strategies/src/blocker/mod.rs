@@ -16,7 +16,6 @@ pub mod heading;
 pub mod learning;
 pub mod policy;
 pub mod state;
-pub(crate) mod storage;
 
 pub use crate::reward::{
     RewardConfig, RewardEvents, RewardScene, RewardTerms, RewardTracker, approach_potential,
