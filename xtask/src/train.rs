@@ -14,11 +14,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use polo_report::{TrialPoint, write_learning_curves};
 use strategies::StrategyError;
 use strategies::TrendLine;
-use strategies::blocker::{ActionReference, BlockerFrame};
+use rl::Traces;
+use strategies::blocker::{ActionReference, BlockerFrame, Credit, RuleBuilding};
 use strategies::replicas::{ReplicaOptions, run_replicas};
 use strategies::run_folder::{RunFolder, RunManifest, check_seeds};
 use strategies::schedules::{LearnerOverrides, ScheduleRange};
-use strategies::training::{LearnerSettings, TrainConfig, Trainer, TrialSummary, Variant};
+use strategies::training::{Preset, TrainConfig, Trainer, TrialSummary, Variant};
 
 use crate::common::{
     LATEST, Noise, RUNS_DIR, TaskResult, game_config, thread_count, workspace_root,
@@ -35,8 +36,13 @@ pub const TEST_STOP_EXIT: i32 = 75;
 /// Options of `cargo xtask train`.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
+    /// Named configuration the other options start from: default (the project's, chosen on the tuning
+    /// seeds), faithful (the paper as written) or blocking-point (the paper's learner with the
+    /// blocking-point actions).
+    #[arg(long, default_value = "default")]
+    pub preset: Preset,
     /// Trials per replica (the paper's figures show 1000).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 1000)]
     pub trials: usize,
     /// Control steps per trial before it counts as defended (at most 3000, the paper's limit).
     #[arg(long, default_value_t = 3000)]
@@ -44,9 +50,24 @@ pub struct TrainArgs {
     /// Seeds of the replicas, comma separated; one replica per seed, trained in parallel.
     #[arg(long, value_delimiter = ',', default_value = "1")]
     pub seeds: Vec<u64>,
-    /// Learning algorithm: the paper's crisp Q-learning or fuzzy Q-learning.
+    /// Learning algorithm: the paper's crisp Q-learning or fuzzy Q-learning (fuzzy drops the preset's
+    /// eligibility traces, which need crisp Q-learning).
     #[arg(long, value_enum, default_value_t = VariantArg::Paper)]
     pub variant: VariantArg,
+    /// How a held decision is credited: `decision` (one MDP step, gamma per decision) or `smdp`
+    /// (gamma per control step, bootstrap gamma^k) [default: the preset's].
+    #[arg(long)]
+    pub credit: Option<Credit>,
+    /// Decisions per return (n-step Q-learning) [default: 1].
+    #[arg(long, default_value_t = 1)]
+    pub n_step: usize,
+    /// Watkins's Q(lambda) trace decay in [0, 1] (0 = no traces) [default: the preset's].
+    #[arg(long)]
+    pub lambda: Option<f64>,
+    /// Rule building: `greedy` (the paper's) or `conservative:MIN_VISITS:MARGIN` [default: the
+    /// preset's].
+    #[arg(long)]
+    pub rules: Option<RuleBuilding>,
     /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
     /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
     #[arg(long)]
@@ -66,10 +87,10 @@ pub struct TrainArgs {
     /// Frame of the blocker's state inputs: the paper's disk frame, or the defender's frame.
     #[arg(long, value_enum, default_value_t = FrameArg::Disk)]
     pub blocker_frame: FrameArg,
-    /// What the five heading actions turn from: the defender's blocking point (default) or the blocker's
-    /// own heading (the paper's literal reading).
-    #[arg(long, value_enum, default_value_t = ReferenceArg::BlockingPoint)]
-    pub action_reference: ReferenceArg,
+    /// What the five heading actions turn from: the defender's blocking point or the blocker's own
+    /// heading (the paper's literal reading) [default: the preset's].
+    #[arg(long, value_enum)]
+    pub action_reference: Option<ReferenceArg>,
     /// Water disturbances.
     #[arg(long, value_enum, default_value_t = Noise::Default)]
     pub noise: Noise,
@@ -136,22 +157,42 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
     }
     check_seeds(&args.seeds).map_err(|e| format!("--seeds: {e}"))?;
     let game = game_config(args.noise, args.max_steps)?;
-    let mut cfg = TrainConfig::new(game, args.trials, args.seeds[0], args.variant.into());
+    let mut cfg = TrainConfig::preset(args.preset, game, args.trials, args.seeds[0]);
+    cfg.variant = args.variant.into();
+    if cfg.variant == Variant::FuzzyQ {
+        cfg.learner.traces = Traces::None;
+    }
     let overrides = LearnerOverrides {
         alpha: args.alpha,
         gamma: args.gamma,
         temperature: args.temperature,
         forward_prior: args.forward_prior,
     };
-    cfg.learner = LearnerSettings::with_overrides(args.trials, &overrides)?;
+    cfg.learner.apply_overrides(args.trials, &overrides)?;
+    if let Some(credit) = args.credit {
+        cfg.learner.credit = credit;
+    }
+    cfg.learner.n_step = args.n_step;
+    if let Some(lambda) = args.lambda {
+        cfg.learner.traces = if lambda == 0.0 {
+            Traces::None
+        } else {
+            Traces::Watkins { lambda }
+        };
+    }
+    if let Some(rules) = args.rules {
+        cfg.learner.rules = rules;
+    }
     cfg.state.frame = match args.blocker_frame {
         FrameArg::Disk => BlockerFrame::Disk,
         FrameArg::Defender => BlockerFrame::Defender,
     };
-    cfg.heading.reference = match args.action_reference {
-        ReferenceArg::BlockingPoint => ActionReference::BlockingPoint,
-        ReferenceArg::OwnHeading => ActionReference::OwnHeading,
-    };
+    if let Some(reference) = args.action_reference {
+        cfg.heading.reference = match reference {
+            ReferenceArg::BlockingPoint => ActionReference::BlockingPoint,
+            ReferenceArg::OwnHeading => ActionReference::OwnHeading,
+        };
+    }
     cfg.validate()?;
     Ok(cfg)
 }
@@ -439,7 +480,34 @@ mod tests {
         .unwrap();
         assert_eq!(cfg.trials, 10);
         assert_eq!(cfg.game.max_steps, 30);
-        assert_eq!(cfg.learner, LearnerSettings::for_trials(10));
+        let preset = TrainConfig::preset(Preset::Default, cfg.game.clone(), 10, 1);
+        assert_eq!(cfg.learner, preset.learner);
+        let faithful = config_of(&["--preset", "faithful", "--trials", "10"]).unwrap();
+        assert_eq!(faithful.heading.reference, ActionReference::OwnHeading);
+        assert_eq!(faithful.learner.rules, RuleBuilding::Greedy);
+        let tuned = config_of(&[
+            "--trials",
+            "10",
+            "--credit",
+            "decision",
+            "--lambda",
+            "0",
+            "--n-step",
+            "3",
+            "--rules",
+            "conservative:5:0.1",
+        ])
+        .unwrap();
+        assert_eq!(tuned.learner.credit, Credit::Decision);
+        assert_eq!(tuned.learner.traces, Traces::None);
+        assert_eq!(tuned.learner.n_step, 3);
+        assert_eq!(
+            tuned.learner.rules,
+            RuleBuilding::Conservative {
+                min_visits: 5,
+                margin: 0.1
+            }
+        );
     }
 
     #[test]
@@ -452,6 +520,11 @@ mod tests {
             &["--forward-prior", "1.7e308"],
             &["--max-steps", "0"],
             &["--trials", "1"],
+            &["--n-step", "0"],
+            &["--lambda", "1.5"],
+            &["--rules", "conservative:0:0.1"],
+            &["--rules", "sometimes"],
+            &["--variant", "fuzzy", "--lambda", "0.5"],
         ] {
             assert!(config_of(bad).is_err(), "{bad:?} accepted");
         }

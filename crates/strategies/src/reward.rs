@@ -373,23 +373,63 @@ pub fn step_reward_terms(
     )
 }
 
+/// The memory of the debounced crossing reward: a crossing is credited only more than `cooldown`
+/// steps after the last credited one, and at most `max` times per trial.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CrossingDebounce {
+    cooldown: u32,
+    max: u32,
+    last: Option<u32>,
+    credited: u32,
+}
+
+impl CrossingDebounce {
+    /// A fresh trial's debounce.
+    pub fn new(cooldown: u32, max: u32) -> Self {
+        Self {
+            cooldown,
+            max,
+            last: None,
+            credited: 0,
+        }
+    }
+
+    /// Whether a crossing at control step `step` (1-based, increasing) earns its reward.
+    pub fn credit(&mut self, step: u32, crossed: bool) -> bool {
+        if !crossed || self.credited >= self.max {
+            return false;
+        }
+        let cooled = self
+            .last
+            .is_none_or(|last| step.saturating_sub(last) > self.cooldown);
+        if cooled {
+            self.last = Some(step);
+            self.credited += 1;
+        }
+        cooled
+    }
+
+    /// Crossings credited so far this trial.
+    pub fn credited(&self) -> u32 {
+        self.credited
+    }
+}
+
 /// The rewards of a trial, step by step, with the memory the debounced crossing needs.
 #[derive(Clone, Debug)]
 pub struct RewardTracker {
     config: RewardConfig,
     steps: u32,
-    last_credited_cross: Option<u32>,
-    credited_crosses: u32,
+    crossings: CrossingDebounce,
 }
 
 impl RewardTracker {
     /// A tracker at the start of a trial.
     pub fn new(config: RewardConfig) -> Self {
         Self {
+            crossings: CrossingDebounce::new(config.cross_cooldown, config.max_crossings),
             config,
             steps: 0,
-            last_credited_cross: None,
-            credited_crosses: 0,
         }
     }
 
@@ -408,16 +448,9 @@ impl RewardTracker {
     ) -> RewardTerms {
         self.steps = self.steps.saturating_add(1);
         let mut terms = step_reward_terms(&self.config, before, after, outcome);
-        if terms.crossed_between != 0.0 {
-            let cooled = self
-                .last_credited_cross
-                .is_none_or(|last| self.steps - last > self.config.cross_cooldown);
-            if cooled && self.credited_crosses < self.config.max_crossings {
-                self.last_credited_cross = Some(self.steps);
-                self.credited_crosses += 1;
-            } else {
-                terms.crossed_between = 0.0;
-            }
+        let crossed = terms.crossed_between != 0.0;
+        if !self.crossings.credit(self.steps, crossed) {
+            terms.crossed_between = 0.0;
         }
         terms
     }

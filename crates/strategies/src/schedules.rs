@@ -152,6 +152,18 @@ impl LearnerSettings {
         overrides: &LearnerOverrides,
     ) -> Result<Self, StrategyError> {
         let mut settings = Self::for_trials(trials);
+        settings.apply_overrides(trials, overrides)?;
+        Ok(settings)
+    }
+
+    /// Replaces the schedules `overrides` names (for a run of `trials`) and sets the FORWARD prior,
+    /// each checked; the other settings stay.
+    pub fn apply_overrides(
+        &mut self,
+        trials: usize,
+        overrides: &LearnerOverrides,
+    ) -> Result<(), StrategyError> {
+        let settings = self;
         if let Some(range) = overrides.alpha {
             settings.alpha = alpha_decay(range, trials)?;
         }
@@ -164,8 +176,7 @@ impl LearnerSettings {
             };
         }
         settings.forward_prior = overrides.forward_prior;
-        settings.validate()?;
-        Ok(settings)
+        settings.validate()
     }
 
     /// Checks the values the learner does not check itself: the FORWARD prior and initial Q, the

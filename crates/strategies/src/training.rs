@@ -117,18 +117,97 @@ pub struct TrainConfig {
     pub heading: HeadingActionConfig,
 }
 
+/// Named training configurations (see `docs/blocker.md` for what each is and how it was chosen).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub enum Preset {
+    /// The project's default, chosen by measurement on the tuning seeds: heading offsets from the
+    /// defender's blocking point, semi-Markov credit with gamma per control step, Watkins's Q(lambda),
+    /// conservative rules, the paper's reward with potential-based approach shaping.
+    #[default]
+    Default,
+    /// The paper as written: offsets from the blocker's own heading, the paper's four reward terms
+    /// only, one-step Q-learning per decision, every visited state's greedy action as its rule.
+    Faithful,
+    /// The paper's learner (one-step, per decision, greedy rules) with the blocking-point actions and
+    /// the shaped reward: the configuration before the semi-Markov, trace and rule options existed.
+    BlockingPoint,
+}
+
+impl Preset {
+    /// Lower-case name, as parsed by `FromStr`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Default => "default",
+            Self::Faithful => "faithful",
+            Self::BlockingPoint => "blocking-point",
+        }
+    }
+}
+
+impl std::str::FromStr for Preset {
+    type Err = StrategyError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "default" => Ok(Self::Default),
+            "faithful" | "paper" => Ok(Self::Faithful),
+            "blocking-point" => Ok(Self::BlockingPoint),
+            other => Err(StrategyError::InvalidConfig(format!(
+                "unknown preset `{other}` (expected default, faithful or blocking-point)"
+            ))),
+        }
+    }
+}
+
+/// Per-step discount of [`Preset::Default`]: 0.99 per 0.1 s control step, a horizon of about 10 s
+/// (0.99^100 = 0.37), several held decisions, where the per-decision 0.6 looked 3 s ahead.
+pub const DEFAULT_STEP_GAMMA: f64 = 0.99;
+/// Trace decay of [`Preset::Default`].
+pub const DEFAULT_LAMBDA: f64 = 0.8;
+/// Conservative rules of [`Preset::Default`]: 20 visits of both actions and a 0.5 value gap (a tenth
+/// of a goal). Looser thresholds (10 visits, 0.2) let 30-90 departures through per run, and on the
+/// tuning seeds every such set lost win rate against FORWARD (docs/blocker.md).
+pub const DEFAULT_RULES: RuleBuilding = RuleBuilding::Conservative {
+    min_visits: 20,
+    margin: 0.5,
+};
+
 impl TrainConfig {
-    /// A run of `trials` trials of `game` with default encoding and schedules scaled to the run.
+    /// A run of `trials` trials of `game` with the [`Preset::Default`] learner and `variant`.
     pub fn new(game: GameConfig, trials: usize, seed: u64, variant: Variant) -> Self {
         Self {
+            variant,
+            ..Self::preset(Preset::Default, game, trials, seed)
+        }
+    }
+
+    /// A run of `trials` trials of `game` in the configuration `preset`.
+    pub fn preset(preset: Preset, game: GameConfig, trials: usize, seed: u64) -> Self {
+        let mut config = Self {
             game,
             trials,
             seed,
-            variant,
+            variant: Variant::Paper,
             learner: LearnerSettings::for_trials(trials),
             state: StateConfig::default(),
             heading: HeadingActionConfig::default(),
+        };
+        match preset {
+            Preset::Default => {
+                config.learner.credit = Credit::SemiMarkov;
+                config.learner.gamma = Schedule::constant(DEFAULT_STEP_GAMMA);
+                config.learner.traces = Traces::Watkins {
+                    lambda: DEFAULT_LAMBDA,
+                };
+                config.learner.rules = DEFAULT_RULES;
+            }
+            Preset::Faithful => {
+                config.heading.reference = crate::blocker::ActionReference::OwnHeading;
+                config.game.reward = crate::reward::RewardConfig::paper();
+            }
+            Preset::BlockingPoint => {}
         }
+        config
     }
 
     /// Checks every part of the configuration: the game (with its reward), the trial count, the

@@ -9,7 +9,7 @@ use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::actions::{ActionConfig, steer, swim_to};
+use crate::actions::{ActionConfig, swim_to};
 use crate::blocker::controller::BlockerController;
 use crate::blocker::heading::{
     ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig,
@@ -359,14 +359,15 @@ pub fn command_toward(
             let defender = &obs.fish[DEFENDER];
             let point =
                 defender.position + Vec2::from_angle(defender.heading) * heading.block_ahead;
-            let to_point = point - blocker.position;
-            let speed = swim_to(blocker, point, &heading.steering).speed_level;
-            let bearing = if to_point.length_squared() > 0.0 {
-                to_point.y.atan2(to_point.x)
+            // The offset rotates the blocking point about the blocker, and point-to-point swimming
+            // (action 0) goes there: FORWARD (offset 0) is then exactly the hand-coded interceptor,
+            // including its turn through the tank centre when the point is nearly behind.
+            let aim = if heading_change == 0.0 {
+                point
             } else {
-                blocker.heading
+                blocker.position + Vec2::from_angle(heading_change).rotate(point - blocker.position)
             };
-            steer(blocker, bearing + heading_change, speed, &heading.steering)
+            swim_to(blocker, aim, &heading.steering)
         }
     }
 }

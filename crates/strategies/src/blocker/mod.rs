@@ -15,10 +15,12 @@ pub mod controller;
 pub mod heading;
 pub mod learning;
 pub mod policy;
+pub mod shipped;
 pub mod state;
 
 pub use crate::reward::{
-    RewardConfig, RewardEvents, RewardScene, RewardTerms, RewardTracker, approach_potential,
+    CrossingDebounce, RewardConfig, RewardEvents, RewardScene, RewardTerms, RewardTracker,
+    approach_potential,
     scene_reward, scene_reward_terms, step_reward, step_reward_terms,
 };
 pub use brains::{
@@ -30,6 +32,7 @@ pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 pub use learning::{Credit, LearningBlocker, LearningSetup, TrialRewards, Variant};
 pub use policy::{Policy, RuleBuilding};
+pub use shipped::{SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy, shipped_train_config};
 pub use state::{
     BlockerFrame, JOINT_STATES, ORIENTATION_STATES, POSITION_STATES, ROBOT_STATES, StateConfig,
     StateEncoder,

@@ -44,6 +44,38 @@ pub enum RuleBuilding {
     },
 }
 
+impl std::str::FromStr for RuleBuilding {
+    type Err = StrategyError;
+
+    /// `greedy`, or `conservative:MIN_VISITS:MARGIN` (checked).
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let bad = || {
+            StrategyError::InvalidConfig(format!(
+                "rules `{text}`: expected greedy or conservative:MIN_VISITS:MARGIN"
+            ))
+        };
+        let text = text.trim();
+        if text.eq_ignore_ascii_case("greedy") {
+            return Ok(Self::Greedy);
+        }
+        let mut parts = text.split(':');
+        let (Some(kind), Some(visits), Some(margin), None) =
+            (parts.next(), parts.next(), parts.next(), parts.next())
+        else {
+            return Err(bad());
+        };
+        if !kind.eq_ignore_ascii_case("conservative") {
+            return Err(bad());
+        }
+        let rules = Self::Conservative {
+            min_visits: visits.trim().parse().map_err(|_| bad())?,
+            margin: margin.trim().parse().map_err(|_| bad())?,
+        };
+        rules.validate()?;
+        Ok(rules)
+    }
+}
+
 impl RuleBuilding {
     /// Checks the thresholds.
     pub fn validate(&self) -> Result<(), StrategyError> {
@@ -213,6 +245,18 @@ impl Policy {
             greedy,
             ..self.clone()
         }
+    }
+
+    /// The policy as the bytes of a policy file (checksummed header, then the payload).
+    pub fn to_bytes(&self) -> Result<Vec<u8>, StrategyError> {
+        Ok(checked::encode(&POLICY_FILE_KIND, self)?)
+    }
+
+    /// A policy from the bytes of a policy file, checked as [`Policy::load`] checks a file.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, StrategyError> {
+        let policy: Self = checked::decode(&POLICY_FILE_KIND, bytes)?;
+        policy.validate()?;
+        Ok(policy)
     }
 
     /// Writes the policy atomically (temp file + rename) with a checksummed header.
