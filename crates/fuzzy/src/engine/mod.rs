@@ -230,10 +230,10 @@ impl Engine {
                 self.activate(b, state);
             }
         }
-        for o in 0..self.outputs.len() {
+        for (o, slot) in out.iter_mut().enumerate() {
             self.defuzzify_output(o, state);
             let v = state.outputs[o];
-            out[o] = (!v.is_nan()).then_some(v);
+            *slot = (!v.is_nan()).then_some(v);
         }
         Ok(())
     }

@@ -52,7 +52,7 @@ pub enum Shape {
         points: Vec<(f64, f64)>,
     },
     /// An expression of the engine's variables and of `x`.
-    Function(Formula),
+    Function(Box<Formula>),
     /// `exp(-(x - mean)^2 / (2 sd^2))`.
     Gaussian {
         /// Mean.

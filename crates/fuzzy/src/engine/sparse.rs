@@ -26,6 +26,9 @@ struct Group {
     rules: Vec<u32>,
 }
 
+/// A grouped rule: its index and its `(variable, term)` propositions.
+type Member = (u32, Vec<(usize, usize)>);
+
 /// The index of one rule block.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SparseIndex {
@@ -67,7 +70,7 @@ fn plain_conjunction(rule: &EngineRule, inputs: &[EngineInput]) -> Option<Vec<(u
 impl SparseIndex {
     /// Indexes `rules`; `offsets[v]` is the flat degree index of input `v`'s first term.
     pub fn new(rules: &[EngineRule], inputs: &[EngineInput], offsets: &[usize]) -> Self {
-        let mut groups: Vec<(Vec<usize>, Vec<(u32, Vec<(usize, usize)>)>)> = Vec::new();
+        let mut groups: Vec<(Vec<usize>, Vec<Member>)> = Vec::new();
         let mut always = Vec::new();
         let mut atoms = vec![Vec::new(); rules.len()];
         for (r, rule) in rules.iter().enumerate() {
@@ -127,11 +130,7 @@ impl SparseIndex {
 }
 
 impl Group {
-    fn new(
-        vars: Vec<usize>,
-        members: &[(u32, Vec<(usize, usize)>)],
-        inputs: &[EngineInput],
-    ) -> Option<Self> {
+    fn new(vars: Vec<usize>, members: &[Member], inputs: &[EngineInput]) -> Option<Self> {
         let mut strides = vec![0; vars.len()];
         let mut cells = 1usize;
         for (k, &v) in vars.iter().enumerate().rev() {

@@ -203,81 +203,10 @@ fn variable_entry(
         }
         "aggregation" | "accumulation" if is_output => {
             let [t] = exactly::<1>(line, key, value, end)?;
-            let agg = match t.text {
-                "Maximum" => Aggregation::Max,
-                "UnboundedSum" => Aggregation::Sum,
-                "BoundedSum" => Aggregation::BoundedSum,
-                s => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!(
-                            "aggregation `{s}` is not supported (Maximum, UnboundedSum, BoundedSum)"
-                        ),
-                    ));
-                }
-            };
-            var.aggregation = Some((agg, Pos { line, col: t.col }));
+            var.aggregation = Some((aggregation(line, t)?, Pos { line, col: t.col }));
         }
         "defuzzifier" if is_output => {
-            let Some(kind) = value.first() else {
-                return Err(err(line, end, "`defuzzifier` needs a value"));
-            };
-            let resolution = match value.get(1) {
-                Some(t) if kind.text != "WeightedAverage" => {
-                    let r = finite_number(line, *t)?;
-                    if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
-                        return Err(err(
-                            line,
-                            t.col,
-                            format!("resolution must be a positive integer, found `{}`", t.text),
-                        ));
-                    }
-                    Some(r as usize)
-                }
-                Some(t) if !matches!(t.text, "Automatic" | "TakagiSugeno") => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!("weighted average type `{}` is not supported", t.text),
-                    ));
-                }
-                _ => None,
-            };
-            if value.len() > 2 {
-                return Err(err(
-                    line,
-                    value[2].col,
-                    "unexpected value after the defuzzifier",
-                ));
-            }
-            let sampled = comment == SAMPLED_MARK || options.centroid == CentroidImport::Sampled;
-            let d = match kind.text {
-                "Centroid" if sampled => Defuzzifier::SampledCentroid {
-                    resolution: resolution.unwrap_or(100),
-                },
-                "Centroid" => Defuzzifier::Centroid,
-                "Bisector" => Defuzzifier::Bisector,
-                "MeanOfMaximum" => Defuzzifier::MeanOfMaximum,
-                "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum,
-                "LargestOfMaximum" => Defuzzifier::LargestOfMaximum,
-                "WeightedAverage" => Defuzzifier::WeightedAverage,
-                s => {
-                    return Err(err(
-                        line,
-                        kind.col,
-                        format!("defuzzifier `{s}` is not supported"),
-                    ));
-                }
-            };
-            var.defuzzifier = Some((
-                d,
-                resolution,
-                Pos {
-                    line,
-                    col: kind.col,
-                },
-            ));
+            var.defuzzifier = Some(defuzzifier(line, value, end, comment, options)?);
         }
         "default" if is_output => {
             let [t] = exactly::<1>(line, key, value, end)?;
@@ -330,71 +259,7 @@ fn term(line: usize, value: &[Tok<'_>], end: usize) -> Result<(String, RawTerm),
         .iter()
         .map(|t| finite_number(line, *t))
         .collect::<Result<Vec<f64>, _>>()?;
-    let bad = |e: FuzzyError| err(line, kind.col, format!("{} term: {e}", kind.text));
-    let arity = |n: usize| -> Result<(&[f64], f64), FuzzyError> {
-        match nums.len() {
-            k if k == n => Ok((&nums[..], 1.0)),
-            k if k == n + 1 => Ok((&nums[..n], nums[n])),
-            k => Err(err(
-                line,
-                kind.col,
-                format!(
-                    "{} expects {n} parameters (and an optional height), found {k}",
-                    kind.text
-                ),
-            )),
-        }
-    };
-    let with_height = |mf: Result<MembershipFunction, FuzzyError>, h: f64| {
-        mf.and_then(|m| m.with_height(h)).map_err(bad)
-    };
-    let mf = match kind.text {
-        "Triangle" => {
-            let (p, h) = arity(3)?;
-            if p[0] == p[1] && p[1] == p[2] {
-                with_height(MembershipFunction::singleton(p[0]), h)?
-            } else {
-                with_height(MembershipFunction::triangle(p[0], p[1], p[2]), h)?
-            }
-        }
-        "Trapezoid" => {
-            let (p, h) = arity(4)?;
-            with_height(MembershipFunction::trapezoid(p[0], p[1], p[2], p[3]), h)?
-        }
-        "Ramp" => {
-            let (p, h) = arity(2)?;
-            let mf = if p[0] < p[1] {
-                MembershipFunction::right_shoulder(p[0], p[1])
-            } else {
-                MembershipFunction::left_shoulder(p[1], p[0])
-            };
-            with_height(mf, h)?
-        }
-        "Rectangle" => {
-            let (p, h) = arity(2)?;
-            with_height(MembershipFunction::rectangle(p[0], p[1]), h)?
-        }
-        "Gaussian" => {
-            let (p, h) = arity(2)?;
-            with_height(MembershipFunction::gaussian(p[0], p[1]), h)?
-        }
-        "Bell" => {
-            let (p, h) = arity(3)?;
-            with_height(MembershipFunction::bell(p[0], p[1], p[2]), h)?
-        }
-        "Sigmoid" => {
-            let (p, h) = arity(2)?;
-            with_height(MembershipFunction::sigmoid(p[0], p[1]), h)?
-        }
-        "Discrete" => {
-            let (pairs, h) = if nums.len() % 2 == 1 {
-                (&nums[..nums.len() - 1], nums[nums.len() - 1])
-            } else {
-                (&nums[..], 1.0)
-            };
-            let points = pairs.chunks(2).map(|c| (c[0], c[1])).collect();
-            with_height(MembershipFunction::polyline(points), h)?
-        }
+    match kind.text {
         "Constant" => {
             let [v] = nums[..] else {
                 return Err(err(
@@ -403,27 +268,21 @@ fn term(line: usize, value: &[Tok<'_>], end: usize) -> Result<(String, RawTerm),
                     format!("Constant expects 1 parameter, found {}", nums.len()),
                 ));
             };
-            return Ok((name.text.to_owned(), RawTerm::Constant(v)));
+            Ok((name.text.to_owned(), RawTerm::Constant(v)))
         }
-        "Linear" | "Function" => {
-            return Err(err(
-                line,
-                kind.col,
-                format!(
-                    "{} terms (Takagi-Sugeno outputs) are not supported",
-                    kind.text
-                ),
-            ));
-        }
-        s => {
-            return Err(err(
-                line,
-                kind.col,
-                format!("term kind `{s}` is not supported"),
-            ));
-        }
-    };
-    Ok((name.text.to_owned(), RawTerm::Mf(mf)))
+        "Linear" | "Function" => Err(err(
+            line,
+            kind.col,
+            format!(
+                "{} terms (Takagi-Sugeno outputs) are not supported here: use `fll::import_engine`",
+                kind.text
+            ),
+        )),
+        _ => Ok((
+            name.text.to_owned(),
+            RawTerm::Mf(shaped(line, *kind, &nums)?),
+        )),
+    }
 }
 
 fn block_entry(
@@ -515,4 +374,167 @@ fn block_entry(
         }
     }
     Ok(())
+}
+
+/// An `aggregation:` value among those a Mamdani system has.
+fn aggregation(line: usize, t: Tok<'_>) -> Result<Aggregation, FuzzyError> {
+    let agg = match t.text {
+        "Maximum" => Aggregation::Max,
+        "UnboundedSum" => Aggregation::Sum,
+        "BoundedSum" => Aggregation::BoundedSum,
+        s => {
+            return Err(err(
+                line,
+                t.col,
+                format!("aggregation `{s}` is not supported (Maximum, UnboundedSum, BoundedSum)"),
+            ));
+        }
+    };
+    Ok(agg)
+}
+
+/// A `defuzzifier:` value: the defuzzifier, its resolution if written, and where its kind is.
+fn defuzzifier(
+    line: usize,
+    value: &[Tok<'_>],
+    end: usize,
+    comment: &str,
+    options: FllOptions,
+) -> Result<(Defuzzifier, Option<usize>, Pos), FuzzyError> {
+    let Some(kind) = value.first() else {
+        return Err(err(line, end, "`defuzzifier` needs a value"));
+    };
+    let resolution = match value.get(1) {
+        Some(t) if kind.text != "WeightedAverage" => {
+            let r = finite_number(line, *t)?;
+            if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
+                return Err(err(
+                    line,
+                    t.col,
+                    format!("resolution must be a positive integer, found `{}`", t.text),
+                ));
+            }
+            Some(r as usize)
+        }
+        Some(t) if !matches!(t.text, "Automatic" | "TakagiSugeno") => {
+            return Err(err(
+                line,
+                t.col,
+                format!("weighted average type `{}` is not supported", t.text),
+            ));
+        }
+        _ => None,
+    };
+    if value.len() > 2 {
+        return Err(err(
+            line,
+            value[2].col,
+            "unexpected value after the defuzzifier",
+        ));
+    }
+    let sampled = comment == SAMPLED_MARK || options.centroid == CentroidImport::Sampled;
+    let d = match kind.text {
+        "Centroid" if sampled => Defuzzifier::SampledCentroid {
+            resolution: resolution.unwrap_or(100),
+        },
+        "Centroid" => Defuzzifier::Centroid,
+        "Bisector" => Defuzzifier::Bisector,
+        "MeanOfMaximum" => Defuzzifier::MeanOfMaximum,
+        "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum,
+        "LargestOfMaximum" => Defuzzifier::LargestOfMaximum,
+        "WeightedAverage" => Defuzzifier::WeightedAverage,
+        s => {
+            return Err(err(
+                line,
+                kind.col,
+                format!("defuzzifier `{s}` is not supported"),
+            ));
+        }
+    };
+    Ok((
+        d,
+        resolution,
+        Pos {
+            line,
+            col: kind.col,
+        },
+    ))
+}
+
+/// A term with a shape (every kind but `Constant`), its parameters and optional height read.
+fn shaped(line: usize, kind: Tok<'_>, nums: &[f64]) -> Result<MembershipFunction, FuzzyError> {
+    let bad = |e: FuzzyError| err(line, kind.col, format!("{} term: {e}", kind.text));
+    let arity = |n: usize| -> Result<(&[f64], f64), FuzzyError> {
+        match nums.len() {
+            k if k == n => Ok((nums, 1.0)),
+            k if k == n + 1 => Ok((&nums[..n], nums[n])),
+            k => Err(err(
+                line,
+                kind.col,
+                format!(
+                    "{} expects {n} parameters (and an optional height), found {k}",
+                    kind.text
+                ),
+            )),
+        }
+    };
+    let with_height = |mf: Result<MembershipFunction, FuzzyError>, h: f64| {
+        mf.and_then(|m| m.with_height(h)).map_err(bad)
+    };
+    let mf = match kind.text {
+        "Triangle" => {
+            let (p, h) = arity(3)?;
+            if p[0] == p[1] && p[1] == p[2] {
+                with_height(MembershipFunction::singleton(p[0]), h)?
+            } else {
+                with_height(MembershipFunction::triangle(p[0], p[1], p[2]), h)?
+            }
+        }
+        "Trapezoid" => {
+            let (p, h) = arity(4)?;
+            with_height(MembershipFunction::trapezoid(p[0], p[1], p[2], p[3]), h)?
+        }
+        "Ramp" => {
+            let (p, h) = arity(2)?;
+            let mf = if p[0] < p[1] {
+                MembershipFunction::right_shoulder(p[0], p[1])
+            } else {
+                MembershipFunction::left_shoulder(p[1], p[0])
+            };
+            with_height(mf, h)?
+        }
+        "Rectangle" => {
+            let (p, h) = arity(2)?;
+            with_height(MembershipFunction::rectangle(p[0], p[1]), h)?
+        }
+        "Gaussian" => {
+            let (p, h) = arity(2)?;
+            with_height(MembershipFunction::gaussian(p[0], p[1]), h)?
+        }
+        "Bell" => {
+            let (p, h) = arity(3)?;
+            with_height(MembershipFunction::bell(p[0], p[1], p[2]), h)?
+        }
+        "Sigmoid" => {
+            let (p, h) = arity(2)?;
+            with_height(MembershipFunction::sigmoid(p[0], p[1]), h)?
+        }
+        "Discrete" => {
+            let (pairs, h) = if nums.len() % 2 == 1 {
+                (&nums[..nums.len() - 1], nums[nums.len() - 1])
+            } else {
+                (nums, 1.0)
+            };
+            let points = pairs.chunks(2).map(|c| (c[0], c[1])).collect();
+            with_height(MembershipFunction::polyline(points), h)?
+        }
+        s => {
+            return Err(err(
+                line,
+                kind.col,
+                format!("term kind `{s}` is not supported"),
+            ));
+        }
+    };
+    Ok(mf)
 }

@@ -201,7 +201,7 @@ impl TermDecl {
                         self.error(format!("Function `{}`: unknown variable `{v}`", self.text))
                     }
                 })?;
-                Ok((Shape::Function(f), 1.0))
+                Ok((Shape::Function(Box::new(f)), 1.0))
             }
             kind => {
                 let n = arity(kind).ok_or_else(|| {
