@@ -664,14 +664,6 @@ fn not_nan(what: &str, values: &[(&str, f64)]) -> Result<(), FuzzyError> {
 fn validate(shape: &Shape) -> Result<(), FuzzyError> {
     let w = shape.class_name();
     match shape {
-        Shape::Bell {
-            center,
-            width,
-            slope,
-        } => {
-            all_finite(w, &[("center", *center), ("slope", *slope)])?;
-            nonzero(w, "width", *width)
-        }
         Shape::Binary { start, direction } => {
             all_finite(w, &[("start", *start), ("direction", *direction)])
         }
@@ -679,26 +671,8 @@ fn validate(shape: &Shape) -> Result<(), FuzzyError> {
             all_finite(w, &[("inflection", *inflection), ("end", *end)])
         }
         Shape::Constant { value } => all_finite(w, &[("value", *value)]),
-        Shape::Cosine { center, width } => {
-            all_finite(w, &[("center", *center)])?;
-            nonzero(w, "width", *width)
-        }
         Shape::Discrete { points } => validate_discrete(points),
         Shape::Function(_) => Ok(()),
-        Shape::Gaussian { mean, sd } => {
-            all_finite(w, &[("mean", *mean)])?;
-            nonzero(w, "standard deviation", *sd)
-        }
-        Shape::GaussianProduct {
-            mean_a,
-            sd_a,
-            mean_b,
-            sd_b,
-        } => {
-            all_finite(w, &[("meanA", *mean_a), ("meanB", *mean_b)])?;
-            nonzero(w, "standardDeviationA", *sd_a)?;
-            nonzero(w, "standardDeviationB", *sd_b)
-        }
         Shape::Linear { coefficients } => {
             let named: Vec<(&str, f64)> =
                 coefficients.iter().map(|c| ("coefficient", *c)).collect();
@@ -745,10 +719,6 @@ fn validate(shape: &Shape) -> Result<(), FuzzyError> {
                 ("right", *right),
             ],
         ),
-        Shape::Spike { center, width } => {
-            all_finite(w, &[("center", *center)])?;
-            nonzero(w, "width", *width)
-        }
         Shape::Trapezoid { a, b, c, d } => {
             not_nan(w, &[("a", *a), ("d", *d)])?;
             all_finite(w, &[("b", *b), ("c", *c)])
@@ -757,6 +727,45 @@ fn validate(shape: &Shape) -> Result<(), FuzzyError> {
             not_nan(w, &[("a", *a), ("c", *c)])?;
             all_finite(w, &[("b", *b)])
         }
+        _ => validate_smooth(shape),
+    }
+}
+
+/// The shapes with a width or standard deviation that must be non-zero.
+fn validate_smooth(shape: &Shape) -> Result<(), FuzzyError> {
+    let w = shape.class_name();
+    match shape {
+        Shape::Bell {
+            center,
+            width,
+            slope,
+        } => {
+            all_finite(w, &[("center", *center), ("slope", *slope)])?;
+            nonzero(w, "width", *width)
+        }
+        Shape::Cosine { center, width } => {
+            all_finite(w, &[("center", *center)])?;
+            nonzero(w, "width", *width)
+        }
+        Shape::Gaussian { mean, sd } => {
+            all_finite(w, &[("mean", *mean)])?;
+            nonzero(w, "standard deviation", *sd)
+        }
+        Shape::GaussianProduct {
+            mean_a,
+            sd_a,
+            mean_b,
+            sd_b,
+        } => {
+            all_finite(w, &[("meanA", *mean_a), ("meanB", *mean_b)])?;
+            nonzero(w, "standardDeviationA", *sd_a)?;
+            nonzero(w, "standardDeviationB", *sd_b)
+        }
+        Shape::Spike { center, width } => {
+            all_finite(w, &[("center", *center)])?;
+            nonzero(w, "width", *width)
+        }
+        _ => Ok(()),
     }
 }
 

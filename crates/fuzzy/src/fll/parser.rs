@@ -338,32 +338,7 @@ fn block_entry(
                 }
             };
         }
-        "implication" | "activation" => {
-            let [t] = exactly::<1>(line, key, value, end)?;
-            let p = Pos { line, col: t.col };
-            // Before fuzzylite 6, `activation:` named the implication operator; since then it names the
-            // activation method, of which only `General` (every rule fires) is supported.
-            block.implication = match (key, t.text) {
-                ("activation", "General") => block.implication,
-                (_, "Minimum") => Some((Implication::Min, p)),
-                (_, "AlgebraicProduct") => Some((Implication::Product, p)),
-                ("implication", "none") => None,
-                ("activation", s) => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!("activation method `{s}` is not supported (General only)"),
-                    ));
-                }
-                (_, s) => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!("implication `{s}` is not supported (Minimum, AlgebraicProduct)"),
-                    ));
-                }
-            };
-        }
+        "implication" | "activation" => implication_entry(block, key, value, line, end)?,
         "rule" | "Rule" => block.rules.push((rest.to_owned(), line, rest_col)),
         _ => {
             return Err(err(
@@ -537,4 +512,40 @@ fn shaped(line: usize, kind: Tok<'_>, nums: &[f64]) -> Result<MembershipFunction
         }
     };
     Ok(mf)
+}
+
+/// `implication:`, or fuzzylite 5's `activation:` naming the implication; fuzzylite 6's `activation:` names
+/// the activation method, of which only `General` (every rule fires) is supported here.
+fn implication_entry(
+    block: &mut BlockBuilder,
+    key: &str,
+    value: &[Tok<'_>],
+    line: usize,
+    end: usize,
+) -> Result<(), FuzzyError> {
+    let [t] = exactly::<1>(line, key, value, end)?;
+    let p = Pos { line, col: t.col };
+    // Before fuzzylite 6, `activation:` named the implication operator; since then it names the
+    // activation method, of which only `General` (every rule fires) is supported.
+    block.implication = match (key, t.text) {
+        ("activation", "General") => block.implication,
+        (_, "Minimum") => Some((Implication::Min, p)),
+        (_, "AlgebraicProduct") => Some((Implication::Product, p)),
+        ("implication", "none") => None,
+        ("activation", s) => {
+            return Err(err(
+                line,
+                t.col,
+                format!("activation method `{s}` is not supported (General only)"),
+            ));
+        }
+        (_, s) => {
+            return Err(err(
+                line,
+                t.col,
+                format!("implication `{s}` is not supported (Minimum, AlgebraicProduct)"),
+            ));
+        }
+    };
+    Ok(())
 }

@@ -75,63 +75,8 @@ pub(super) fn parse_rule(
     }
     expect(i, "then")?;
     i += 1;
-    let mut consequents = Vec::new();
-    loop {
-        let (atom, next) = rule_atom(&toks, i, line, end_col, |name| {
-            let v = outputs.iter().position(|v| v.name() == name)?;
-            Some((
-                v,
-                outputs[v].terms().iter().map(|t| t.name.as_str()).collect(),
-            ))
-        })?;
-        if atom.negated {
-            return Err(err(
-                line,
-                at(i + 2),
-                "`not` in a consequent is not supported",
-            ));
-        }
-        consequents.push(Consequent {
-            output: atom.variable,
-            term: atom.term,
-        });
-        i = next;
-        match toks.get(i).map(|t| t.text) {
-            Some("and") => i += 1,
-            _ => break,
-        }
-    }
-    let mut weight = 1.0;
-    if let Some(t) = toks.get(i) {
-        if t.text != "with" {
-            return Err(err(
-                line,
-                t.col,
-                format!(
-                    "expected `and`, `with` or the end of the rule, found `{}`",
-                    t.text
-                ),
-            ));
-        }
-        let w = toks
-            .get(i + 1)
-            .ok_or_else(|| err(line, end_col, "`with` needs a weight"))?;
-        weight = finite_number(line, *w)?;
-        if !(0.0..=1.0).contains(&weight) {
-            return Err(err(
-                line,
-                w.col,
-                format!("weight must be in [0, 1], found {weight}"),
-            ));
-        }
-        if let Some(extra) = toks.get(i + 2) {
-            return Err(err(
-                line,
-                extra.col,
-                format!("unexpected `{}` after the weight", extra.text),
-            ));
-        }
-    }
+    let (consequents, i) = rule_consequents_at(&toks, i, line, end_col, outputs)?;
+    let weight = rule_weight(&toks, i, line, end_col)?;
     let mut rule = Rule::from_parts(antecedent, connective.unwrap_or_default(), consequents);
     rule.weight = weight;
     Ok(rule)
@@ -201,4 +146,78 @@ fn rule_atom<'a>(
         },
         j + 1,
     ))
+}
+
+/// The consequents `y is B [and z is C ...]` from token `i`; returns them and the next index.
+fn rule_consequents_at(
+    toks: &[Tok<'_>],
+    mut i: usize,
+    line: usize,
+    end_col: usize,
+    outputs: &[OutputVariable],
+) -> Result<(Vec<Consequent>, usize), FuzzyError> {
+    let at = |i: usize| toks.get(i).map_or(end_col, |t| t.col);
+    let mut consequents = Vec::new();
+    loop {
+        let (atom, next) = rule_atom(toks, i, line, end_col, |name| {
+            let v = outputs.iter().position(|v| v.name() == name)?;
+            Some((
+                v,
+                outputs[v].terms().iter().map(|t| t.name.as_str()).collect(),
+            ))
+        })?;
+        if atom.negated {
+            return Err(err(
+                line,
+                at(i + 2),
+                "`not` in a consequent is not supported",
+            ));
+        }
+        consequents.push(Consequent {
+            output: atom.variable,
+            term: atom.term,
+        });
+        i = next;
+        match toks.get(i).map(|t| t.text) {
+            Some("and") => i += 1,
+            _ => break,
+        }
+    }
+    Ok((consequents, i))
+}
+
+/// The rule's weight: 1, or the number after a final `with` (in [0, 1]).
+fn rule_weight(toks: &[Tok<'_>], i: usize, line: usize, end_col: usize) -> Result<f64, FuzzyError> {
+    let mut weight = 1.0;
+    if let Some(t) = toks.get(i) {
+        if t.text != "with" {
+            return Err(err(
+                line,
+                t.col,
+                format!(
+                    "expected `and`, `with` or the end of the rule, found `{}`",
+                    t.text
+                ),
+            ));
+        }
+        let w = toks
+            .get(i + 1)
+            .ok_or_else(|| err(line, end_col, "`with` needs a weight"))?;
+        weight = finite_number(line, *w)?;
+        if !(0.0..=1.0).contains(&weight) {
+            return Err(err(
+                line,
+                w.col,
+                format!("weight must be in [0, 1], found {weight}"),
+            ));
+        }
+        if let Some(extra) = toks.get(i + 2) {
+            return Err(err(
+                line,
+                extra.col,
+                format!("unexpected `{}` after the weight", extra.text),
+            ));
+        }
+    }
+    Ok(weight)
 }
