@@ -11,13 +11,18 @@
 //!   partition, evaluated sparsely (the fast path for thousands of rules).
 //! - [`Defuzzifier`]: exact centroid and bisector, mean / smallest / largest of maximum, weighted average,
 //!   sampled centroid (midpoint rule, as fuzzylite computes it).
+//! - [`engine::Engine`]: fuzzylite 6's inference with every term, norm, hedge, activation method and
+//!   defuzzifier, Takagi-Sugeno and Tsukamoto outputs and chained rules; sampled (fuzzylite's numbers) or
+//!   exact integration.
 //!
 //! Exactness: the aggregate of clipped piecewise-linear terms is piecewise linear; its breakpoints are the
 //! terms' vertices, the clip crossings and the crossings between clipped terms. Integrating `mu` and `x mu` on
 //! each linear piece gives the centroid to rounding error (see `docs/fuzzy.md`). Gaussian, bell and sigmoid
-//! terms fall back to the midpoint rule with [`OutputVariable::fallback_resolution`] samples.
+//! terms fall back to the midpoint rule with [`OutputVariable::fallback_resolution`] samples (the
+//! [`engine::Engine`] uses adaptive quadrature instead).
 //!
-//! FLL: [`fll::import`] and [`fll::export`] read and write fuzzylite's text format.
+//! FLL: [`fll::import_engine`] reads any fuzzylite 6 engine; [`fll::import`] and [`fll::export`] read and
+//! write the Mamdani subset as a [`MamdaniSystem`].
 //!
 //! No rule fired: every evaluation returns the output's configured default, or `None`; never NaN.
 //!

@@ -13,7 +13,8 @@
 //! quadrature instead. See `docs/fuzzy.md` for the feature table.
 //!
 //! Rule blocks with the `General` activation are evaluated sparsely when no rule reads an output variable:
-//! only the rules whose conjunctions have every term active are visited (see [`sparse`]).
+//! only the rules whose conjunctions have every term active are visited (`docs/fuzzy.md` explains why this
+//! is exact).
 
 mod activation;
 mod defuzzify;
@@ -340,19 +341,20 @@ impl Engine {
         let and = block.conjunction.unwrap_or_default();
         for &r in &candidates {
             let r = r as usize;
-            let atoms = &index.atoms[r];
+            let atoms = index.atoms(r);
             let degree = if atoms.is_empty() {
                 self.rule_degree(block, r, state)
             } else {
-                let d = atoms[1..]
-                    .iter()
-                    .fold(state.degrees[atoms[0] as usize], |acc, &i| {
-                        and.apply(acc, state.degrees[i as usize])
-                    });
-                block.rules[r].weight * d
+                index.weight(r) * conjoin(and, atoms, &state.degrees)
             };
-            if fires(degree) {
-                self.trigger(block, r, degree, state);
+            if !fires(degree) {
+                continue;
+            }
+            match index.simple(r) {
+                Some((o, term)) if self.outputs[o].enabled => {
+                    self.add_fired(o, term, degree, block.implication, state);
+                }
+                _ => self.trigger(block, r, degree, state),
             }
         }
         state.candidates = candidates;
@@ -432,20 +434,30 @@ impl Engine {
                 continue;
             }
             degree = apply_hedges(&c.hedges, degree);
-            let fired = &mut state.fired[c.output];
-            let same = |a: &&mut Activated| a.term == c.term && a.implication == block.implication;
-            match fired
-                .iter_mut()
-                .find(same)
-                .filter(|_| self.merges[c.output])
-            {
-                Some(a) => a.degree = a.degree.max(degree),
-                None => fired.push(Activated {
-                    term: c.term,
-                    degree,
-                    implication: block.implication,
-                }),
-            }
+            self.add_fired(c.output, c.term, degree, block.implication, state);
+        }
+    }
+
+    /// Records that `term` of output `o` fired with `degree`, merged into an earlier entry of the same term
+    /// where the output merges (see `merges`).
+    #[inline]
+    fn add_fired(
+        &self,
+        o: usize,
+        term: usize,
+        degree: f64,
+        implication: Option<TNorm>,
+        state: &mut EngineState,
+    ) {
+        let fired = &mut state.fired[o];
+        let same = |a: &&mut Activated| a.term == term && a.implication == implication;
+        match fired.iter_mut().find(same).filter(|_| self.merges[o]) {
+            Some(a) => a.degree = a.degree.max(degree),
+            None => fired.push(Activated {
+                term,
+                degree,
+                implication,
+            }),
         }
     }
 
@@ -485,6 +497,19 @@ impl Engine {
             linear: self.linear[o].as_ref(),
         };
         fuzzy.defuzzify(self.mode)
+    }
+}
+
+/// `T(d[a0], d[a1], ...)` folded left to right, with the two common T-norms specialised: the degrees of
+/// indexed rules are in [0, 1] and never NaN, so plain comparisons give fuzzylite's values.
+#[inline]
+fn conjoin(and: TNorm, atoms: &[u32], degrees: &[f64]) -> f64 {
+    let first = degrees[atoms[0] as usize];
+    let rest = atoms[1..].iter().map(|&i| degrees[i as usize]);
+    match and {
+        TNorm::Min => rest.fold(first, |acc, d| if d < acc { d } else { acc }),
+        TNorm::Product => rest.fold(first, |acc, d| acc * d),
+        t => rest.fold(first, |acc, d| t.apply(acc, d)),
     }
 }
 

@@ -35,8 +35,14 @@ pub(crate) struct SparseIndex {
     groups: Vec<Group>,
     /// Rules not in any group, ascending.
     always: Vec<u32>,
-    /// Per rule, the flat degree indices of its conjunction (for grouped rules), else empty.
-    pub atoms: Vec<Vec<u32>>,
+    /// Per rule, contiguous (the rules themselves are scattered on the heap and would miss the cache):
+    /// the flat degree indices of its conjunction (empty when not indexable) as `atoms[starts[r]..starts[r + 1]]`,
+    atom_starts: Vec<u32>,
+    atoms: Vec<u32>,
+    /// its weight,
+    weights: Vec<f64>,
+    /// and its only conclusion `(output, term)` when it has one without hedges.
+    simple: Vec<Option<(u32, u32)>>,
 }
 
 /// True when a term's degree is in [0, 1] and depends on x only, so a zero degree annihilates a conjunction.
@@ -72,16 +78,16 @@ impl SparseIndex {
     pub fn new(rules: &[EngineRule], inputs: &[EngineInput], offsets: &[usize]) -> Self {
         let mut groups: Vec<(Vec<usize>, Vec<Member>)> = Vec::new();
         let mut always = Vec::new();
-        let mut atoms = vec![Vec::new(); rules.len()];
+        let mut atom_starts = vec![0u32];
+        let mut atoms = Vec::new();
         for (r, rule) in rules.iter().enumerate() {
             let Some(props) = plain_conjunction(rule, inputs) else {
                 always.push(r as u32);
+                atom_starts.push(atoms.len() as u32);
                 continue;
             };
-            atoms[r] = props
-                .iter()
-                .map(|&(v, t)| (offsets[v] + t) as u32)
-                .collect();
+            atoms.extend(props.iter().map(|&(v, t)| (offsets[v] + t) as u32));
+            atom_starts.push(atoms.len() as u32);
             let mut vars: Vec<usize> = props.iter().map(|p| p.0).collect();
             vars.sort_unstable();
             match groups.iter_mut().find(|g| g.0 == vars) {
@@ -100,8 +106,29 @@ impl SparseIndex {
         Self {
             groups: built,
             always,
+            atom_starts,
             atoms,
+            weights: rules.iter().map(|r| r.weight).collect(),
+            simple: rules.iter().map(simple_conclusion).collect(),
         }
+    }
+
+    /// The flat degree indices of rule `r`'s conjunction, empty when it is not indexable.
+    #[inline]
+    pub fn atoms(&self, r: usize) -> &[u32] {
+        &self.atoms[self.atom_starts[r] as usize..self.atom_starts[r + 1] as usize]
+    }
+
+    /// Rule `r`'s weight.
+    #[inline]
+    pub fn weight(&self, r: usize) -> f64 {
+        self.weights[r]
+    }
+
+    /// Rule `r`'s only conclusion `(output, term)` when it has one without hedges.
+    #[inline]
+    pub fn simple(&self, r: usize) -> Option<(usize, usize)> {
+        self.simple[r].map(|(o, t)| (o as usize, t as usize))
     }
 
     /// True when indexing saves work (some rules are grouped).
@@ -126,6 +153,13 @@ impl SparseIndex {
         if ordered {
             out.sort_unstable();
         }
+    }
+}
+
+fn simple_conclusion(rule: &EngineRule) -> Option<(u32, u32)> {
+    match rule.conclusions.as_slice() {
+        [c] if c.hedges.is_empty() => Some((c.output as u32, c.term as u32)),
+        _ => None,
     }
 }
 

@@ -1,8 +1,12 @@
-//! The FuzzyLite Language (FLL): read and write fuzzylite's text format for Mamdani controllers.
+//! The FuzzyLite Language (FLL): read and write fuzzylite's text format.
 //!
+//! - [`import_engine`] reads any fuzzylite 6 engine into a fuzzylite-compatible
+//!   [`Engine`](crate::engine::Engine): every term kind, norm, hedge, activation method and defuzzifier,
+//!   parentheses and mixed `and`/`or` in rules, chained rules, disabled blocks and variables, lock-previous.
 //! - [`import`] reads an FLL engine into a [`MamdaniSystem`](crate::MamdaniSystem); anything `fuzzy` cannot
 //!   represent (other activation methods, hedges other than `not`, Takagi-Sugeno linear outputs, disabled
-//!   blocks, `lock-previous`, mixed `and`/`or` or parentheses in one antecedent) is a
+//!   blocks, `lock-previous`, mixed `and`/`or` or parentheses in one antecedent, a `WeightedAverage` over
+//!   `Ramp` or `Sigmoid` terms, which fuzzylite evaluates as Tsukamoto) is a
 //!   [`FuzzyError::Fll`](crate::FuzzyError::Fll) naming the line and column, never a panic.
 //! - [`export`] writes any Mamdani system as FLL that fuzzylite reads; `import(export(s))` gives `s` back,
 //!   except two equivalent forms FLL cannot tell apart: a one-atom `or` rule comes back as `and`, and a
