@@ -97,6 +97,7 @@ pub use membership::{MembershipFunction, MembershipKind, Vertices};
 pub use norms::{Aggregation, Implication, SNorm, TNorm};
 pub use output::{
     AggregatedOutput, DEFAULT_FALLBACK_RESOLUTION, Defuzzifier, FiredTerm, OutputVariable,
+    RAW_MOMENT_LIMIT,
 };
 pub use product::{MAX_PRODUCT_DIMENSIONS, Partition, ProductPartition};
 pub use product_rule_base::ProductRuleBase;

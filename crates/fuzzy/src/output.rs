@@ -8,6 +8,10 @@ use crate::membership::{MembershipFunction, MembershipKind};
 use crate::norms::{Aggregation, Implication};
 use crate::variable::{Term, check_terms};
 
+/// Largest range bound for which the exact centroid integrates `x mu(x)` in `x` itself (`x^2` times the
+/// area stays far below f64's limit); larger ranges integrate in the range's unit coordinate.
+pub const RAW_MOMENT_LIMIT: f64 = 1e100;
+
 /// Midpoint samples used for centroid-type defuzzifiers when a fired term is not piecewise linear.
 pub const DEFAULT_FALLBACK_RESOLUTION: usize = 1000;
 
@@ -361,26 +365,35 @@ impl AggregatedOutput<'_> {
     /// Centroid: exact for piecewise-linear terms, otherwise the midpoint rule with the variable's fallback
     /// resolution. A zero-area aggregate of fired singletons gives their strength-weighted mean.
     ///
-    /// The integrals are taken in the range's unit coordinate `u = (x - min) / (max - min)`, so they cannot
-    /// overflow however large the range (`x^2` would pass f64's limit near 1e154).
+    /// Beyond [`RAW_MOMENT_LIMIT`] the integrals are taken in the range's unit coordinate
+    /// `u = (x - min) / (max - min)`, so they cannot overflow (`x^2` passes f64's limit near 1e154); below it
+    /// in `x` itself, which keeps results bit-identical to the plain formula.
     pub fn centroid(&self) -> Option<f64> {
         let (min, max) = self.var.range();
-        let width = max - min;
+        let (origin, width) = if min.abs().max(max.abs()) > RAW_MOMENT_LIMIT {
+            (min, max - min)
+        } else {
+            (0.0, 1.0)
+        };
         let (mut area, mut moment) = (0.0, 0.0);
         let exact = self.for_each_piece(|p| {
-            let unit = Piece {
-                x0: (p.x0 - min) / width,
-                x1: (p.x1 - min) / width,
-                ..p
+            let p = if width == 1.0 && origin == 0.0 {
+                p
+            } else {
+                Piece {
+                    x0: (p.x0 - origin) / width,
+                    x1: (p.x1 - origin) / width,
+                    ..p
+                }
             };
-            area += unit.area();
-            moment += unit.moment();
+            area += p.area();
+            moment += p.moment();
         });
         if !exact {
             return self.sampled_centroid(self.var.fallback_resolution);
         }
         if area > 0.0 {
-            Some(self.clamp(min + width * (moment / area)))
+            Some(self.clamp(origin + width * (moment / area)))
         } else {
             self.point_masses().map(|(mean, _, _)| mean)
         }

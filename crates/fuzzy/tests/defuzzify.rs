@@ -457,3 +457,33 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn huge_ranges_give_the_scaled_centroid_not_nan() {
+    // The same triangles on [-1, 1] and scaled by 1e160: the centroid scales with them (x^2 would overflow
+    // near 1e154 if the moment were integrated in x).
+    let small = output(-1.0, 1.0, vec![tri(-1.0, -0.5, 0.0), tri(-0.2, 0.3, 1.0)]);
+    let s = 1e160;
+    let huge = output(
+        -s,
+        s,
+        vec![tri(-s, -0.5 * s, 0.0), tri(-0.2 * s, 0.3 * s, s)],
+    );
+    let f = fired(&[0.4, 0.9]);
+    let c = small
+        .aggregate(&f, MIN_MAX.0, MIN_MAX.1)
+        .centroid()
+        .unwrap();
+    let ch = huge.aggregate(&f, MIN_MAX.0, MIN_MAX.1).centroid().unwrap();
+    assert!(ch.is_finite(), "{ch}");
+    assert!((ch / s - c).abs() < 1e-12, "{} vs {c}", ch / s);
+    assert!(
+        OutputVariable::new(
+            "y",
+            -1e301,
+            1e301,
+            vec![Term::new("t", tri(-1.0, 0.0, 1.0))]
+        )
+        .is_err()
+    );
+}
