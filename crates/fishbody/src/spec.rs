@@ -44,7 +44,7 @@ pub struct RobotSpec {
     /// Span of the caudal fin (m), the `s` of Lighthill's added mass per length
     /// `m_v = (pi / 4) rho s^2`. Not in Table I; 0.08 m is about the body height (0.078 m), the size a
     /// lunate fin on this body has, and with it the thrust estimate balances a plausible drag at the
-    /// Table I top speed (shared REFERENCE.md, section 3).
+    /// Table I top speed (Lighthill's elongated-body thrust, see `docs/fishbody.md`).
     pub fin_span: f64,
 }
 

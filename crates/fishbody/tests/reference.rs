@@ -1,4 +1,5 @@
-//! The test vector of the shared REFERENCE.md, section 2, and the Table I defaults.
+//! An independently checked test vector of the paper's body wave (eqs. 1-2, section II-A) with the
+//! Table I tail, and the Table I defaults.
 
 use fishbody::{BodyWave, GaitTable, GaitTableConfig, RobotSpec, fit_links, row_phase};
 

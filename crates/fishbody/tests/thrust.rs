@@ -90,7 +90,7 @@ fn thrust_crosses_zero_near_and_below_the_wave_speed() {
 
 #[test]
 fn thrust_matches_the_reference_example() {
-    // REFERENCE.md section 3: s = 0.08 m, A_L = 0.04 m, f = 2 Hz, lambda = 0.4 m, U = 0.4 m/s, T ~ 0.24 N
+    // Lighthill's elongated-body thrust, textbook example: s = 0.08 m, A_L = 0.04 m, f = 2 Hz, lambda = 0.4 m, U = 0.4 m/s, T ~ 0.24 N
     // (the example leaves out the envelope slope). A pure linear envelope c1 x with c1 L = 0.04 m and
     // L = 1 m has A' = 0.04, a small correction.
     let wave = BodyWave::new(0.04, 0.0, 0.4, 2.0).unwrap();

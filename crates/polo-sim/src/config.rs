@@ -10,7 +10,8 @@ use crate::math::Vec2;
 /// The rectangular tank. Origin at its centre, +x toward the defender's (right) wall.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TankConfig {
-    /// Extent along x (m). Default 3.0 m, the competition field (shared REFERENCE.md, section 4).
+    /// Extent along x (m). Default 3.0 m, the field of URWPGSim2D, the robot-fish water polo
+    /// competition simulator (3.0 x 2.0 m).
     pub length: f64,
     /// Extent along y (m). Default 2.0 m.
     pub width: f64,
@@ -61,7 +62,7 @@ pub struct DiskConfig {
     /// Mass (kg). Default 0.15 kg: a floating puck of this radius with a 14 mm draft displaces 0.15 kg.
     pub mass: f64,
     /// Added mass for horizontal motion (kg). Default 0.15 kg, about `rho pi a^2 h` for a floating puck
-    /// (shared REFERENCE.md, section 3), so the disk moves like 0.30 kg.
+    /// (the textbook added mass of a floating disk), so the disk moves like 0.30 kg.
     pub added_mass: f64,
     /// Linear drag coefficient (N s/m). Default 0.18, with the quadratic 0.24 kg/m a deceleration of
     /// `0.6 v + 0.8 v^2` m/s^2: about 6 mm/s^2 near rest and 0.25 m/s^2 around 0.3 m/s, the coasting

@@ -1,5 +1,5 @@
-//! Calibration of the fish and disk against Table I of the paper and the competition figures
-//! (shared REFERENCE.md sections 1 and 4). Each test runs the full simulation, not the model's
+//! Calibration of the fish and disk against Table I of the paper (section II-A) and the figures of
+//! URWPGSim2D, the robot-fish water polo competition simulator. Each test runs the full simulation, not the model's
 //! closed-form predictions.
 
 use polo_sim::math::Vec2;

@@ -16,21 +16,6 @@ use serde::{Deserialize, Serialize};
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2, wrap_angle};
 
-/// Highest speed level of a gait command (tail at f_max).
-pub const MAX_SPEED_LEVEL: u8 = 15;
-/// Turn level of straight swimming.
-pub const STRAIGHT_TURN_LEVEL: u8 = 7;
-/// Turn level of the sharpest left turn.
-pub const SHARPEST_LEFT: u8 = 0;
-/// Turn level of the sharpest right turn.
-pub const SHARPEST_RIGHT: u8 = 14;
-
-/// The command that stops the tail and holds the rudder straight.
-pub const STOP: FishCommand = FishCommand {
-    speed_level: 0,
-    turn_level: STRAIGHT_TURN_LEVEL,
-};
-
 /// Gains, speeds and geometry of the primitive actions.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ActionConfig {
@@ -104,7 +89,7 @@ impl Default for ActionConfig {
     fn default() -> Self {
         Self {
             heading_gain: 20.0,
-            cruise_speed_level: MAX_SPEED_LEVEL,
+            cruise_speed_level: FishCommand::MAX_SPEED,
             min_speed_level: 6,
             slow_radius: 0.3,
             slow_turn_angle: PI / 2.0,
@@ -118,7 +103,7 @@ impl Default for ActionConfig {
             drive_heading_tolerance: 0.8,
             drive_min_behind: 0.15,
             push_lookahead: 0.3,
-            push_speed_level: MAX_SPEED_LEVEL,
+            push_speed_level: FishCommand::MAX_SPEED,
             shake_speed_level: 8,
             pat_speed_level: 10,
             pat_reach: 0.3,
@@ -172,9 +157,10 @@ impl ActionConfig {
             ("pat_speed_level", self.pat_speed_level),
         ];
         for (name, v) in levels {
-            if v > MAX_SPEED_LEVEL {
+            if v > FishCommand::MAX_SPEED {
                 return Err(StrategyError::InvalidConfig(format!(
-                    "action {name} must be at most {MAX_SPEED_LEVEL}, got {v}"
+                    "action {name} must be at most {}, got {v}",
+                    FishCommand::MAX_SPEED
                 )));
             }
         }
@@ -196,7 +182,7 @@ fn pose_is_finite(pose: &Pose) -> bool {
 /// frame) at `speed_level` (clamped to 0..=15).
 ///
 /// The turn level is proportional to the wrapped heading error (positive error turns left, toward
-/// lower levels), saturating at the sharpest turns. Non-finite input gives [`STOP`].
+/// lower levels), saturating at the sharpest turns. Non-finite input gives [`FishCommand::STOP`].
 pub fn steer(
     pose: &Pose,
     desired_heading: f64,
@@ -204,17 +190,17 @@ pub fn steer(
     cfg: &ActionConfig,
 ) -> FishCommand {
     if !pose_is_finite(pose) || !desired_heading.is_finite() {
-        return STOP;
+        return FishCommand::STOP;
     }
     let error = wrap_angle(desired_heading - pose.heading);
     let offset = (cfg.heading_gain * error).round().clamp(
-        -f64::from(STRAIGHT_TURN_LEVEL),
-        f64::from(STRAIGHT_TURN_LEVEL),
+        -f64::from(FishCommand::STRAIGHT_TURN),
+        f64::from(FishCommand::STRAIGHT_TURN),
     );
     // `offset` is an integer in [-7, 7], so the level is an integer in [0, 14].
-    let turn_level = (f64::from(STRAIGHT_TURN_LEVEL) - offset) as u8;
+    let turn_level = (f64::from(FishCommand::STRAIGHT_TURN) - offset) as u8;
     FishCommand {
-        speed_level: speed_level.min(MAX_SPEED_LEVEL),
+        speed_level: speed_level.min(FishCommand::MAX_SPEED),
         turn_level,
     }
 }
@@ -223,10 +209,10 @@ pub fn steer(
 ///
 /// Full cruise speed far away, slowing linearly inside `slow_radius` down to `min_speed_level`,
 /// and slowing to `turn_speed_level` while the heading error exceeds `slow_turn_angle` (a slower
-/// fish turns on a tighter circle). Non-finite input gives [`STOP`].
+/// fish turns on a tighter circle). Non-finite input gives [`FishCommand::STOP`].
 pub fn swim_to(pose: &Pose, target: Vec2, cfg: &ActionConfig) -> FishCommand {
     if !pose_is_finite(pose) || !target.is_finite() {
-        return STOP;
+        return FishCommand::STOP;
     }
     let to_target = target - pose.position;
     let distance = to_target.length();
@@ -412,16 +398,16 @@ pub fn should_shake_head(pose: &Pose, g: Vec2, beta: f64, cfg: &ActionConfig) ->
 /// Action 2: shake head, a sharp turn toward the disk at `shake_speed_level`.
 pub fn shake_head(pose: &Pose, disk: Vec2, cfg: &ActionConfig) -> FishCommand {
     if !pose_is_finite(pose) || !disk.is_finite() {
-        return STOP;
+        return FishCommand::STOP;
     }
     let to_disk = disk - pose.position;
     let error = wrap_angle(to_disk.y.atan2(to_disk.x) - pose.heading);
     FishCommand {
-        speed_level: cfg.shake_speed_level.min(MAX_SPEED_LEVEL),
+        speed_level: cfg.shake_speed_level.min(FishCommand::MAX_SPEED),
         turn_level: if error >= 0.0 {
-            SHARPEST_LEFT
+            FishCommand::SHARPEST_LEFT
         } else {
-            SHARPEST_RIGHT
+            FishCommand::SHARPEST_RIGHT
         },
     }
 }
@@ -459,18 +445,18 @@ pub fn tail_pat_helps(pose: &Pose, disk: Vec2, target: Vec2, cfg: &ActionConfig)
 /// into it.
 pub fn tail_pat(pose: &Pose, disk: Vec2, cfg: &ActionConfig) -> FishCommand {
     if !pose_is_finite(pose) || !disk.is_finite() {
-        return STOP;
+        return FishCommand::STOP;
     }
     let knock = pat_direction(pose, disk);
     let left = Vec2::from_angle(pose.heading).perp();
     // Turning left swings the tail to the right, and vice versa.
     let turn_level = if knock.dot(left) > 0.0 {
-        SHARPEST_RIGHT
+        FishCommand::SHARPEST_RIGHT
     } else {
-        SHARPEST_LEFT
+        FishCommand::SHARPEST_LEFT
     };
     FishCommand {
-        speed_level: cfg.pat_speed_level.min(MAX_SPEED_LEVEL),
+        speed_level: cfg.pat_speed_level.min(FishCommand::MAX_SPEED),
         turn_level,
     }
 }
@@ -490,16 +476,27 @@ mod tests {
     fn steer_turns_toward_the_desired_heading() {
         let cfg = ActionConfig::default();
         let p = pose(0.0, 0.0, 0.0);
-        assert_eq!(steer(&p, 0.0, 10, &cfg).turn_level, STRAIGHT_TURN_LEVEL);
-        assert_eq!(steer(&p, 1.0, 10, &cfg).turn_level, SHARPEST_LEFT);
-        assert_eq!(steer(&p, -1.0, 10, &cfg).turn_level, SHARPEST_RIGHT);
+        assert_eq!(
+            steer(&p, 0.0, 10, &cfg).turn_level,
+            FishCommand::STRAIGHT_TURN
+        );
+        assert_eq!(
+            steer(&p, 1.0, 10, &cfg).turn_level,
+            FishCommand::SHARPEST_LEFT
+        );
+        assert_eq!(
+            steer(&p, -1.0, 10, &cfg).turn_level,
+            FishCommand::SHARPEST_RIGHT
+        );
         // Proportional below saturation: 0.1 rad at 20 levels/rad is 2 levels left.
         assert_eq!(steer(&p, 0.1, 10, &cfg).turn_level, 5);
         assert_eq!(steer(&p, -0.1, 10, &cfg).turn_level, 9);
         // Error wraps: from heading 3.0 to -3.0 is a small left turn, not a big right one.
-        assert!(steer(&pose(0.0, 0.0, 3.0), -3.0, 10, &cfg).turn_level < STRAIGHT_TURN_LEVEL);
-        assert_eq!(steer(&p, 0.0, 99, &cfg).speed_level, MAX_SPEED_LEVEL);
-        assert_eq!(steer(&p, f64::NAN, 10, &cfg), STOP);
+        assert!(
+            steer(&pose(0.0, 0.0, 3.0), -3.0, 10, &cfg).turn_level < FishCommand::STRAIGHT_TURN
+        );
+        assert_eq!(steer(&p, 0.0, 99, &cfg).speed_level, FishCommand::MAX_SPEED);
+        assert_eq!(steer(&p, f64::NAN, 10, &cfg), FishCommand::STOP);
     }
 
     #[test]
@@ -519,11 +516,11 @@ mod tests {
         let p = pose(0.0, 0.0, 0.0);
         assert_eq!(
             shake_head(&p, Vec2::new(0.3, 0.1), &cfg).turn_level,
-            SHARPEST_LEFT
+            FishCommand::SHARPEST_LEFT
         );
         // Disk on the right, behind the centre: pat turns left so the tail swings right.
         let cmd = tail_pat(&p, Vec2::new(-0.1, -0.1), &cfg);
-        assert_eq!(cmd.turn_level, SHARPEST_LEFT);
+        assert_eq!(cmd.turn_level, FishCommand::SHARPEST_LEFT);
         // The knock (to the fish's right, -y) helps only a target toward -y.
         assert!(tail_pat_helps(
             &p,

@@ -9,7 +9,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use polo_sim::{FishCommand, Pose};
 use serde::{Deserialize, Serialize};
 
-use crate::actions::{STOP, steer, swim_to};
+use crate::actions::{steer, swim_to};
 use crate::attacker::{ActionKind, Decision, Pusher, PusherConfig};
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2, wrap_angle};
@@ -393,7 +393,7 @@ impl Defender {
             // The disk is nearer the gate than the defender: creeping toward it to face it would
             // push it in. Hold still and let the attacker take the risk.
             return Decision {
-                command: STOP,
+                command: FishCommand::STOP,
                 action: ActionKind::Idle,
                 region,
             };
@@ -405,7 +405,7 @@ impl Defender {
         let command = if wrap_angle(bearing - pose.heading).abs() > FACE_TOLERANCE {
             steer(pose, bearing, self.cfg.face_speed_level, &a)
         } else {
-            STOP
+            FishCommand::STOP
         };
         Decision {
             command,
@@ -444,7 +444,7 @@ impl Defender {
         let spot =
             self.gate_mouth + Vec2::new(self.cfg.park_offset.x, side * self.cfg.park_offset.y);
         if pose.position.distance(spot) <= self.cfg.guard_tolerance {
-            STOP
+            FishCommand::STOP
         } else {
             swim_to(pose, spot, &self.pusher.config().actions)
         }
@@ -477,7 +477,7 @@ mod tests {
         assert!((guard - Vec2::new(1.0, 0.0)).length() < 1e-12);
         let facing = d.act(&pose(1.0, 0.0, PI), disk).unwrap();
         assert_eq!(facing.action, ActionKind::Face);
-        assert_eq!(facing.command, STOP);
+        assert_eq!(facing.command, FishCommand::STOP);
         let turning = d.act(&pose(1.0, 0.0, 0.0), disk).unwrap();
         assert_eq!(turning.action, ActionKind::Face);
         assert_eq!(turning.command.speed_level, 6);
@@ -538,7 +538,7 @@ mod tests {
     fn a_parked_defender_goes_beside_the_gate_and_stops() {
         let d = defender();
         let spot = GATE + Vec2::new(-0.3, 0.8);
-        assert_eq!(d.park(&pose(spot.x, spot.y, 0.0)), STOP);
+        assert_eq!(d.park(&pose(spot.x, spot.y, 0.0)), FishCommand::STOP);
         assert!(d.park(&pose(1.0, 0.2, 0.0)).speed_level > 0);
     }
 

@@ -237,7 +237,7 @@ mod tests {
         let (lo1, hi1) = wilson_interval(50, 100, Z_95);
         let (lo2, hi2) = wilson_interval(500, 1000, Z_95);
         assert!(hi2 - lo2 < hi1 - lo1);
-        // REFERENCE.md: n = 1000 at p = 0.5 gives about +/- 3 points.
+        // Wilson score interval: n = 1000 at p = 0.5 gives about +/- 3 points.
         assert!((hi2 - lo2 - 0.062).abs() < 0.002);
     }
 

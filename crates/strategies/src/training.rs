@@ -154,9 +154,9 @@ impl TrainConfig {
     }
 }
 
-/// Centre of the defender's gate in a game (m, world frame).
+/// Centre of the defender's gate in a game (m, world frame): the arena's gate mouth.
 pub fn gate_centre(game: &GameConfig) -> Vec2 {
-    Vec2::new(0.5 * game.world.tank.length, 0.0)
+    polo_sim::Arena::new(&game.world).gate_mouth_center()
 }
 
 /// Game seed of trial `trial` of a run seeded `run_seed`: a SplitMix64 mix of both, reduced below

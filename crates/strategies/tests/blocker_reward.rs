@@ -1,7 +1,7 @@
 //! Reward signs on constructed situations (paper section IV-B, item 4).
 
 use glam::DVec2;
-use strategies::blocker::reward::blocking_point;
+use strategies::blocker::reward::scene_blocking_point;
 use strategies::blocker::{
     RewardConfig, RewardEvents, RewardScene, scene_reward, scene_reward_terms,
 };
@@ -159,7 +159,7 @@ fn closing_on_the_defender_is_shaped_and_cannot_be_farmed() {
     near.blocker = DVec2::new(0.0, 0.8);
     let events = RewardEvents::default();
     let closer = scene_reward_terms(&cfg, &far, &near, &events);
-    let point = blocking_point(&cfg, &far);
+    let point = scene_blocking_point(&cfg, &far);
     let expected =
         cfg.approach_defender * (far.blocker.distance(point) - near.blocker.distance(point));
     assert!(closer.approach_defender > 0.0);

@@ -3,8 +3,8 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use glam::DVec2;
+use polo_sim::Pose;
 use proptest::prelude::*;
-use strategies::blocker::state::PlanarPose;
 use strategies::blocker::{
     BLOCKER_ACTIONS, BlockerController, BlockerKind, HeadingAction, HeadingActionConfig,
     JOINT_STATES, Policy, ROBOT_STATES, StateConfig, StateEncoder,
@@ -86,11 +86,11 @@ fn a_robot_on_the_peaks_activates_one_state_fully() {
 fn inputs_are_taken_in_the_disk_frame() {
     // Disk at (1, 1) attacking a gate straight up: the frame's +x is world +y.
     let frame = DiskFrame::new(DVec2::new(1.0, 1.0), DVec2::new(1.0, 3.0)).unwrap();
-    let blocker = PlanarPose {
+    let blocker = Pose {
         position: DVec2::new(1.0, 1.5),
         heading: FRAC_PI_2,
     };
-    let defender = PlanarPose {
+    let defender = Pose {
         position: DVec2::new(0.5, 1.0),
         heading: -FRAC_PI_2,
     };
@@ -259,11 +259,11 @@ fn the_defender_frame_option_measures_the_blocker_from_the_defender() {
     use strategies::blocker::BlockerFrame;
     let frame = DiskFrame::new(DVec2::ZERO, DVec2::new(1.5, 0.0)).unwrap();
     // Defender at (1, 0) heading pi (toward the disk); blocker 0.5 m ahead of it, facing it.
-    let defender = PlanarPose {
+    let defender = Pose {
         position: DVec2::new(1.0, 0.0),
         heading: PI,
     };
-    let blocker = PlanarPose {
+    let blocker = Pose {
         position: DVec2::new(0.5, 0.0),
         heading: 0.0,
     };

@@ -4,19 +4,20 @@
 use std::str::FromStr;
 
 use fuzzy::SparseActivation;
-use polo_sim::{FishCommand, Observation, Pose};
+use polo_sim::{FishCommand, Observation};
 use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
 use rl::{Action, Activation, Learner, Transition};
 use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, steer, swim_to};
+use crate::blocker::blocking_point::{STEERING_BLOCK_AHEAD, blocking_point};
 use crate::blocker::controller::BlockerController;
 use crate::blocker::heading::{
     ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig,
 };
 use crate::blocker::policy::Policy;
-use crate::blocker::state::{PlanarPose, STATE_INPUTS, StateEncoder};
+use crate::blocker::state::{STATE_INPUTS, StateEncoder};
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
 use crate::game::{BLOCKER, BlockerBrain, DEFENDER};
@@ -96,12 +97,7 @@ pub fn observation_inputs(
     gate: Vec2,
 ) -> Result<[f64; STATE_INPUTS], StrategyError> {
     let frame = DiskFrame::new(obs.disk, gate)?;
-    let pose = |p: &Pose| PlanarPose {
-        position: p.position,
-        heading: p.heading,
-    };
-    let inputs =
-        encoder.inputs_in_frame(&frame, pose(&obs.fish[BLOCKER]), pose(&obs.fish[DEFENDER]));
+    let inputs = encoder.inputs_in_frame(&frame, obs.fish[BLOCKER], obs.fish[DEFENDER]);
     if inputs.iter().all(|v| v.is_finite()) {
         Ok(inputs)
     } else {
@@ -194,7 +190,7 @@ pub struct InterceptorConfig {
 impl Default for InterceptorConfig {
     fn default() -> Self {
         Self {
-            standoff: 0.45,
+            standoff: STEERING_BLOCK_AHEAD,
             swim: ActionConfig::default(),
         }
     }
@@ -223,7 +219,7 @@ impl InterceptorBlocker {
     /// The point the interceptor swims to (m, world frame).
     pub fn target(&self, obs: &Observation) -> Vec2 {
         let defender = obs.fish[DEFENDER];
-        defender.position + Vec2::from_angle(defender.heading) * self.config.standoff
+        blocking_point(defender.position, defender.heading, self.config.standoff)
     }
 }
 
@@ -256,8 +252,7 @@ pub fn command_toward(
         ActionReference::BlockingPoint => {
             let blocker = &obs.fish[BLOCKER];
             let defender = &obs.fish[DEFENDER];
-            let point =
-                defender.position + Vec2::from_angle(defender.heading) * heading.block_ahead;
+            let point = blocking_point(defender.position, defender.heading, heading.block_ahead);
             let to_point = point - blocker.position;
             let speed = swim_to(blocker, point, &heading.steering).speed_level;
             let bearing = if to_point.length_squared() > 0.0 {

@@ -20,19 +20,14 @@
 //! Either way a decision is held for [`HeadingActionConfig::hold_steps`] control steps (learning, random
 //! and learned brains alike).
 
+use polo_sim::FishCommand;
 use serde::{Deserialize, Serialize};
 
+use super::blocking_point::STEERING_BLOCK_AHEAD;
 use crate::error::StrategyError;
 
 /// Number of blocker actions.
 pub const BLOCKER_ACTIONS: usize = 5;
-
-/// Turn level meaning "straight ahead" (ARCHITECTURE.md).
-pub const STRAIGHT_TURN_LEVEL: u8 = 7;
-/// Largest turn level (sharpest right).
-pub const MAX_TURN_LEVEL: u8 = 14;
-/// Largest speed level.
-pub const MAX_SPEED_LEVEL: u8 = 15;
 
 /// One of the five fuzzy heading changes of Fig. 9.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -144,7 +139,7 @@ pub struct HeadingActionConfig {
 }
 
 fn default_block_ahead() -> f64 {
-    0.45
+    STEERING_BLOCK_AHEAD
 }
 
 impl Default for HeadingActionConfig {
@@ -153,7 +148,7 @@ impl Default for HeadingActionConfig {
             reference: ActionReference::BlockingPoint,
             block_ahead: default_block_ahead(),
             steering: crate::actions::ActionConfig::default(),
-            speed_level: MAX_SPEED_LEVEL,
+            speed_level: FishCommand::MAX_SPEED,
             sharpest_change: std::f64::consts::FRAC_PI_2,
             hold_steps: 15,
         }
@@ -163,10 +158,11 @@ impl Default for HeadingActionConfig {
 impl HeadingActionConfig {
     /// Checks the speed level and that the sharpest change is finite and positive.
     pub fn validate(&self) -> Result<(), StrategyError> {
-        if self.speed_level > MAX_SPEED_LEVEL {
+        if self.speed_level > FishCommand::MAX_SPEED {
             return Err(StrategyError::InvalidConfig(format!(
-                "blocker speed_level {} exceeds {MAX_SPEED_LEVEL}",
-                self.speed_level
+                "blocker speed_level {} exceeds {}",
+                self.speed_level,
+                FishCommand::MAX_SPEED
             )));
         }
         if !(self.sharpest_change.is_finite() && self.sharpest_change > 0.0) {
@@ -194,10 +190,10 @@ impl HeadingActionConfig {
     /// A non-finite change gives straight ahead.
     pub fn turn_level(&self, heading_change: f64) -> u8 {
         if !heading_change.is_finite() {
-            return STRAIGHT_TURN_LEVEL;
+            return FishCommand::STRAIGHT_TURN;
         }
-        let straight = f64::from(STRAIGHT_TURN_LEVEL);
+        let straight = f64::from(FishCommand::STRAIGHT_TURN);
         let level = straight - (straight * heading_change / self.sharpest_change).round();
-        level.clamp(0.0, f64::from(MAX_TURN_LEVEL)) as u8
+        level.clamp(0.0, f64::from(FishCommand::SHARPEST_RIGHT)) as u8
     }
 }

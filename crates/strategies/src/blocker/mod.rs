@@ -1,6 +1,8 @@
 //! The blocker, the learned role of the offence (paper section IV).
 //!
 //! - [`state`]: blocker and defender in the disk frame, fuzzified into 72 x 72 = 5184 joint states.
+//! - [`blocking_point`]: the defender's blocking point, which the reward, the heading actions and the
+//!   interceptor aim at.
 //! - [`heading`]: the five fuzzy heading changes SHARP-LEFT .. SHARP-RIGHT and their gait commands.
 //! - [`reward`]: the reinforcement signal of section IV-B item 4 ([`RewardConfig`], [`step_reward`]).
 //! - [`controller`]: the Mamdani min + centroid controller built from the learned greedy actions.
@@ -9,6 +11,7 @@
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
 
+pub mod blocking_point;
 pub mod brains;
 pub mod controller;
 pub mod heading;
@@ -16,6 +19,7 @@ pub mod policy;
 pub mod reward;
 pub mod state;
 
+pub use blocking_point::{REWARD_BLOCK_AHEAD, STEERING_BLOCK_AHEAD, blocking_point};
 pub use brains::{
     BlockerKind, ControllerBlocker, IdleBlocker, InterceptorBlocker, InterceptorConfig,
     LearningBlocker, RandomBlocker, Variant, command_for, command_toward, make_brain,

@@ -14,6 +14,9 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use super::blocking_point::{REWARD_BLOCK_AHEAD, blocking_point};
+use crate::frame::wrap_angle;
+
 /// Magnitudes and geometric thresholds of the blocker's reward.
 ///
 /// Defaults are chosen so that a goal outweighs any single shaping term, while the shaping terms are
@@ -72,7 +75,7 @@ impl Default for RewardConfig {
             hold_distance: 0.28,
             goal: 5.0,
             approach_defender: 0.5,
-            block_ahead: 0.4,
+            block_ahead: REWARD_BLOCK_AHEAD,
             blocker_touches_disk: -0.05,
         }
     }
@@ -202,8 +205,8 @@ pub fn scene_reward_terms(
     if events.goal {
         terms.goal = cfg.goal;
     }
-    let closed = before.blocker.distance(blocking_point(cfg, before))
-        - after.blocker.distance(blocking_point(cfg, after));
+    let closed = before.blocker.distance(scene_blocking_point(cfg, before))
+        - after.blocker.distance(scene_blocking_point(cfg, after));
     terms.approach_defender = cfg.approach_defender * closed;
     if events.blocker_touched_disk {
         terms.blocker_touches_disk = cfg.blocker_touches_disk;
@@ -221,10 +224,9 @@ pub fn scene_reward(
     scene_reward_terms(cfg, before, after, events).total()
 }
 
-/// The point `block_ahead` in front of the defender's centre along its heading (m, world frame).
-pub fn blocking_point(cfg: &RewardConfig, scene: &RewardScene) -> DVec2 {
-    let (sin, cos) = scene.defender_heading.sin_cos();
-    scene.defender + DVec2::new(cos, sin) * cfg.block_ahead
+/// The scene's [`blocking_point`] at the reward's distance `block_ahead` (m, world frame).
+pub fn scene_blocking_point(cfg: &RewardConfig, scene: &RewardScene) -> DVec2 {
+    blocking_point(scene.defender, scene.defender_heading, cfg.block_ahead)
 }
 
 /// True when the blocker's path during the step crosses the segment from the defender to the disk.
@@ -270,18 +272,6 @@ fn bearing_error(scene: &RewardScene) -> f64 {
     }
     let bearing = to_disk.y.atan2(to_disk.x);
     wrap_angle(bearing - scene.defender_heading).abs()
-}
-
-/// Wraps an angle (rad) to (-pi, pi].
-fn wrap_angle(angle: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let mut a = angle % TAU;
-    if a <= -PI {
-        a += TAU;
-    } else if a > PI {
-        a -= TAU;
-    }
-    a
 }
 
 /// The reward scene of a snapshot: true positions and headings (the reward is computed by the game from

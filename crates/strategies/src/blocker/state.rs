@@ -16,6 +16,7 @@
 use fuzzy::{
     CircularPartition, Partition, ProductPartition, RuspiniPartition, SparseActivation, TNorm,
 };
+use polo_sim::Pose;
 use serde::{Deserialize, Serialize};
 
 use crate::error::StrategyError;
@@ -72,15 +73,6 @@ pub enum BlockerFrame {
     Defender,
 }
 
-/// Pose of one robot as the state encoder needs it: world position (m) and heading (rad).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlanarPose {
-    /// Centre in the world frame, m.
-    pub position: Vec2,
-    /// Heading in the world frame, rad counter-clockwise from +x.
-    pub heading: f64,
-}
-
 /// Fuzzifies (blocker, defender) into the 5184 joint states.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StateEncoder {
@@ -116,11 +108,7 @@ impl StateEncoder {
     }
 
     /// The six disk-frame inputs (m, m, rad, m, m, rad) of a blocker and a defender.
-    pub fn inputs(
-        frame: &DiskFrame,
-        blocker: PlanarPose,
-        defender: PlanarPose,
-    ) -> [f64; STATE_INPUTS] {
+    pub fn inputs(frame: &DiskFrame, blocker: Pose, defender: Pose) -> [f64; STATE_INPUTS] {
         let b = frame.to_local(blocker.position);
         let d = frame.to_local(defender.position);
         [
@@ -138,8 +126,8 @@ impl StateEncoder {
     pub fn inputs_in_frame(
         &self,
         frame: &DiskFrame,
-        blocker: PlanarPose,
-        defender: PlanarPose,
+        blocker: Pose,
+        defender: Pose,
     ) -> [f64; STATE_INPUTS] {
         let mut inputs = Self::inputs(frame, blocker, defender);
         if self.config.frame == BlockerFrame::Defender {
