@@ -30,6 +30,7 @@ mod model;
 mod narrowphase;
 mod recording;
 mod state;
+mod substep;
 mod tail;
 mod world;
 

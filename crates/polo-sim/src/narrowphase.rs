@@ -80,6 +80,18 @@ impl FishFrame {
         frame
     }
 
+    /// The five circles `(centre, radius)` (m) that keep the fish out of the walls after a sub-step: both
+    /// ends of the head, then the back joint of each link.
+    pub fn wall_circles(&self) -> [(Vec2, f64); 5] {
+        [
+            (self.a[0], self.radius[0]),
+            (self.b[0], self.radius[0]),
+            (self.b[1], self.radius[1]),
+            (self.b[2], self.radius[2]),
+            (self.b[3], self.radius[3]),
+        ]
+    }
+
     /// Own velocity (m/s, world) of tail joint `k` over the sub-step. Loaded servos are slower than
     /// free ones, so it is capped at the tail speed.
     #[inline]

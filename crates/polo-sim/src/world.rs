@@ -9,21 +9,18 @@ use serde::{Deserialize, Serialize};
 use crate::arena::Arena;
 use crate::command::FishCommand;
 use crate::config::WorldConfig;
-use crate::contact::{ContactKind, ContactSolver, DISK, STATIC, SolverBody};
+use crate::contact::{ContactSolver, DISK};
 use crate::disk::DiskBody;
 use crate::disturbance::{observe, ou_coefficients, ou_stationary, ou_step};
 use crate::error::SimError;
 use crate::event::{Event, EventFlags};
-use crate::fish::{FishBody, FishGeometry, TAIL_POINTS, Thrust};
+use crate::fish::{FishBody, FishGeometry};
 use crate::hydro::FishCoefficients;
 use crate::math::Vec2;
 use crate::model::{Model, stream_seed};
-use crate::narrowphase::{FishFrame, Scene, clear_beyond_slop, wall_escape};
+use crate::narrowphase::FishFrame;
 use crate::state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
-
-/// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
-/// bounds how far a tail tip can move in one sub-step.
-const MAX_YAW_RATE: f64 = 10.0;
+use crate::substep;
 
 /// What one control step produced (Gym terms).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -351,7 +348,8 @@ impl World {
         flags.goal
     }
 
-    /// One physics sub-step of `config.physics.dt`, accumulating events into `flags`.
+    /// One physics sub-step of `config.physics.dt`, accumulating events into `flags`: the phases of
+    /// [`crate::substep`] in order.
     fn advance(&mut self, flags: &mut EventFlags) {
         let World {
             model,
@@ -359,129 +357,34 @@ impl World {
             solver,
             frames,
         } = self;
-        let Model {
-            config,
-            coefficients,
-            geometry,
-            arena,
-            thrust,
-            tail,
-            hydro,
-            phase_steps,
-            deflections,
-            reject_limits,
-            ..
-        } = &**model;
-        let inv_dt = 1.0 / config.physics.dt;
-        let tail_speed = config.contact.tail_contact_speed;
-        let dt = config.physics.dt;
-        let max_deflection_step = config.hydro.deflection_rate * dt;
-        let mut tail_next = [[Vec2::ZERO; TAIL_POINTS]; 3];
-        let mut phase_next = [0.0; 3];
-        for (i, fish) in state.fish.iter_mut().enumerate() {
-            let speed = fish.command.speed_level as usize;
-            let target = deflections[fish.command.turn_level as usize];
-            let deflection = fish.deflection
-                + (target - fish.deflection).clamp(-max_deflection_step, max_deflection_step);
-            fish.set_deflection(deflection, tail);
-            let curve = thrust[speed];
-            let force = Thrust {
-                a: curve.a,
-                b: curve.b,
-            };
-            fish.apply_hydrodynamics(hydro, force);
-            // As `GaitTable::advance_phase`, with the per-level phase step precomputed.
-            phase_next[i] = fishbody::wrap_phase(fish.phase + phase_steps[speed]);
-            tail_next[i] = tail.shape(phase_next[i], &fish.deflection_axes);
-        }
-        state.disk.apply_drag(&config.disk, dt);
-        let scene = Scene {
-            arena,
-            contact: &config.contact,
-            geometry,
-            disk_radius: config.disk.radius,
-            dt,
-            limits: reject_limits,
-        };
-        let disk_position = state.disk.position;
-        let bounds = state
-            .fish
-            .each_ref()
-            .map(|f| f.position + f.fwd * geometry.bound_offset);
-        for (i, fish) in state.fish.iter().enumerate() {
-            // A fish clear of everything makes no contact: its frame needs only the bound.
-            if !scene.fish_needs_frame(i, &bounds, disk_position) {
-                frames[i].bound = bounds[i];
-                continue;
-            }
-            // Contacts use the start-of-step geometry with the velocities the forces just produced.
-            frames[i].fill(fish, &tail_next[i], inv_dt, tail_speed, geometry);
-        }
-
-        load_solver_bodies(solver, state, coefficients, &config.disk);
-        solver.contacts.clear();
-        for (i, frame) in frames.iter().enumerate() {
-            scene.fish_disk(solver, i, frame, disk_position);
-        }
-        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
-            scene.fish_fish(solver, i, &frames[i], j, &frames[j]);
-        }
-        for (i, frame) in frames.iter().enumerate() {
-            scene.fish_walls(solver, i, frame);
-        }
-        scene.disk_walls(solver, disk_position);
-        let shift = if solver.contacts.is_empty() {
-            [Vec2::ZERO; 5]
-        } else {
-            solver.solve(config.contact.iterations);
-            record_events(solver, flags);
-            solver.position_corrections(dt, config.contact.position_correction, config.contact.slop)
-        };
-
-        // Integrate positions with the solved velocities.
-        let max_speed = config.physics.max_speed;
-        for (i, fish) in state.fish.iter_mut().enumerate() {
-            let body = &solver.bodies[i];
-            fish.velocity = body.v.clamp_length_max(max_speed);
-            fish.yaw_rate = body.w.clamp(-MAX_YAW_RATE, MAX_YAW_RATE);
-            fish.position += fish.velocity * dt + shift[i];
-            fish.turn_by(fish.yaw_rate * dt);
-            fish.phase = phase_next[i];
-            fish.tail = tail_next[i];
-        }
-        let slop = config.contact.slop;
-        let radii = [
-            geometry.head_radius,
-            geometry.link_radii[0],
-            geometry.link_radii[1],
-            geometry.link_radii[2],
-        ];
-        for fish in &mut state.fish {
-            let bound = fish.position + fish.fwd * geometry.bound_offset;
-            if !clear_beyond_slop(arena, bound, geometry.bound_radius, slop) {
-                let (fwd, left) = fish.axes();
-                let at = |p: Vec2| fish.position + fwd * p.x + left * p.y;
-                let reach = geometry.head_half - geometry.head_radius;
-                let circles = [
-                    (fish.position + fwd * reach, radii[0]),
-                    (fish.position - fwd * reach, radii[0]),
-                    (at(fish.tail[1]), radii[1]),
-                    (at(fish.tail[2]), radii[2]),
-                    (at(fish.tail[3]), radii[3]),
-                ];
-                fish.position += wall_escape(arena, &arena.fish_walls, &circles, slop);
-            }
-        }
-        let disk = &mut state.disk;
-        disk.velocity = solver.bodies[DISK].v.clamp_length_max(max_speed);
-        disk.position += disk.velocity * dt + shift[DISK];
-        let r = config.disk.radius;
-        if !clear_beyond_slop(arena, disk.position, r, slop) {
-            disk.position += wall_escape(arena, &arena.disk_walls, &[(disk.position, r)], slop);
-        }
+        let model: &Model = model;
+        let next = substep::drive_fish(model, &mut state.fish);
+        state
+            .disk
+            .apply_drag(&model.config.disk, model.config.physics.dt);
+        let scene = substep::scene(model);
+        substep::fill_frames(
+            model,
+            &scene,
+            &state.fish,
+            state.disk.position,
+            &next,
+            frames,
+        );
+        let shift = substep::solve_contacts(
+            model,
+            &scene,
+            &state.fish,
+            &state.disk,
+            frames,
+            solver,
+            flags,
+        );
+        substep::move_fish(model, &mut state.fish, solver, &shift, &next);
+        substep::push_fish_out_of_walls(model, &mut state.fish);
+        substep::move_disk(model, &mut state.disk, solver, shift[DISK]);
         state.substeps_done += 1;
-        let tolerance = 2.0 * config.contact.slop;
-        if arena.circle_in_pocket(disk.position, config.disk.radius, tolerance) {
+        if substep::disk_in_pocket(model, &state.disk) {
             flags.goal = true;
         }
     }
@@ -552,59 +455,6 @@ impl World {
             fish.refresh_deflection(&world.model.tail);
         }
         Ok(world)
-    }
-}
-
-/// Loads the fish and the disk into the solver (the static world is body `STATIC`).
-fn load_solver_bodies(
-    solver: &mut ContactSolver,
-    state: &WorldState,
-    c: &FishCoefficients,
-    disk: &crate::config::DiskConfig,
-) {
-    // The same inverses for every fish: divide once.
-    let (inv_m11, inv_m22, inv_i) = (1.0 / c.m11, 1.0 / c.m22, 1.0 / c.i33);
-    for (body, fish) in solver.bodies.iter_mut().zip(&state.fish) {
-        *body = SolverBody {
-            x: fish.position,
-            v: fish.velocity,
-            w: fish.yaw_rate,
-            fwd: fish.fwd,
-            inv_m11,
-            inv_m22,
-            inv_i,
-        };
-    }
-    let inv_disk = 1.0 / disk.effective_mass();
-    solver.bodies[DISK] = SolverBody {
-        x: state.disk.position,
-        v: state.disk.velocity,
-        w: 0.0,
-        fwd: Vec2::X,
-        inv_m11: inv_disk,
-        inv_m22: inv_disk,
-        inv_i: 0.0,
-    };
-    solver.bodies[STATIC] = SolverBody {
-        fwd: Vec2::X,
-        ..SolverBody::default()
-    };
-}
-
-/// Events of the solved contacts of one sub-step.
-fn record_events(solver: &ContactSolver, flags: &mut EventFlags) {
-    for contact in &solver.contacts {
-        match contact.kind {
-            ContactKind::FishDisk { fish, segment } if contact.touching() => {
-                flags.disk_touch[fish] |= 1 << segment;
-            }
-            ContactKind::FishFish { a, b } if contact.touching() => {
-                flags.fish_contact |= EventFlags::pair_bit(a, b);
-            }
-            ContactKind::DiskWall if contact.impact() => flags.hit_wall = true,
-            ContactKind::DiskPost if contact.impact() => flags.hit_post = true,
-            _ => {}
-        }
     }
 }
 
