@@ -46,7 +46,7 @@ pub use match_replay::{
     CONTACT_MERGE_STEPS, PLAYER_NAMES, describe_event, play_by_play, recording_events,
     scene_from_recording,
 };
-pub use replay::{FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene, replay_html};
+pub use replay::{FishStyle, ReplayEvent, ReplayFish, ReplayScene, ReplayStep, replay_html};
 pub use run_files::{FIG14_FILE, FIG15_FILE, TRIALS_CSV_FILE, write_learning_curves};
 pub use svg::xml_escape;
 pub use table::{Table, csv_field};

@@ -2,7 +2,7 @@
 
 use polo_sim::{Event, Recording, Segment};
 
-use super::{FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene, ReportError};
+use super::{FishStyle, ReplayEvent, ReplayFish, ReplayScene, ReplayStep, ReportError};
 
 /// Player names by fish index (0 attacker, 1 blocker, 2 defender).
 pub const PLAYER_NAMES: [&str; 3] = ["attacker", "blocker", "defender"];
@@ -81,7 +81,7 @@ fn contact_key(event: &Event) -> Event {
 /// The per-step events of a recording, `(step, event)` in order.
 pub fn recording_events(recording: &Recording) -> Vec<(u32, Event)> {
     recording
-        .frames
+        .steps
         .iter()
         .flat_map(|f| f.events.iter().map(move |e| (f.step, *e)))
         .collect()
@@ -95,9 +95,9 @@ pub fn scene_from_recording(
     result: &str,
 ) -> Result<ReplayScene, ReportError> {
     let first = recording
-        .frames
+        .steps
         .first()
-        .ok_or_else(|| ReportError::InvalidInput("the recording has no frames".into()))?;
+        .ok_or_else(|| ReportError::InvalidInput("the recording has no steps".into()))?;
     let [length, width] = recording.tank;
     let [gate_width, gate_depth, _post_radius] = recording.gate;
     let fish = (0..3)
@@ -114,16 +114,16 @@ pub fn scene_from_recording(
         })
         .collect();
     let point = |p: [f32; 2]| [f64::from(p[0]), f64::from(p[1])];
-    let frames = recording
-        .frames
+    let steps = recording
+        .steps
         .iter()
-        .map(|frame| ReplayFrame {
+        .map(|frame| ReplayStep {
             step: frame.step,
             disk: point(frame.disk),
             fish: frame
                 .fish
                 .iter()
-                .map(|f| FishFrame {
+                .map(|f| ReplayFish {
                     position: point(f.position),
                     heading: f64::from(f.heading),
                     tail: f.tail.iter().map(|p| point(*p)).collect(),
@@ -141,9 +141,9 @@ pub fn scene_from_recording(
             0.5 * gate_width,
         ],
         disk_radius: recording.disk_radius,
-        dt: recording.frame_period,
+        dt: recording.step_period,
         fish,
-        frames,
+        steps,
         events: play_by_play(&recording_events(recording)),
         result: result.into(),
         autoplay: true,

@@ -23,7 +23,7 @@ pub struct FishStyle {
 
 /// One fish in one frame, in the world frame.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FishFrame {
+pub struct ReplayFish {
     /// Pose point, m.
     pub position: [f64; 2],
     /// Heading, rad, counter-clockwise from +x.
@@ -34,13 +34,13 @@ pub struct FishFrame {
 
 /// Everything drawn at one control step.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ReplayFrame {
+pub struct ReplayStep {
     /// Control step number.
     pub step: u32,
     /// Disk centre, m.
     pub disk: [f64; 2],
     /// One entry per fish of the scene, in the scene's order.
-    pub fish: Vec<FishFrame>,
+    pub fish: Vec<ReplayFish>,
 }
 
 /// Something worth telling in the play-by-play, at a step.
@@ -52,7 +52,7 @@ pub struct ReplayEvent {
     pub text: String,
 }
 
-/// A recorded match ready to be drawn: the arena, the fish styles, the frames and the events.
+/// A recorded match ready to be drawn: the arena, the fish styles, the steps and the events.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplayScene {
     /// Page title.
@@ -63,12 +63,12 @@ pub struct ReplayScene {
     pub gate: [f64; 4],
     /// Disk radius, m.
     pub disk_radius: f64,
-    /// Time between frames, s (the control period).
+    /// Time between steps, s (the control period).
     pub dt: f64,
     /// Drawing style of each fish.
     pub fish: Vec<FishStyle>,
-    /// The frames in step order.
-    pub frames: Vec<ReplayFrame>,
+    /// The recorded steps in step order (each drawn as one animation frame).
+    pub steps: Vec<ReplayStep>,
     /// Play-by-play events in step order.
     pub events: Vec<ReplayEvent>,
     /// One-line result shown at the last frame, e.g. "goal at step 812".
@@ -78,12 +78,12 @@ pub struct ReplayScene {
 }
 
 impl ReplayScene {
-    /// Checks the scene is drawable: frames present, every number finite, positive sizes, one pose per fish,
+    /// Checks the scene is drawable: steps present, every number finite, positive sizes, one pose per fish,
     /// colours of the form `#rgb` / `#rrggbb`.
     pub fn validate(&self) -> Result<(), ReportError> {
         let bad = |msg: String| Err(ReportError::InvalidInput(msg));
-        if self.frames.is_empty() {
-            return bad("replay has no frames".into());
+        if self.steps.is_empty() {
+            return bad("replay has no steps".into());
         }
         if self.fish.is_empty() {
             return bad("replay has no fish".into());
@@ -119,7 +119,7 @@ impl ReplayScene {
                 return bad("fish nose offset and width must be positive".into());
             }
         }
-        for frame in &self.frames {
+        for frame in &self.steps {
             if frame.fish.len() != self.fish.len() {
                 return bad(format!(
                     "frame at step {} has {} fish, the scene has {}",
@@ -148,7 +148,7 @@ impl ReplayScene {
     /// positions rounded to 0.1 mm and angles to 1e-4 rad.
     pub fn to_js_literal(&self) -> Result<String, ReportError> {
         self.validate()?;
-        let mut js = String::with_capacity(self.frames.len() * 40 * (1 + 4 * self.fish.len()));
+        let mut js = String::with_capacity(self.steps.len() * 40 * (1 + 4 * self.fish.len()));
         js.push('{');
         let _ = write!(
             js,
@@ -188,7 +188,7 @@ impl ReplayScene {
             let _ = write!(js, "[{},{}]", event.step, js_string(&event.text));
         }
         js.push_str("],\"frames\":[\n");
-        for (i, frame) in self.frames.iter().enumerate() {
+        for (i, frame) in self.steps.iter().enumerate() {
             if i > 0 {
                 js.push_str(",\n");
             }
@@ -220,7 +220,7 @@ impl ReplayScene {
 }
 
 /// The replay as one self-contained HTML page: a canvas, play/pause, a step slider, a speed choice and the
-/// recent events; the frames and the player script are inline, nothing is fetched.
+/// recent events; the steps and the player script are inline, nothing is fetched.
 ///
 /// After each drawn frame the page sets `<body data-frames-drawn="N">`, which tests read back.
 pub fn replay_html(scene: &ReplayScene) -> Result<String, ReportError> {
@@ -361,11 +361,11 @@ mod tests {
     #[test]
     fn invalid_scenes_are_rejected() {
         let mut scene = demo_scene(3);
-        scene.frames[1].fish[0].heading = f64::NAN;
+        scene.steps[1].fish[0].heading = f64::NAN;
         assert!(replay_html(&scene).is_err());
 
         let mut scene = demo_scene(3);
-        scene.frames[2].fish.pop();
+        scene.steps[2].fish.pop();
         assert!(replay_html(&scene).is_err());
 
         let mut scene = demo_scene(3);

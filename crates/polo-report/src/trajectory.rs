@@ -51,10 +51,10 @@ pub fn trajectory_svg(scene: &ReplayScene) -> Result<String, ReportError> {
         num((g[3] - g[1]) * PX_PER_M, 1)
     );
 
-    let disk_path: Vec<[f64; 2]> = scene.frames.iter().map(|f| f.disk).collect();
+    let disk_path: Vec<[f64; 2]> = scene.steps.iter().map(|f| f.disk).collect();
     write_path(&mut svg, &disk_path, DISK_COLOUR, true, &px, &py);
     for (i, style) in scene.fish.iter().enumerate() {
-        let path: Vec<[f64; 2]> = scene.frames.iter().map(|f| f.fish[i].position).collect();
+        let path: Vec<[f64; 2]> = scene.steps.iter().map(|f| f.fish[i].position).collect();
         write_path(&mut svg, &path, &style.colour, false, &px, &py);
     }
 
@@ -143,7 +143,7 @@ mod tests {
     #[test]
     fn invalid_scene_is_an_error() {
         let mut scene = demo_scene(3);
-        scene.frames[0].disk[0] = f64::INFINITY;
+        scene.steps[0].disk[0] = f64::INFINITY;
         assert!(trajectory_svg(&scene).is_err());
     }
 }

@@ -11,7 +11,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use polo_report::{
-    FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene, replay_html, scene_from_recording,
+    FishStyle, ReplayEvent, ReplayFish, ReplayScene, ReplayStep, replay_html, scene_from_recording,
     write_atomic,
 };
 use strategies::blocker::{BlockerKind, make_brain};
@@ -176,7 +176,7 @@ fn check_scene_in_browser(tag: &str, scene: &ReplayScene) {
         .parse()
         .unwrap();
     assert!(
-        frame > 0 && frame < scene.frames.len(),
+        frame > 0 && frame < scene.steps.len(),
         "playback advanced to frame {frame}"
     );
     std::fs::remove_dir_all(&dir).unwrap();

@@ -23,14 +23,14 @@ fn scene_has_one_frame_per_recorded_step() {
     let report = recorded_match();
     let recording = report.recording.as_ref().unwrap();
     let scene = scene_from_recording(recording, "test", "result").unwrap();
-    assert_eq!(scene.frames.len(), recording.frames.len());
+    assert_eq!(scene.steps.len(), recording.steps.len());
     assert_eq!(
-        scene.frames.len(),
+        scene.steps.len(),
         report.steps as usize + 1,
         "start frame plus one per step"
     );
     assert_eq!(scene.fish.len(), 3);
-    for (frame, rec) in scene.frames.iter().zip(&recording.frames) {
+    for (frame, rec) in scene.steps.iter().zip(&recording.steps) {
         assert_eq!(frame.step, rec.step);
         assert_eq!(frame.fish.len(), 3);
         for fish in &frame.fish {
@@ -50,7 +50,7 @@ fn tails_undulate_over_time() {
     let scene = scene_from_recording(recording, "test", "result").unwrap();
     // The attacker swims from the start, so its tail tip moves sideways relative to its body over time.
     let lateral: Vec<f64> = scene
-        .frames
+        .steps
         .iter()
         .map(|f| {
             let fish = &f.fish[0];
@@ -89,7 +89,7 @@ fn replay_files_embed_the_match() {
     let frames_end = html[frames_start..].find("\n]}").unwrap() + frames_start;
     assert_eq!(
         html[frames_start..frames_end].lines().skip(1).count(),
-        scene.frames.len()
+        scene.steps.len()
     );
     let svg = trajectory_svg(&scene).unwrap();
     assert_eq!(svg.matches("class=\"path\"").count(), 4);

@@ -8,7 +8,7 @@
 //!   (see `docs/model.md`).
 //! - Contacts: capsules and circles, sequential impulses with restitution and friction, speculative
 //!   contacts against tunnelling.
-//! - [`Recording`]: compact per-step frames for replays.
+//! - [`Recording`]: compact per-step samples for replays.
 //!
 //! World frame: origin at the tank centre, +x toward the defender's (right) wall and its gate, +y
 //! up; angles counter-clockwise from +x in `(-pi, pi]`. Fish 0 attacker, 1 blocker, 2 defender.
@@ -44,6 +44,6 @@ pub use error::SimError;
 pub use event::{Event, Segment};
 pub use fish::FishGeometry;
 pub use hydro::{FishCoefficients, SteadyState};
-pub use recording::{FishFrameRecord, Frame, Recording};
+pub use recording::{RecordedFish, RecordedStep, Recording};
 pub use state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
 pub use world::{StepOutcome, World};

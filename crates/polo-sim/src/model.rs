@@ -10,7 +10,7 @@ use crate::error::SimError;
 use crate::fish::{FishBody, FishGeometry, HydroStep};
 use crate::hydro::{FishCoefficients, ThrustCurve};
 use crate::math::{Vec2, closest_between_segments, closest_on_segment, wrap_angle};
-use crate::narrowphase::{FishFrame, RejectLimits};
+use crate::narrowphase::{FishCollider, RejectLimits};
 use crate::state::{Pose, StartState};
 use crate::tail::TailKinematics;
 
@@ -178,7 +178,7 @@ impl Model {
         let shapes: [[(Vec2, Vec2, f64); 4]; 3] = std::array::from_fn(|i| {
             let mut body = FishBody::at_rest(start.fish[i]);
             body.tail = self.tail.shape(0.0, &body.deflection_axes);
-            let frame = FishFrame::at_rest(&body, &self.geometry);
+            let frame = FishCollider::at_rest(&body, &self.geometry);
             std::array::from_fn(|s| (frame.a[s], frame.b[s], frame.radius[s]))
         });
         for (i, segments) in shapes.iter().enumerate() {

@@ -12,7 +12,7 @@ const REJECT_PAD: f64 = 1e-9;
 
 /// World-frame collision shapes of one fish for one sub-step.
 #[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct FishFrame {
+pub(crate) struct FishCollider {
     /// Centre of the bounding circle (m).
     pub bound: Vec2,
     /// Segment starts (m): head front, then each link's front joint.
@@ -35,10 +35,10 @@ pub(crate) struct FishFrame {
     tail_speed: f64,
 }
 
-impl FishFrame {
-    /// Fills the frame from `fish`, the tail joints `tail_next` (m, body frame) it will have after the
+impl FishCollider {
+    /// Fills the collider from `fish`, the tail joints `tail_next` (m, body frame) it will have after the
     /// sub-step of `1 / inv_dt` s, the cap `tail_speed` (m/s) on the tail's own speed in contacts and
-    /// the shape numbers `g`, in place (the frame is large; no copies on the hot path).
+    /// the shape numbers `g`, in place (the collider is large; no copies on the hot path).
     pub fn fill(
         &mut self,
         fish: &FishBody,
@@ -73,7 +73,7 @@ impl FishFrame {
         self.tail_speed = tail_speed;
     }
 
-    /// A frame of `fish` with a still tail.
+    /// The collider of `fish` with a still tail.
     pub fn at_rest(fish: &FishBody, g: &FishGeometry) -> Self {
         let mut frame = Self::default();
         frame.fill(fish, &fish.tail, 0.0, 0.0, g);
@@ -197,8 +197,8 @@ impl Scene<'_> {
 
     /// Whether fish `i` (bounding-circle centres `bounds`) may touch anything this sub-step: the
     /// very rejections of [`Scene::fish_disk`], [`Scene::fish_fish`] and [`Scene::fish_walls`],
-    /// so a fish for which this is false needs only its frame's `bound`.
-    pub fn fish_needs_frame(&self, i: usize, bounds: &[Vec2; 3], disk: Vec2) -> bool {
+    /// so a fish for which this is false needs only its collider's `bound`.
+    pub fn fish_needs_collider(&self, i: usize, bounds: &[Vec2; 3], disk: Vec2) -> bool {
         let far = self.fish_far_from_disk(bounds[i], disk)
             && self.fish_far_from_walls(bounds[i])
             && (0..3).all(|j| j == i || self.fish_far_from_fish(bounds[i], bounds[j]));
@@ -206,7 +206,7 @@ impl Scene<'_> {
     }
 
     /// Fish `i` against the disk at `c`.
-    pub fn fish_disk(&self, solver: &mut ContactSolver, i: usize, f: &FishFrame, c: Vec2) {
+    pub fn fish_disk(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider, c: Vec2) {
         if self.fish_far_from_disk(f.bound, c) {
             return;
         }
@@ -255,9 +255,9 @@ impl Scene<'_> {
         &self,
         solver: &mut ContactSolver,
         i: usize,
-        fi: &FishFrame,
+        fi: &FishCollider,
         j: usize,
-        fj: &FishFrame,
+        fj: &FishCollider,
     ) {
         if self.fish_far_from_fish(fi.bound, fj.bound) {
             return;
@@ -315,7 +315,7 @@ impl Scene<'_> {
     /// Bit `s` set for each segment `s` of `f` that comes within the margin of the bounding circle
     /// centred at `bound`.
     #[inline]
-    fn segments_near_fish(&self, f: &FishFrame, bound: Vec2) -> u8 {
+    fn segments_near_fish(&self, f: &FishCollider, bound: Vec2) -> u8 {
         let mut near = 0;
         for (s, (mid, limit)) in f.mid.iter().zip(&self.limits.segment_fish).enumerate() {
             if mid.distance_squared(bound) <= *limit {
@@ -326,7 +326,7 @@ impl Scene<'_> {
     }
 
     /// Fish `i` against the walls and posts.
-    pub fn fish_walls(&self, solver: &mut ContactSolver, i: usize, f: &FishFrame) {
+    pub fn fish_walls(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider) {
         let arena = self.arena;
         if self.fish_far_from_walls(f.bound) {
             return;
@@ -389,7 +389,13 @@ impl Scene<'_> {
     }
 
     /// Fish `i` against the gate posts.
-    fn fish_posts(&self, solver: &mut ContactSolver, i: usize, f: &FishFrame, material: Material) {
+    fn fish_posts(
+        &self,
+        solver: &mut ContactSolver,
+        i: usize,
+        f: &FishCollider,
+        material: Material,
+    ) {
         let arena = self.arena;
         for post in arena.posts {
             if f.bound.distance_squared(post) > self.limits.fish_post {

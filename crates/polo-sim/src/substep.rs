@@ -10,7 +10,7 @@ use crate::fish::{FishBody, TAIL_POINTS, Thrust};
 use crate::hydro::FishCoefficients;
 use crate::math::Vec2;
 use crate::model::Model;
-use crate::narrowphase::{FishFrame, Scene, clear_beyond_slop, wall_escape};
+use crate::narrowphase::{FishCollider, Scene, clear_beyond_slop, wall_escape};
 
 /// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
 /// bounds how far a tail tip can move in one sub-step.
@@ -65,15 +65,15 @@ pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3]) -> TailNext {
     next
 }
 
-/// Collision shapes: the frame of each fish that may touch something (start-of-step geometry, with the
+/// Collision shapes: the collider of each fish that may touch something (start-of-step geometry, with the
 /// velocities the forces just produced); a fish clear of everything gets only its bounding circle.
-pub(crate) fn fill_frames(
+pub(crate) fn fill_colliders(
     model: &Model,
     scene: &Scene<'_>,
     fish: &[FishBody; 3],
     disk_position: Vec2,
     next: &TailNext,
-    frames: &mut [FishFrame; 3],
+    colliders: &mut [FishCollider; 3],
 ) {
     let geometry = &model.geometry;
     let inv_dt = 1.0 / model.config.physics.dt;
@@ -82,11 +82,11 @@ pub(crate) fn fill_frames(
         .each_ref()
         .map(|f| f.position + f.fwd * geometry.bound_offset);
     for (i, fish) in fish.iter().enumerate() {
-        if !scene.fish_needs_frame(i, &bounds, disk_position) {
-            frames[i].bound = bounds[i];
+        if !scene.fish_needs_collider(i, &bounds, disk_position) {
+            colliders[i].bound = bounds[i];
             continue;
         }
-        frames[i].fill(fish, &next.joints[i], inv_dt, tail_speed, geometry);
+        colliders[i].fill(fish, &next.joints[i], inv_dt, tail_speed, geometry);
     }
 }
 
@@ -98,21 +98,21 @@ pub(crate) fn solve_contacts(
     scene: &Scene<'_>,
     fish: &[FishBody; 3],
     disk: &DiskBody,
-    frames: &[FishFrame; 3],
+    colliders: &[FishCollider; 3],
     solver: &mut ContactSolver,
     flags: &mut EventFlags,
 ) -> [Vec2; 5] {
     let contact = &model.config.contact;
     load_solver_bodies(solver, fish, disk, &model.coefficients, &model.config.disk);
     solver.contacts.clear();
-    for (i, frame) in frames.iter().enumerate() {
-        scene.fish_disk(solver, i, frame, disk.position);
+    for (i, collider) in colliders.iter().enumerate() {
+        scene.fish_disk(solver, i, collider, disk.position);
     }
     for (i, j) in [(0, 1), (0, 2), (1, 2)] {
-        scene.fish_fish(solver, i, &frames[i], j, &frames[j]);
+        scene.fish_fish(solver, i, &colliders[i], j, &colliders[j]);
     }
-    for (i, frame) in frames.iter().enumerate() {
-        scene.fish_walls(solver, i, frame);
+    for (i, collider) in colliders.iter().enumerate() {
+        scene.fish_walls(solver, i, collider);
     }
     scene.disk_walls(solver, disk.position);
     if solver.contacts.is_empty() {
@@ -150,14 +150,14 @@ pub(crate) fn move_fish(
 }
 
 /// Wall escape of the fish: a fish whose bounding circle reaches into a wall beyond the slop is moved
-/// out by the overlap of its [`FishFrame::wall_circles`].
+/// out by the overlap of its [`FishCollider::wall_circles`].
 pub(crate) fn push_fish_out_of_walls(model: &Model, fish: &mut [FishBody; 3]) {
     let (arena, geometry) = (&model.arena, &model.geometry);
     let slop = model.config.contact.slop;
     for fish in fish {
         let bound = fish.position + fish.fwd * geometry.bound_offset;
         if !clear_beyond_slop(arena, bound, geometry.bound_radius, slop) {
-            let circles = FishFrame::at_rest(fish, geometry).wall_circles();
+            let circles = FishCollider::at_rest(fish, geometry).wall_circles();
             fish.position += wall_escape(arena, &arena.fish_walls, &circles, slop);
         }
     }

@@ -18,7 +18,7 @@ use crate::fish::{FishBody, FishGeometry};
 use crate::hydro::FishCoefficients;
 use crate::math::Vec2;
 use crate::model::{Model, stream_seed};
-use crate::narrowphase::FishFrame;
+use crate::narrowphase::FishCollider;
 use crate::state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
 use crate::substep;
 
@@ -74,7 +74,7 @@ pub struct World {
     model: Arc<Model>,
     state: WorldState,
     solver: ContactSolver,
-    frames: [FishFrame; 3],
+    colliders: [FishCollider; 3],
 }
 
 impl World {
@@ -103,7 +103,7 @@ impl World {
             model: Arc::new(model),
             state: placeholder,
             solver: ContactSolver::with_capacity(24),
-            frames: [FishFrame::default(); 3],
+            colliders: [FishCollider::default(); 3],
         };
         world.reset_to(&fallback, 0)?;
         Ok(world)
@@ -311,7 +311,7 @@ impl World {
     /// Collision segments of fish `i` (`(front, back, radius)` in m; head first, then the links).
     /// An index beyond 2 is clamped to the defender (2); [`World::checked_fish_segments`] rejects it.
     pub fn fish_segments(&self, i: usize) -> [(Vec2, Vec2, f64); 4] {
-        let frame = FishFrame::at_rest(&self.state.fish[i.min(2)], &self.model.geometry);
+        let frame = FishCollider::at_rest(&self.state.fish[i.min(2)], &self.model.geometry);
         std::array::from_fn(|s| (frame.a[s], frame.b[s], frame.radius[s]))
     }
 
@@ -355,7 +355,7 @@ impl World {
             model,
             state,
             solver,
-            frames,
+            colliders,
         } = self;
         let model: &Model = model;
         let next = substep::drive_fish(model, &mut state.fish);
@@ -363,20 +363,20 @@ impl World {
             .disk
             .apply_drag(&model.config.disk, model.config.physics.dt);
         let scene = substep::scene(model);
-        substep::fill_frames(
+        substep::fill_colliders(
             model,
             &scene,
             &state.fish,
             state.disk.position,
             &next,
-            frames,
+            colliders,
         );
         let shift = substep::solve_contacts(
             model,
             &scene,
             &state.fish,
             &state.disk,
-            frames,
+            colliders,
             solver,
             flags,
         );

@@ -19,17 +19,17 @@ fn recording_holds_one_frame_per_step_with_moving_tails() {
         recording.record(&world, &outcome);
     }
     assert_eq!(recording.len(), 51);
-    assert_eq!(recording.frames[0].step, 0);
-    assert_eq!(recording.frames[50].step, 50);
-    assert_eq!(recording.frame_period, 0.1);
+    assert_eq!(recording.steps[0].step, 0);
+    assert_eq!(recording.steps[50].step, 50);
+    assert_eq!(recording.step_period, 0.1);
     let recorded: Vec<Event> = recording
-        .frames
+        .steps
         .iter()
         .flat_map(|f| f.events.iter().copied())
         .collect();
     assert_eq!(recorded, events);
     // The tail tip swings relative to the head from frame to frame: the undulation is drawable.
-    let lateral = |f: &polo_sim::Frame| {
+    let lateral = |f: &polo_sim::RecordedStep| {
         let fish = &f.fish[0];
         let (s, c) = (fish.heading as f64).sin_cos();
         let tip = fish.tail[3];
@@ -39,7 +39,7 @@ fn recording_holds_one_frame_per_step_with_moving_tails() {
         ];
         -s * d[0] + c * d[1]
     };
-    let swings: Vec<f64> = recording.frames[10..].iter().map(lateral).collect();
+    let swings: Vec<f64> = recording.steps[10..].iter().map(lateral).collect();
     let max = swings.iter().copied().fold(f64::MIN, f64::max);
     let min = swings.iter().copied().fold(f64::MAX, f64::min);
     assert!(
@@ -47,7 +47,7 @@ fn recording_holds_one_frame_per_step_with_moving_tails() {
         "tail tip lateral range {min}..{max} m"
     );
     // Frames match the world's state to f32 precision.
-    let last = recording.frames.last().unwrap();
+    let last = recording.steps.last().unwrap();
     let s = world.snapshot();
     assert!((last.disk[0] as f64 - s.disk.position.x).abs() < 1e-6);
     assert!((last.fish[2].nose[1] as f64 - s.fish[2].nose.y).abs() < 1e-6);

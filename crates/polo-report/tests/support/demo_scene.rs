@@ -1,14 +1,14 @@
 //! Test fixture: a small synthetic replay scene, shared by the unit tests (included from `src/lib.rs`
 //! under `cfg(test)`) and the browser test (`tests/report_chromium.rs`). Not part of the public API.
 //!
-//! The including module's parent must have `FishFrame`, `FishStyle`, `ReplayEvent`, `ReplayFrame` and
+//! The including module's parent must have `ReplayFish`, `FishStyle`, `ReplayEvent`, `ReplayStep` and
 //! `ReplayScene` in scope.
 
-use super::{FishFrame, FishStyle, ReplayEvent, ReplayFrame, ReplayScene};
+use super::{FishStyle, ReplayEvent, ReplayFish, ReplayScene, ReplayStep};
 
 /// A small synthetic scene (three fish swimming with waving tails, a drifting disk), for tests and demos.
-pub fn demo_scene(frames: u32) -> ReplayScene {
-    let frames: Vec<ReplayFrame> = (0..frames)
+pub fn demo_scene(steps: u32) -> ReplayScene {
+    let steps: Vec<ReplayStep> = (0..steps)
         .map(|step| {
             let t = f64::from(step) * 0.1;
             let fish = (0..3)
@@ -28,21 +28,21 @@ pub fn demo_scene(frames: u32) -> ReplayScene {
                             ]
                         })
                         .collect();
-                    FishFrame {
+                    ReplayFish {
                         position,
                         heading,
                         tail,
                     }
                 })
                 .collect();
-            ReplayFrame {
+            ReplayStep {
                 step,
                 disk: [0.02 * t, 0.1 * (0.1 * t).sin()],
                 fish,
             }
         })
         .collect();
-    let last = frames.last().map_or(0, |f| f.step);
+    let last = steps.last().map_or(0, |f| f.step);
     ReplayScene {
         title: "fishpolo demo replay".into(),
         tank_half_extents: [1.5, 1.0],
@@ -69,7 +69,7 @@ pub fn demo_scene(frames: u32) -> ReplayScene {
                 width: 0.045,
             },
         ],
-        frames,
+        steps,
         events: vec![
             ReplayEvent {
                 step: 1,
