@@ -8,12 +8,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# Prints the browser to use, or nothing; always succeeds (the callers run under `set -e`).
 find_chromium() {
     if [ -n "${FISHPOLO_CHROMIUM:-}" ]; then
-        [ -x "$FISHPOLO_CHROMIUM" ] && echo "$FISHPOLO_CHROMIUM"
-        return
+        if [ -x "$FISHPOLO_CHROMIUM" ]; then echo "$FISHPOLO_CHROMIUM"; fi
+    elif [ -x "$(command -v chromium 2>/dev/null)" ]; then
+        command -v chromium
+    elif [ -x /usr/bin/chromium ]; then
+        echo /usr/bin/chromium
     fi
-    command -v chromium 2>/dev/null || { [ -x /usr/bin/chromium ] && echo /usr/bin/chromium; } || true
+    return 0
 }
 
 provision_chromium() {
