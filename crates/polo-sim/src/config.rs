@@ -225,10 +225,14 @@ impl Default for ContactConfig {
     }
 }
 
+/// Most physics sub-steps in one control period (a control step of 0.1 s at `dt` = 10 us): beyond it
+/// one control step would take minutes to compute.
+pub const MAX_SUBSTEPS: u32 = 10_000;
+
 /// Time stepping.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PhysicsConfig {
-    /// Physics sub-step (s). Default 0.01 s.
+    /// Physics sub-step (s). Default 0.01 s; at least `control_period / MAX_SUBSTEPS`.
     pub dt: f64,
     /// Control period (s): one [`crate::World::step`]. Default 0.1 s, the paper's and competition's
     /// decision cycle; it must be a whole number of sub-steps.
@@ -506,16 +510,28 @@ impl WorldConfig {
         positive("physics.control_period", p.control_period)?;
         positive("physics.max_speed", p.max_speed)?;
         positive("contact.speculative_margin", c.speculative_margin)?;
-        if c.speculative_margin < p.max_speed * p.dt {
+        // Relative tolerance of the comparisons below: `1.5 * 0.1` is 0.15000000000000002, which
+        // must not refuse a margin of 0.15.
+        const ROUNDING: f64 = 1e-9;
+        let travel = p.max_speed * p.dt;
+        if c.speculative_margin < travel * (1.0 - ROUNDING) {
             return Err(SimError::OutOfRange {
                 what: "contact.speculative_margin (>= max_speed * dt, or bodies could tunnel)",
                 value: c.speculative_margin,
-                min: p.max_speed * p.dt,
+                min: travel,
                 max: f64::INFINITY,
             });
         }
         let ratio = p.control_period / p.dt;
-        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-9 * ratio {
+        if ratio.round() > f64::from(MAX_SUBSTEPS) {
+            return Err(SimError::OutOfRange {
+                what: "physics.dt (at most MAX_SUBSTEPS sub-steps per control period)",
+                value: p.dt,
+                min: p.control_period / f64::from(MAX_SUBSTEPS),
+                max: p.control_period,
+            });
+        }
+        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > ROUNDING * ratio {
             return Err(SimError::ControlPeriodNotMultiple {
                 control_period: p.control_period,
                 dt: p.dt,

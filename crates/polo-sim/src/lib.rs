@@ -37,7 +37,7 @@ pub use arena::{Arena, Wall};
 pub use command::FishCommand;
 pub use config::{
     ContactConfig, DiskConfig, DisturbanceConfig, FishShapeConfig, GateConfig, HydroConfig,
-    PhysicsConfig, Rect, StartRegion, StartRegions, TankConfig, WorldConfig,
+    MAX_SUBSTEPS, PhysicsConfig, Rect, StartRegion, StartRegions, TankConfig, WorldConfig,
 };
 pub use error::SimError;
 pub use event::{Event, Segment};

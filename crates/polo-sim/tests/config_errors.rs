@@ -198,3 +198,32 @@ fn fish_segments_of_a_missing_fish_are_a_typed_error() {
         })
     ));
 }
+
+#[test]
+fn sub_step_bounds_and_rounding_tolerant_comparisons() {
+    // dt so small that a control step would be billions of sub-steps.
+    let mut c = WorldConfig::default();
+    c.physics.dt = 1e-12;
+    c.contact.speculative_margin = 0.03;
+    assert!(matches!(
+        World::new(c).unwrap_err(),
+        SimError::OutOfRange {
+            what: "physics.dt (at most MAX_SUBSTEPS sub-steps per control period)",
+            ..
+        }
+    ));
+    // The finest allowed sub-step is accepted.
+    let mut c = WorldConfig::default();
+    c.physics.dt = c.physics.control_period / f64::from(polo_sim::MAX_SUBSTEPS);
+    assert!(c.validate().is_ok());
+    // 1.5 m/s * 0.1 s is 0.15000000000000002: a 0.15 margin is enough, a smaller one is not.
+    let mut c = WorldConfig::default();
+    c.physics.dt = 0.1;
+    c.contact.speculative_margin = 0.15;
+    assert!(c.validate().is_ok(), "{:?}", c.validate());
+    c.contact.speculative_margin = 0.149;
+    assert!(matches!(
+        c.validate().unwrap_err(),
+        SimError::OutOfRange { what, .. } if what.starts_with("contact.speculative_margin")
+    ));
+}

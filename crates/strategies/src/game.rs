@@ -41,8 +41,9 @@ pub struct GameConfig {
     pub defender_enabled: bool,
     /// The blocker's reward.
     pub reward: RewardConfig,
-    /// Control steps after which the trial ends as defended. Default 3000. It overrides
-    /// `world.physics.max_steps`.
+    /// Control steps after which the trial ends as defended. Default 3000. The one step limit of a
+    /// game: it overrides `world.physics.max_steps`, and the learner's terminal / cut-off labelling
+    /// uses it too.
     pub max_steps: u32,
 }
 
@@ -60,10 +61,13 @@ impl Default for GameConfig {
 }
 
 impl GameConfig {
-    /// Checks the strategies' configurations and the step limit (the world checks its own).
+    /// Checks the strategies' configurations, the reward and the step limit (the world checks its own).
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.attacker.validate()?;
         self.defender.validate()?;
+        self.reward
+            .validate()
+            .map_err(StrategyError::InvalidConfig)?;
         if self.max_steps == 0 {
             return Err(StrategyError::InvalidConfig(
                 "max_steps must be at least 1".into(),

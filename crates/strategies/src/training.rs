@@ -114,10 +114,6 @@ impl TrainConfig {
     /// schedules and prior, the state encoding and the heading actions.
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.game.validate()?;
-        self.game
-            .reward
-            .validate()
-            .map_err(StrategyError::InvalidConfig)?;
         if self.trials == 0 {
             return Err(StrategyError::InvalidConfig(
                 "a run needs at least one trial".into(),

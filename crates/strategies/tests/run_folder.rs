@@ -283,3 +283,13 @@ fn policies_are_checked_against_the_game_and_bounded_in_size() {
         assert!(err.to_string().contains("/dev/zero"), "{err}");
     }
 }
+
+#[test]
+fn the_game_validates_its_reward_and_a_bad_one_never_reaches_a_run() {
+    let mut game = GameConfig::default();
+    game.reward.goal = f64::NAN;
+    let err = game.validate().unwrap_err();
+    assert!(err.to_string().contains("reward.goal"), "{err}");
+    let cfg = TrainConfig::new(game, 4, 1, Variant::Paper);
+    assert!(RunManifest::new(&cfg, &[1]).is_err());
+}
