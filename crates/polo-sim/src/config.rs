@@ -10,7 +10,8 @@ use crate::math::Vec2;
 /// The rectangular tank. Origin at its centre, +x toward the defender's (right) wall.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TankConfig {
-    /// Extent along x (m). Default 3.0 m, the competition field (shared REFERENCE.md, section 4).
+    /// Extent along x (m). Default 3.0 m, the field of URWPGSim2D, the robot-fish water polo
+    /// competition simulator (3.0 x 2.0 m).
     pub length: f64,
     /// Extent along y (m). Default 2.0 m.
     pub width: f64,
@@ -61,7 +62,7 @@ pub struct DiskConfig {
     /// Mass (kg). Default 0.15 kg: a floating puck of this radius with a 14 mm draft displaces 0.15 kg.
     pub mass: f64,
     /// Added mass for horizontal motion (kg). Default 0.15 kg, about `rho pi a^2 h` for a floating puck
-    /// (shared REFERENCE.md, section 3), so the disk moves like 0.30 kg.
+    /// (the textbook added mass of a floating disk), so the disk moves like 0.30 kg.
     pub added_mass: f64,
     /// Linear drag coefficient (N s/m). Default 0.18, with the quadratic 0.24 kg/m a deceleration of
     /// `0.6 v + 0.8 v^2` m/s^2: about 6 mm/s^2 near rest and 0.25 m/s^2 around 0.3 m/s, the coasting
@@ -225,10 +226,14 @@ impl Default for ContactConfig {
     }
 }
 
+/// Most physics sub-steps in one control period (a control step of 0.1 s at `dt` = 10 us): beyond it
+/// one control step would take minutes to compute.
+pub const MAX_SUBSTEPS: u32 = 10_000;
+
 /// Time stepping.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PhysicsConfig {
-    /// Physics sub-step (s). Default 0.01 s.
+    /// Physics sub-step (s). Default 0.01 s; at least `control_period / MAX_SUBSTEPS`.
     pub dt: f64,
     /// Control period (s): one [`crate::World::step`]. Default 0.1 s, the paper's and competition's
     /// decision cycle; it must be a whole number of sub-steps.
@@ -506,16 +511,28 @@ impl WorldConfig {
         positive("physics.control_period", p.control_period)?;
         positive("physics.max_speed", p.max_speed)?;
         positive("contact.speculative_margin", c.speculative_margin)?;
-        if c.speculative_margin < p.max_speed * p.dt {
+        // Relative tolerance of the comparisons below: `1.5 * 0.1` is 0.15000000000000002, which
+        // must not refuse a margin of 0.15.
+        const ROUNDING: f64 = 1e-9;
+        let travel = p.max_speed * p.dt;
+        if c.speculative_margin < travel * (1.0 - ROUNDING) {
             return Err(SimError::OutOfRange {
                 what: "contact.speculative_margin (>= max_speed * dt, or bodies could tunnel)",
                 value: c.speculative_margin,
-                min: p.max_speed * p.dt,
+                min: travel,
                 max: f64::INFINITY,
             });
         }
         let ratio = p.control_period / p.dt;
-        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-9 * ratio {
+        if ratio.round() > f64::from(MAX_SUBSTEPS) {
+            return Err(SimError::OutOfRange {
+                what: "physics.dt (at most MAX_SUBSTEPS sub-steps per control period)",
+                value: p.dt,
+                min: p.control_period / f64::from(MAX_SUBSTEPS),
+                max: p.control_period,
+            });
+        }
+        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > ROUNDING * ratio {
             return Err(SimError::ControlPeriodNotMultiple {
                 control_period: p.control_period,
                 dt: p.dt,

@@ -36,8 +36,9 @@ pub struct GameConfig {
     pub defender_enabled: bool,
     /// The blocker's reward.
     pub reward: RewardConfig,
-    /// Control steps after which the trial ends as defended. Default 3000. It overrides
-    /// `world.physics.max_steps`.
+    /// Control steps after which the trial ends as defended. Default 3000. The one step limit of a
+    /// game: it overrides `world.physics.max_steps`, and the learner's terminal / cut-off labelling
+    /// uses it too.
     pub max_steps: u32,
 }
 
@@ -55,7 +56,7 @@ impl Default for GameConfig {
 }
 
 impl GameConfig {
-    /// Checks the strategies' configurations and the step limit (the world checks its own).
+    /// Checks the strategies' configurations, the reward and the step limit (the world checks its own).
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.attacker.validate()?;
         self.defender.validate()?;

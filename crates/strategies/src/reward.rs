@@ -23,6 +23,9 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use crate::blocker::blocking_point::{REWARD_BLOCK_AHEAD, blocking_point};
+use crate::frame::wrap_angle;
+
 /// Magnitudes and geometric thresholds of the blocker's reward.
 ///
 /// Defaults are chosen so that a goal outweighs any single shaping term, while the shaping terms are
@@ -96,7 +99,7 @@ impl Default for RewardConfig {
             hold_distance: 0.28,
             goal: 5.0,
             approach_defender: 0.5,
-            block_ahead: 0.4,
+            block_ahead: REWARD_BLOCK_AHEAD,
             blocker_touches_disk: -0.05,
             cross_cooldown: default_cross_cooldown(),
             max_crossings: default_max_crossings(),
@@ -260,13 +263,12 @@ pub fn scene_reward(
 /// defender's blocking point. Highest (0) on the point; the learner's shaping reward is
 /// `gamma^k Phi(s') - Phi(s)` per transition.
 pub fn approach_potential(cfg: &RewardConfig, scene: &RewardScene) -> f64 {
-    -cfg.approach_defender * scene.blocker.distance(blocking_point(cfg, scene))
+    -cfg.approach_defender * scene.blocker.distance(scene_blocking_point(cfg, scene))
 }
 
-/// The point `block_ahead` in front of the defender's centre along its heading (m, world frame).
-pub fn blocking_point(cfg: &RewardConfig, scene: &RewardScene) -> DVec2 {
-    let (sin, cos) = scene.defender_heading.sin_cos();
-    scene.defender + DVec2::new(cos, sin) * cfg.block_ahead
+/// The scene's [`blocking_point`] at the reward's distance `block_ahead` (m, world frame).
+pub fn scene_blocking_point(cfg: &RewardConfig, scene: &RewardScene) -> DVec2 {
+    blocking_point(scene.defender, scene.defender_heading, cfg.block_ahead)
 }
 
 /// True when the blocker's path during the step crosses the segment from the defender to the disk.
@@ -312,18 +314,6 @@ fn bearing_error(scene: &RewardScene) -> f64 {
     }
     let bearing = to_disk.y.atan2(to_disk.x);
     wrap_angle(bearing - scene.defender_heading).abs()
-}
-
-/// Wraps an angle (rad) to (-pi, pi].
-fn wrap_angle(angle: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let mut a = angle % TAU;
-    if a <= -PI {
-        a += TAU;
-    } else if a > PI {
-        a -= TAU;
-    }
-    a
 }
 
 /// The reward scene of a snapshot: true positions and headings (the reward is computed by the game from

@@ -214,10 +214,6 @@ impl TrainConfig {
     /// schedules and prior, the state encoding and the heading actions.
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.game.validate()?;
-        self.game
-            .reward
-            .validate()
-            .map_err(StrategyError::InvalidConfig)?;
         if self.trials == 0 {
             return Err(StrategyError::InvalidConfig(
                 "a run needs at least one trial".into(),
@@ -254,9 +250,9 @@ impl TrainConfig {
     }
 }
 
-/// Centre of the defender's gate in a game (m, world frame).
+/// Centre of the defender's gate in a game (m, world frame): the arena's gate mouth.
 pub fn gate_centre(game: &GameConfig) -> Vec2 {
-    Vec2::new(0.5 * game.world.tank.length, 0.0)
+    polo_sim::Arena::new(&game.world).gate_mouth_center()
 }
 
 /// Game seed of trial `trial` of a run seeded `run_seed`: a SplitMix64 mix of both, reduced below

@@ -4,7 +4,7 @@ use glam::DVec2;
 use strategies::blocker::{
     RewardConfig, RewardEvents, RewardScene, scene_reward, scene_reward_terms,
 };
-use strategies::reward::{approach_potential, blocking_point};
+use strategies::reward::{approach_potential, scene_blocking_point};
 
 /// Defender at (1, 0) facing the disk at the origin; blocker far away on the left.
 fn quiet_scene() -> RewardScene {
@@ -157,7 +157,7 @@ fn the_approach_potential_is_highest_on_the_blocking_point_and_not_a_step_term()
     let far = quiet_scene();
     let mut near = far;
     near.blocker = DVec2::new(0.0, 0.8);
-    let point = blocking_point(&cfg, &far);
+    let point = scene_blocking_point(&cfg, &far);
     assert_eq!(
         approach_potential(&cfg, &far),
         -cfg.approach_defender * far.blocker.distance(point)

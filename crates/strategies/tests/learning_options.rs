@@ -7,8 +7,8 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rl::{Learner, QTable};
 use strategies::StrategyError;
 use strategies::blocker::{
-    BlockerKind, CrossingDebounce, Credit, HeadingActionConfig, JOINT_STATES,
-    LearningBlocker, LearningSetup, Policy, RuleBuilding, StateConfig, StateEncoder, Variant,
+    BlockerKind, Credit, CrossingDebounce, HeadingActionConfig, JOINT_STATES, LearningBlocker,
+    LearningSetup, Policy, RuleBuilding, StateConfig, StateEncoder, Variant,
 };
 use strategies::evaluation::{evaluate, play};
 use strategies::game::{GameConfig, run_trial};
@@ -44,12 +44,27 @@ fn conservative_rules_depart_from_forward_only_on_evidence() {
         min_visits: 10,
         margin: 0.5,
     };
-    assert_eq!(wide.rule(&q, 7).unwrap(), Some(FORWARD as u8), "gap below the margin");
+    assert_eq!(
+        wide.rule(&q, 7).unwrap(),
+        Some(FORWARD as u8),
+        "gap below the margin"
+    );
     let few = table_with(7, greedy_left, 3);
-    assert_eq!(conservative.rule(&few, 7).unwrap(), Some(FORWARD as u8), "too few visits");
-    assert_eq!(conservative.rule(&q, 8).unwrap(), None, "never visited: no rule");
+    assert_eq!(
+        conservative.rule(&few, 7).unwrap(),
+        Some(FORWARD as u8),
+        "too few visits"
+    );
+    assert_eq!(
+        conservative.rule(&q, 8).unwrap(),
+        None,
+        "never visited: no rule"
+    );
     assert!("conservative:0:0.1".parse::<RuleBuilding>().is_err());
-    assert_eq!("greedy".parse::<RuleBuilding>().unwrap(), RuleBuilding::Greedy);
+    assert_eq!(
+        "greedy".parse::<RuleBuilding>().unwrap(),
+        RuleBuilding::Greedy
+    );
 }
 
 fn default_policy(greedy: Vec<Option<u8>>) -> Policy {
@@ -71,12 +86,21 @@ fn the_controls_keep_the_rule_set_and_forward_is_the_interceptor() {
     assert_eq!(shuffled.rules(), policy.rules());
     let counts = |p: &Policy| {
         let mut c = [0usize; 5];
-        p.greedy.iter().flatten().for_each(|&a| c[usize::from(a)] += 1);
+        p.greedy
+            .iter()
+            .flatten()
+            .for_each(|&a| c[usize::from(a)] += 1);
         c
     };
     assert_eq!(counts(&shuffled), counts(&policy));
     assert_ne!(shuffled.greedy, policy.greedy);
-    assert!(shuffled.greedy.iter().zip(&greedy).all(|(a, b)| a.is_some() == b.is_some()));
+    assert!(
+        shuffled
+            .greedy
+            .iter()
+            .zip(&greedy)
+            .all(|(a, b)| a.is_some() == b.is_some())
+    );
     let forward = policy.forward_everywhere();
     assert_eq!(forward.departures(), 0);
     assert_eq!(forward.rules(), JOINT_STATES);
@@ -86,7 +110,8 @@ fn the_controls_keep_the_rule_set_and_forward_is_the_interceptor() {
         ..GameConfig::default()
     };
     let seeds = 1_000_000..1_000_006;
-    let via_controller = play(&game, BlockerKind::Forward, Some(&policy), seeds.clone(), 2).unwrap();
+    let via_controller =
+        play(&game, BlockerKind::Forward, Some(&policy), seeds.clone(), 2).unwrap();
     let hand = play(&game, BlockerKind::HandCoded, None, seeds, 2).unwrap();
     assert_eq!(via_controller, hand);
 }
@@ -178,7 +203,10 @@ fn the_shaping_the_learner_receives_telescopes_over_a_trial() {
         approach_potential(&reward, &snapshot_scene(&last))
     };
     let expected = last_potential - approach_potential(&reward, &snapshot_scene(&first));
-    assert!(expected.abs() > 1e-6, "the blocker moved relative to the point");
+    assert!(
+        expected.abs() > 1e-6,
+        "the blocker moved relative to the point"
+    );
     assert!(
         (rewards.total - expected).abs() < 1e-9,
         "{} vs {expected}",
@@ -200,7 +228,14 @@ fn a_failing_learned_controller_fails_the_evaluation_with_a_typed_error() {
     let disk = world.snapshot().observed.disk;
     let mut policy = default_policy(vec![Some(FORWARD as u8); JOINT_STATES]);
     policy.gate = disk;
-    let err = evaluate(&game, BlockerKind::Learned, Some(&policy), seed..seed + 1, 1).unwrap_err();
+    let err = evaluate(
+        &game,
+        BlockerKind::Learned,
+        Some(&policy),
+        seed..seed + 1,
+        1,
+    )
+    .unwrap_err();
     assert!(matches!(err, StrategyError::InvalidInput(_)), "{err:?}");
     assert!(err.to_string().contains("coincides"), "{err}");
 }
@@ -214,8 +249,8 @@ fn a_small_study_counts_its_replicas_consistently() {
     let baseline = StudyBaseline::new(game.clone(), 1_000_000..1_000_012, 2).unwrap();
     let mut studies = Vec::new();
     for seed in [1, 2] {
-        let mut trainer = Trainer::new(TrainConfig::preset(Preset::Default, game.clone(), 4, seed))
-            .unwrap();
+        let mut trainer =
+            Trainer::new(TrainConfig::preset(Preset::Default, game.clone(), 4, seed)).unwrap();
         trainer.run_to_end(&mut |_| {}).unwrap();
         let policy = trainer.policy().unwrap();
         let curve = LearningCurve::from_history(trainer.history(), game.max_steps);
@@ -228,7 +263,11 @@ fn a_small_study_counts_its_replicas_consistently() {
     let summary = StudySummary::new(&baseline, &studies).unwrap();
     assert_eq!(summary.replicas, 2);
     assert!(summary.beat_handcoded <= 2 && summary.beat_controls <= summary.beat_handcoded);
-    let mean = studies.iter().map(|s| s.vs_handcoded.difference).sum::<f64>() / 2.0;
+    let mean = studies
+        .iter()
+        .map(|s| s.vs_handcoded.difference)
+        .sum::<f64>()
+        / 2.0;
     assert!((summary.mean_difference - mean).abs() < 1e-15);
     assert!(StudySummary::new(&baseline, &[]).is_err());
     let short = LearningCurve::default();

@@ -203,81 +203,10 @@ fn variable_entry(
         }
         "aggregation" | "accumulation" if is_output => {
             let [t] = exactly::<1>(line, key, value, end)?;
-            let agg = match t.text {
-                "Maximum" => Aggregation::Max,
-                "UnboundedSum" => Aggregation::Sum,
-                "BoundedSum" => Aggregation::BoundedSum,
-                s => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!(
-                            "aggregation `{s}` is not supported (Maximum, UnboundedSum, BoundedSum)"
-                        ),
-                    ));
-                }
-            };
-            var.aggregation = Some((agg, Pos { line, col: t.col }));
+            var.aggregation = Some((aggregation(line, t)?, Pos { line, col: t.col }));
         }
         "defuzzifier" if is_output => {
-            let Some(kind) = value.first() else {
-                return Err(err(line, end, "`defuzzifier` needs a value"));
-            };
-            let resolution = match value.get(1) {
-                Some(t) if kind.text != "WeightedAverage" => {
-                    let r = finite_number(line, *t)?;
-                    if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
-                        return Err(err(
-                            line,
-                            t.col,
-                            format!("resolution must be a positive integer, found `{}`", t.text),
-                        ));
-                    }
-                    Some(r as usize)
-                }
-                Some(t) if !matches!(t.text, "Automatic" | "TakagiSugeno") => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!("weighted average type `{}` is not supported", t.text),
-                    ));
-                }
-                _ => None,
-            };
-            if value.len() > 2 {
-                return Err(err(
-                    line,
-                    value[2].col,
-                    "unexpected value after the defuzzifier",
-                ));
-            }
-            let sampled = comment == SAMPLED_MARK || options.centroid == CentroidImport::Sampled;
-            let d = match kind.text {
-                "Centroid" if sampled => Defuzzifier::SampledCentroid {
-                    resolution: resolution.unwrap_or(100),
-                },
-                "Centroid" => Defuzzifier::Centroid,
-                "Bisector" => Defuzzifier::Bisector,
-                "MeanOfMaximum" => Defuzzifier::MeanOfMaximum,
-                "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum,
-                "LargestOfMaximum" => Defuzzifier::LargestOfMaximum,
-                "WeightedAverage" => Defuzzifier::WeightedAverage,
-                s => {
-                    return Err(err(
-                        line,
-                        kind.col,
-                        format!("defuzzifier `{s}` is not supported"),
-                    ));
-                }
-            };
-            var.defuzzifier = Some((
-                d,
-                resolution,
-                Pos {
-                    line,
-                    col: kind.col,
-                },
-            ));
+            var.defuzzifier = Some(defuzzifier(line, value, end, comment, options)?);
         }
         "default" if is_output => {
             let [t] = exactly::<1>(line, key, value, end)?;
@@ -330,10 +259,189 @@ fn term(line: usize, value: &[Tok<'_>], end: usize) -> Result<(String, RawTerm),
         .iter()
         .map(|t| finite_number(line, *t))
         .collect::<Result<Vec<f64>, _>>()?;
+    match kind.text {
+        "Constant" => {
+            let [v] = nums[..] else {
+                return Err(err(
+                    line,
+                    kind.col,
+                    format!("Constant expects 1 parameter, found {}", nums.len()),
+                ));
+            };
+            Ok((name.text.to_owned(), RawTerm::Constant(v)))
+        }
+        "Linear" | "Function" => Err(err(
+            line,
+            kind.col,
+            format!(
+                "{} terms (Takagi-Sugeno outputs) are not supported here: use `fll::import_engine`",
+                kind.text
+            ),
+        )),
+        _ => Ok((
+            name.text.to_owned(),
+            RawTerm::Mf(shaped(line, *kind, &nums)?),
+        )),
+    }
+}
+
+fn block_entry(
+    block: &mut BlockBuilder,
+    key: &str,
+    value: &[Tok<'_>],
+    rest: &str,
+    pos: Pos,
+    rest_col: usize,
+) -> Result<(), FuzzyError> {
+    let line = pos.line;
+    let end = pos.col + key.len() + 1;
+    match key {
+        "enabled" => require_enabled(
+            line,
+            key,
+            value,
+            end,
+            "disabled rule blocks are not supported",
+        )?,
+        "conjunction" => {
+            let [t] = exactly::<1>(line, key, value, end)?;
+            let p = Pos { line, col: t.col };
+            block.conjunction = match t.text {
+                "Minimum" => Some((TNorm::Min, p)),
+                "AlgebraicProduct" => Some((TNorm::Product, p)),
+                "none" => None,
+                s => {
+                    return Err(err(
+                        line,
+                        t.col,
+                        format!("conjunction `{s}` is not supported (Minimum, AlgebraicProduct)"),
+                    ));
+                }
+            };
+        }
+        "disjunction" => {
+            let [t] = exactly::<1>(line, key, value, end)?;
+            let p = Pos { line, col: t.col };
+            block.disjunction = match t.text {
+                "Maximum" => Some((SNorm::Max, p)),
+                "AlgebraicSum" => Some((SNorm::ProbabilisticSum, p)),
+                "BoundedSum" => Some((SNorm::BoundedSum, p)),
+                "none" => None,
+                s => {
+                    return Err(err(
+                        line,
+                        t.col,
+                        format!(
+                            "disjunction `{s}` is not supported (Maximum, AlgebraicSum, BoundedSum)"
+                        ),
+                    ));
+                }
+            };
+        }
+        "implication" | "activation" => implication_entry(block, key, value, line, end)?,
+        "rule" | "Rule" => block.rules.push((rest.to_owned(), line, rest_col)),
+        _ => {
+            return Err(err(
+                line,
+                pos.col,
+                format!("unknown keyword `{key}` in a rule block"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// An `aggregation:` value among those a Mamdani system has.
+fn aggregation(line: usize, t: Tok<'_>) -> Result<Aggregation, FuzzyError> {
+    let agg = match t.text {
+        "Maximum" => Aggregation::Max,
+        "UnboundedSum" => Aggregation::Sum,
+        "BoundedSum" => Aggregation::BoundedSum,
+        s => {
+            return Err(err(
+                line,
+                t.col,
+                format!("aggregation `{s}` is not supported (Maximum, UnboundedSum, BoundedSum)"),
+            ));
+        }
+    };
+    Ok(agg)
+}
+
+/// A `defuzzifier:` value: the defuzzifier, its resolution if written, and where its kind is.
+fn defuzzifier(
+    line: usize,
+    value: &[Tok<'_>],
+    end: usize,
+    comment: &str,
+    options: FllOptions,
+) -> Result<(Defuzzifier, Option<usize>, Pos), FuzzyError> {
+    let Some(kind) = value.first() else {
+        return Err(err(line, end, "`defuzzifier` needs a value"));
+    };
+    let resolution = match value.get(1) {
+        Some(t) if kind.text != "WeightedAverage" => {
+            let r = finite_number(line, *t)?;
+            if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
+                return Err(err(
+                    line,
+                    t.col,
+                    format!("resolution must be a positive integer, found `{}`", t.text),
+                ));
+            }
+            Some(r as usize)
+        }
+        Some(t) if !matches!(t.text, "Automatic" | "TakagiSugeno") => {
+            return Err(err(
+                line,
+                t.col,
+                format!("weighted average type `{}` is not supported", t.text),
+            ));
+        }
+        _ => None,
+    };
+    if value.len() > 2 {
+        return Err(err(
+            line,
+            value[2].col,
+            "unexpected value after the defuzzifier",
+        ));
+    }
+    let sampled = comment == SAMPLED_MARK || options.centroid == CentroidImport::Sampled;
+    let d = match kind.text {
+        "Centroid" if sampled => Defuzzifier::SampledCentroid {
+            resolution: resolution.unwrap_or(100),
+        },
+        "Centroid" => Defuzzifier::Centroid,
+        "Bisector" => Defuzzifier::Bisector,
+        "MeanOfMaximum" => Defuzzifier::MeanOfMaximum,
+        "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum,
+        "LargestOfMaximum" => Defuzzifier::LargestOfMaximum,
+        "WeightedAverage" => Defuzzifier::WeightedAverage,
+        s => {
+            return Err(err(
+                line,
+                kind.col,
+                format!("defuzzifier `{s}` is not supported"),
+            ));
+        }
+    };
+    Ok((
+        d,
+        resolution,
+        Pos {
+            line,
+            col: kind.col,
+        },
+    ))
+}
+
+/// A term with a shape (every kind but `Constant`), its parameters and optional height read.
+fn shaped(line: usize, kind: Tok<'_>, nums: &[f64]) -> Result<MembershipFunction, FuzzyError> {
     let bad = |e: FuzzyError| err(line, kind.col, format!("{} term: {e}", kind.text));
     let arity = |n: usize| -> Result<(&[f64], f64), FuzzyError> {
         match nums.len() {
-            k if k == n => Ok((&nums[..], 1.0)),
+            k if k == n => Ok((nums, 1.0)),
             k if k == n + 1 => Ok((&nums[..n], nums[n])),
             k => Err(err(
                 line,
@@ -390,30 +498,10 @@ fn term(line: usize, value: &[Tok<'_>], end: usize) -> Result<(String, RawTerm),
             let (pairs, h) = if nums.len() % 2 == 1 {
                 (&nums[..nums.len() - 1], nums[nums.len() - 1])
             } else {
-                (&nums[..], 1.0)
+                (nums, 1.0)
             };
             let points = pairs.chunks(2).map(|c| (c[0], c[1])).collect();
             with_height(MembershipFunction::polyline(points), h)?
-        }
-        "Constant" => {
-            let [v] = nums[..] else {
-                return Err(err(
-                    line,
-                    kind.col,
-                    format!("Constant expects 1 parameter, found {}", nums.len()),
-                ));
-            };
-            return Ok((name.text.to_owned(), RawTerm::Constant(v)));
-        }
-        "Linear" | "Function" => {
-            return Err(err(
-                line,
-                kind.col,
-                format!(
-                    "{} terms (Takagi-Sugeno outputs) are not supported",
-                    kind.text
-                ),
-            ));
         }
         s => {
             return Err(err(
@@ -423,96 +511,41 @@ fn term(line: usize, value: &[Tok<'_>], end: usize) -> Result<(String, RawTerm),
             ));
         }
     };
-    Ok((name.text.to_owned(), RawTerm::Mf(mf)))
+    Ok(mf)
 }
 
-fn block_entry(
+/// `implication:`, or fuzzylite 5's `activation:` naming the implication; fuzzylite 6's `activation:` names
+/// the activation method, of which only `General` (every rule fires) is supported here.
+fn implication_entry(
     block: &mut BlockBuilder,
     key: &str,
     value: &[Tok<'_>],
-    rest: &str,
-    pos: Pos,
-    rest_col: usize,
+    line: usize,
+    end: usize,
 ) -> Result<(), FuzzyError> {
-    let line = pos.line;
-    let end = pos.col + key.len() + 1;
-    match key {
-        "enabled" => require_enabled(
-            line,
-            key,
-            value,
-            end,
-            "disabled rule blocks are not supported",
-        )?,
-        "conjunction" => {
-            let [t] = exactly::<1>(line, key, value, end)?;
-            let p = Pos { line, col: t.col };
-            block.conjunction = match t.text {
-                "Minimum" => Some((TNorm::Min, p)),
-                "AlgebraicProduct" => Some((TNorm::Product, p)),
-                "none" => None,
-                s => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!("conjunction `{s}` is not supported (Minimum, AlgebraicProduct)"),
-                    ));
-                }
-            };
-        }
-        "disjunction" => {
-            let [t] = exactly::<1>(line, key, value, end)?;
-            let p = Pos { line, col: t.col };
-            block.disjunction = match t.text {
-                "Maximum" => Some((SNorm::Max, p)),
-                "AlgebraicSum" => Some((SNorm::ProbabilisticSum, p)),
-                "BoundedSum" => Some((SNorm::BoundedSum, p)),
-                "none" => None,
-                s => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!(
-                            "disjunction `{s}` is not supported (Maximum, AlgebraicSum, BoundedSum)"
-                        ),
-                    ));
-                }
-            };
-        }
-        "implication" | "activation" => {
-            let [t] = exactly::<1>(line, key, value, end)?;
-            let p = Pos { line, col: t.col };
-            // Before fuzzylite 6, `activation:` named the implication operator; since then it names the
-            // activation method, of which only `General` (every rule fires) is supported.
-            block.implication = match (key, t.text) {
-                ("activation", "General") => block.implication,
-                (_, "Minimum") => Some((Implication::Min, p)),
-                (_, "AlgebraicProduct") => Some((Implication::Product, p)),
-                ("implication", "none") => None,
-                ("activation", s) => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!("activation method `{s}` is not supported (General only)"),
-                    ));
-                }
-                (_, s) => {
-                    return Err(err(
-                        line,
-                        t.col,
-                        format!("implication `{s}` is not supported (Minimum, AlgebraicProduct)"),
-                    ));
-                }
-            };
-        }
-        "rule" | "Rule" => block.rules.push((rest.to_owned(), line, rest_col)),
-        _ => {
+    let [t] = exactly::<1>(line, key, value, end)?;
+    let p = Pos { line, col: t.col };
+    // Before fuzzylite 6, `activation:` named the implication operator; since then it names the
+    // activation method, of which only `General` (every rule fires) is supported.
+    block.implication = match (key, t.text) {
+        ("activation", "General") => block.implication,
+        (_, "Minimum") => Some((Implication::Min, p)),
+        (_, "AlgebraicProduct") => Some((Implication::Product, p)),
+        ("implication", "none") => None,
+        ("activation", s) => {
             return Err(err(
                 line,
-                pos.col,
-                format!("unknown keyword `{key}` in a rule block"),
+                t.col,
+                format!("activation method `{s}` is not supported (General only)"),
             ));
         }
-    }
+        (_, s) => {
+            return Err(err(
+                line,
+                t.col,
+                format!("implication `{s}` is not supported (Minimum, AlgebraicProduct)"),
+            ));
+        }
+    };
     Ok(())
 }

@@ -4,18 +4,19 @@
 
 use std::str::FromStr;
 
-use polo_sim::{FishCommand, Observation, Pose};
+use polo_sim::{FishCommand, Observation};
 use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, swim_to};
+use crate::blocker::blocking_point::{STEERING_BLOCK_AHEAD, blocking_point};
 use crate::blocker::controller::BlockerController;
 use crate::blocker::heading::{
     ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig,
 };
 use crate::blocker::policy::Policy;
-use crate::blocker::state::{PlanarPose, STATE_INPUTS, StateEncoder};
+use crate::blocker::state::{STATE_INPUTS, StateEncoder};
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
 use crate::player::{BLOCKER, BlockerBrain, DEFENDER, StepFeedback};
@@ -127,12 +128,7 @@ pub fn observation_inputs(
     gate: Vec2,
 ) -> Result<[f64; STATE_INPUTS], StrategyError> {
     let frame = DiskFrame::new(obs.disk, gate)?;
-    let pose = |p: &Pose| PlanarPose {
-        position: p.position,
-        heading: p.heading,
-    };
-    let inputs =
-        encoder.inputs_in_frame(&frame, pose(&obs.fish[BLOCKER]), pose(&obs.fish[DEFENDER]));
+    let inputs = encoder.inputs_in_frame(&frame, obs.fish[BLOCKER], obs.fish[DEFENDER]);
     if inputs.iter().all(|v| v.is_finite()) {
         Ok(inputs)
     } else {
@@ -289,7 +285,7 @@ pub struct InterceptorConfig {
 impl Default for InterceptorConfig {
     fn default() -> Self {
         Self {
-            standoff: 0.45,
+            standoff: STEERING_BLOCK_AHEAD,
             swim: ActionConfig::default(),
         }
     }
@@ -318,7 +314,7 @@ impl InterceptorBlocker {
     /// The point the interceptor swims to (m, world frame).
     pub fn target(&self, obs: &Observation) -> Vec2 {
         let defender = obs.fish[DEFENDER];
-        defender.position + Vec2::from_angle(defender.heading) * self.config.standoff
+        blocking_point(defender.position, defender.heading, self.config.standoff)
     }
 }
 
@@ -357,8 +353,7 @@ pub fn command_toward(
         ActionReference::BlockingPoint => {
             let blocker = &obs.fish[BLOCKER];
             let defender = &obs.fish[DEFENDER];
-            let point =
-                defender.position + Vec2::from_angle(defender.heading) * heading.block_ahead;
+            let point = blocking_point(defender.position, defender.heading, heading.block_ahead);
             // The offset rotates the blocking point about the blocker, and point-to-point swimming
             // (action 0) goes there: FORWARD (offset 0) is then exactly the hand-coded interceptor,
             // including its turn through the tank centre when the point is nearly behind.

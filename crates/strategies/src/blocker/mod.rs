@@ -1,6 +1,8 @@
 //! The blocker, the learned role of the offence (paper section IV).
 //!
 //! - [`state`]: blocker and defender in the disk frame, fuzzified into 72 x 72 = 5184 joint states.
+//! - [`blocking_point`]: the defender's blocking point, which the reward, the heading actions and the
+//!   interceptor aim at.
 //! - [`heading`]: the five fuzzy heading changes SHARP-LEFT .. SHARP-RIGHT and their gait commands.
 //! - [`learning`]: the learning blocker (crisp or fuzzy Q-learning, held decisions, shaping, n-step).
 //! - the reinforcement signal of section IV-B item 4 lives in [`crate::reward`] (re-exported here).
@@ -10,6 +12,7 @@
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
 
+pub mod blocking_point;
 pub mod brains;
 pub mod controller;
 pub mod heading;
@@ -20,9 +23,9 @@ pub mod state;
 
 pub use crate::reward::{
     CrossingDebounce, RewardConfig, RewardEvents, RewardScene, RewardTerms, RewardTracker,
-    approach_potential,
-    scene_reward, scene_reward_terms, step_reward, step_reward_terms,
+    approach_potential, scene_reward, scene_reward_terms, step_reward, step_reward_terms,
 };
+pub use blocking_point::{REWARD_BLOCK_AHEAD, STEERING_BLOCK_AHEAD, blocking_point};
 pub use brains::{
     BlockerKind, ControllerBlocker, IdleBlocker, InterceptorBlocker, InterceptorConfig,
     RandomBlocker, RewardMeter, SHUFFLE_SEED, command_for, command_toward, make_brain,
@@ -32,7 +35,9 @@ pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 pub use learning::{Credit, LearningBlocker, LearningSetup, TrialRewards, Variant};
 pub use policy::{Policy, RuleBuilding};
-pub use shipped::{SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy, shipped_train_config};
+pub use shipped::{
+    SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy, shipped_train_config,
+};
 pub use state::{
     BlockerFrame, JOINT_STATES, ORIENTATION_STATES, POSITION_STATES, ROBOT_STATES, StateConfig,
     StateEncoder,
