@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, ValueEnum};
 use polo_report::{play_by_play, replay_html, scene_from_recording, trajectory_svg, write_atomic};
 use polo_sim::WorldConfig;
-use strategies::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
+use strategies::blocker::{BlockerKind, Policy, RewardMeter, make_brain, shipped_policy};
 use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{DEFAULT_MAX_STEPS, GameConfig, Outcome, run_trial};
 use strategies::run_folder::ensure_writable_dir;
@@ -167,11 +167,13 @@ fn choose_blocker(
             Ok((BlockerKind::Learned, Some(load(&policy_path)?)))
         }
         None => {
+            let policy = shipped_policy()?;
+            policy.validate_for(game)?;
             println!(
-                "no trained policy at {} (run `cargo xtask train`, or pass --policy): using the hand-coded blocker",
-                DEFAULT_POLICY
+                "learned blocker: the shipped default policy ({} rules; no trained run at {DEFAULT_POLICY})",
+                policy.rules()
             );
-            Ok((BlockerKind::HandCoded, None))
+            Ok((BlockerKind::Learned, Some(policy)))
         }
     }
 }

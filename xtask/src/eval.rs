@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use polo_report::{eval_table, paired_table, write_atomic};
-use strategies::blocker::{BlockerKind, Policy};
+use strategies::blocker::{BlockerKind, Policy, shipped_policy};
 use strategies::evaluation::{EvalRow, HELD_OUT_SEED_BASE, PairedComparison, TrialResult, play};
 
 use crate::common::{
@@ -78,26 +78,26 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         .map(|b| b.parse::<BlockerKind>())
         .collect::<Result<Vec<_>, _>>()?;
     let policy_path = args.policy.clone().unwrap_or_else(default_policy_path);
+    let shipped = args.policy.is_none() && !policy_path.exists();
     let policy = if kinds.iter().any(|k| k.needs_policy()) {
-        if !policy_path.exists() && args.policy.is_none() {
-            return Err(format!(
-                "no policy at the default path {}: run `cargo xtask train` first, pass --policy, \
-                 or leave `learned` out of --blockers",
-                policy_path.display()
+        let (policy, source) = if shipped {
+            (shipped_policy()?, "the shipped default policy".to_string())
+        } else {
+            (
+                Policy::load_for(&policy_path, &game)?,
+                policy_path.display().to_string(),
             )
-            .into());
-        }
-        let policy = Policy::load_for(&policy_path, &game)?;
-        println!(
-            "learned blocker: {} ({} rules)",
-            policy_path.display(),
-            policy.rules()
-        );
+        };
+        policy.validate_for(&game)?;
+        println!("learned blocker: {source} ({} rules)", policy.rules());
         Some(policy)
     } else {
         None
     };
     if let Some(fll) = &args.export_fll {
+        if shipped {
+            return Err("--export-fll needs a policy file: pass --policy or train first".into());
+        }
         crate::export_fll::export(&policy_path, fll)?;
     }
     let seeds = args.first_seed..end_seed;
@@ -138,7 +138,7 @@ pub fn run(args: &EvalArgs) -> TaskResult {
     }
 
     let out = args.out.clone().unwrap_or_else(|| {
-        if policy.is_some() {
+        if policy.is_some() && !shipped {
             policy_path
                 .parent()
                 .map_or_else(|| workspace_root().join("runs/eval"), |p| p.to_path_buf())

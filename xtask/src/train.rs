@@ -17,6 +17,7 @@ use strategies::StrategyError;
 use strategies::TrendLine;
 use strategies::blocker::{ActionReference, BlockerFrame, Credit, RuleBuilding};
 use strategies::replicas::{ReplicaOptions, run_replicas};
+use strategies::reward::RewardConfig;
 use strategies::run_folder::{RunFolder, RunManifest, check_seeds};
 use strategies::schedules::{LearnerOverrides, ScheduleRange};
 use strategies::training::{Preset, TrainConfig, Trainer, TrialSummary, Variant};
@@ -84,6 +85,10 @@ pub struct TrainArgs {
     /// behaviour and let learning depart from it.
     #[arg(long, default_value_t = 0.0)]
     pub forward_prior: f64,
+    /// Reward: the preset's, the paper's four terms only, or the goal term only [default: the
+    /// preset's].
+    #[arg(long, value_enum)]
+    pub reward: Option<RewardArg>,
     /// Frame of the blocker's state inputs: the paper's disk frame, or the defender's frame.
     #[arg(long, value_enum, default_value_t = FrameArg::Disk)]
     pub blocker_frame: FrameArg,
@@ -129,6 +134,17 @@ impl From<VariantArg> for Variant {
             VariantArg::Fuzzy => Variant::FuzzyQ,
         }
     }
+}
+
+/// `--reward` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RewardArg {
+    /// The default reward: the paper's terms, debounced crossings, approach shaping, disk penalty.
+    Default,
+    /// The paper's four terms only.
+    Paper,
+    /// The goal term only.
+    Goal,
 }
 
 /// `--blocker-frame` values.
@@ -182,6 +198,13 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
     }
     if let Some(rules) = args.rules {
         cfg.learner.rules = rules;
+    }
+    if let Some(reward) = args.reward {
+        cfg.game.reward = match reward {
+            RewardArg::Default => RewardConfig::default(),
+            RewardArg::Paper => RewardConfig::paper(),
+            RewardArg::Goal => RewardConfig::goal_only(),
+        };
     }
     cfg.state.frame = match args.blocker_frame {
         FrameArg::Disk => BlockerFrame::Disk,

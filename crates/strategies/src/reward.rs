@@ -108,6 +108,16 @@ impl Default for RewardConfig {
 }
 
 impl RewardConfig {
+    /// The goal term only: the return is the (discounted) indicator of a win.
+    pub fn goal_only() -> Self {
+        Self {
+            cross_between: 0.0,
+            defender_turned_away: 0.0,
+            defender_holds_disk: 0.0,
+            ..Self::paper()
+        }
+    }
+
     /// The paper's four terms only (section IV-B item 4): crossing, forced turn, defender holding, goal;
     /// no shaping, no disk-touch penalty, crossings undebounced.
     pub fn paper() -> Self {
