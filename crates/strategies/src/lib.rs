@@ -9,6 +9,7 @@ pub mod error;
 pub mod actions;
 pub mod attacker;
 pub mod defender;
+pub mod env;
 pub mod frame;
 pub mod game;
 pub mod regions;
@@ -26,6 +27,7 @@ pub use actions::{
 };
 pub use attacker::{ActionKind, Attacker, AttackerConfig, Bounds, Decision, Pusher, PusherConfig};
 pub use defender::{Defender, DefenderConfig};
+pub use env::{Control, Match, MatchStep, StepRewards, TeamRewardConfig};
 pub use error::StrategyError;
 pub use frame::{DiskFrame, Vec2, wrap_angle};
 pub use game::{
