@@ -1,0 +1,133 @@
+"""``BlockerEnv``: the blocker as a Gymnasium agent; the attacker and defender play their hand-coded strategies."""
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.error import ClosedEnvironmentError, ResetNeeded
+
+from . import _actions, _core, _render
+
+
+def observation_space():
+    low, high = _core.observation_bounds()
+    return spaces.Box(low=low, high=high, dtype=np.float64)
+
+
+def blocker_action_space(action_type):
+    if action_type == "discrete":
+        return spaces.Discrete(_core.BLOCKER_ACTIONS)
+    if action_type == "continuous":
+        return spaces.Box(low=-1.0, high=1.0, shape=(1,), dtype=np.float32)
+    if action_type == "command":
+        return spaces.MultiDiscrete(np.array([16, 15], dtype=np.int64), dtype=np.int64)
+    raise ValueError(f"action_type must be one of {_actions.ACTION_TYPES}, got {action_type!r}")
+
+
+class BlockerEnv(gym.Env):
+    """Water polo 2 vs 1 with the blocker as the agent (the paper's learned role).
+
+    **Observation** (``Box`` of 29 float64, names in ``fishpolo.OBSERVATION_NAMES``), in the offence's
+    disk frame: origin at the observed disk centre, +x toward the gate, +y to its left (m, rad, s).
+    For the blocker, the defender and the attacker in turn: x, y (m), cos and sin of the heading, vx,
+    vy (m/s), yaw rate (rad/s). Then the disk's velocity (m/s), its distance to the gate (m), cos and
+    sin of the frame's direction in the world (the paper's beta), the disk's world x, y (m) and the
+    fraction of the step limit played. Poses are what the players observe (vision noise included when
+    ``noise``); velocities are the simulator's.
+
+    **Actions** (``action_type``):
+
+    - ``"discrete"`` (default): ``Discrete(5)``, the paper's five heading changes SHARP-LEFT (+pi/2),
+      LEFT (+pi/4), FORWARD (0), RIGHT (-pi/4), SHARP-RIGHT (-pi/2), offsets from the bearing of the
+      defender's blocking point (``heading_reference="blocking_point"``, the Rust game's default) or
+      from the blocker's own heading (``"own_heading"``, the paper's literal reading);
+    - ``"continuous"``: ``Box(-1, 1, (1,))``, a heading change of ``action * 3 pi / 4`` rad;
+    - ``"command"``: ``MultiDiscrete([16, 15])``, the fish's own gait command (speed level, turn level;
+      7 is straight). :func:`fishpolo.load_policy` acts in this form.
+
+    Each step is ``action_repeat`` control periods of 0.1 s (default 1) with the action held.
+
+    **Reward**: the Rust game's blocker reward (``RewardConfig``: crossing between defender and disk,
+    forcing the defender to turn away, the defender holding the disk, a goal, plus the documented
+    approach shaping and disk-touch penalty); ``reward={"goal": 10.0, ...}`` overrides terms by name.
+    ``terminated`` at a goal, ``truncated`` at ``max_steps`` control steps.
+
+    ``reset(seed=s)`` starts the Rust game's trial of seed ``s`` (``fishpolo.run_trial(s, ...)``
+    plays the same trial). Without a seed, the next trial seed is drawn from the environment's
+    ``np_random``, itself seeded with 0 if it never was, so unseeded runs are reproducible too.
+
+    Render modes: ``"rgb_array"`` (``width`` x ``height`` RGB frames, for Gymnasium's video wrapper)
+    and ``"html"`` (the replay page of the trial so far, as a string).
+    """
+
+    metadata = {"render_modes": _render.RENDER_MODES, "render_fps": 10}
+
+    def __init__(
+        self,
+        action_type="discrete",
+        max_steps=3000,
+        noise=True,
+        defender=True,
+        reward=None,
+        action_repeat=1,
+        heading_reference="blocking_point",
+        render_mode=None,
+        width=480,
+        height=320,
+    ):
+        _render.check_mode(render_mode)
+        self.action_type = action_type
+        self.action_space = blocker_action_space(action_type)
+        self.observation_space = observation_space()
+        self.render_mode = render_mode
+        self.width, self.height = int(width), int(height)
+        self._core = _core.Core(
+            max_steps=max_steps,
+            noise=noise,
+            defender=defender,
+            reward=reward,
+            blocker="none",
+            repeat=action_repeat,
+            heading_reference=heading_reference,
+        )
+        self._needs_reset = True
+        self._closed = False
+
+    @property
+    def core(self):
+        """The native game (``fishpolo._core.Core``)."""
+        return self._core
+
+    def reset(self, *, seed=None, options=None):
+        if self._closed:
+            raise ClosedEnvironmentError("reset() on a closed BlockerEnv")
+        if seed is not None:
+            super().reset(seed=seed)
+            trial_seed = int(seed)
+        else:
+            if self._np_random is None:
+                super().reset(seed=0)
+            trial_seed = int(self.np_random.integers(0, 2**63 - 1))
+        obs = self._core.reset(trial_seed, record=self.render_mode == "html")
+        self._needs_reset = False
+        return obs, {"seed": trial_seed}
+
+    def step(self, action):
+        if self._closed:
+            raise ClosedEnvironmentError("step() on a closed BlockerEnv")
+        if self._needs_reset:
+            raise ResetNeeded("call reset() before step(), and after a trial terminated or was truncated")
+        kind, a, b, value = _actions.blocker_control(self.action_type, action)
+        obs, reward, terminated, truncated = self._core.step_blocker(kind, a, b, value)
+        if terminated or truncated:
+            self._needs_reset = True
+            info = {"steps": self._core.steps, "goal": terminated, "seed": self._core.seed}
+        else:
+            info = {}
+        return obs, reward, terminated, truncated, info
+
+    def render(self):
+        return _render.render(self._core, self.render_mode, self.width, self.height)
+
+    def close(self):
+        """Closes the environment (idempotent); later ``reset``/``step`` raise ``ClosedEnvironmentError``."""
+        self._closed = True

@@ -1,0 +1,166 @@
+"""``parallel_env()``: the three fish as PettingZoo agents."""
+
+import functools
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from . import _actions, _core, _render
+from .blocker_env import observation_space
+
+ROLES = ("attacker", "blocker", "defender")
+
+
+def parallel_env(**kwargs):
+    """A :class:`FishPoloParallelEnv` (PettingZoo ``ParallelEnv``); see its keywords."""
+    return FishPoloParallelEnv(**kwargs)
+
+
+class FishPoloParallelEnv(ParallelEnv):
+    """Water polo 2 vs 1 with any of the three fish as agents.
+
+    ``agents``: the roles controlled from Python (default all three: ``"attacker"``, ``"blocker"``,
+    ``"defender"``); the others play their hand-coded Rust strategies (the blocker's is ``blocker``:
+    ``"handcoded"`` interceptor, ``"none"``, ``"random"``, or a :func:`fishpolo.load_policy` policy).
+
+    ``action_types``: per role, ``"command"`` (default: ``MultiDiscrete([16, 15])``, the fish's own
+    speed and turn levels) or ``"role"``: for the blocker ``Discrete(5)``, the paper's five heading
+    changes (as in :class:`fishpolo.BlockerEnv`); for the attacker and the defender ``Discrete(4)``,
+    the paper's primitive actions 0-3 aimed at the role's own target (the gate for the attacker, its
+    clearing target for the defender): 0 swim to the pushing point, 1 push along the line, 2 shake the
+    head, 3 tail pat.
+
+    Observations: each agent's 29-value vector in the offence's disk frame (see
+    :class:`fishpolo.BlockerEnv`), its own fish first: attacker (attacker, blocker, defender), blocker
+    (blocker, defender, attacker), defender (defender, attacker, blocker).
+
+    Rewards: the blocker's is the Rust game's blocker reward; the attacker earns ``team_reward[0]``
+    (default 5) for a goal plus ``team_reward[1]`` (default 1) per metre the disk comes closer to the
+    gate mouth; the defender earns the negative of the attacker's. All agents terminate at a goal and
+    are truncated at ``max_steps``. ``reset(seed=s)`` starts the Rust game's trial of seed ``s``.
+    """
+
+    metadata = {"name": "fishpolo_v0", "render_modes": _render.RENDER_MODES, "render_fps": 10, "is_parallelizable": True}
+
+    def __init__(
+        self,
+        agents=ROLES,
+        action_types=None,
+        blocker="handcoded",
+        policy=None,
+        max_steps=3000,
+        noise=True,
+        reward=None,
+        team_reward=(5.0, 1.0),
+        render_mode=None,
+        width=480,
+        height=320,
+    ):
+        _render.check_mode(render_mode)
+        agents = list(agents)
+        for a in agents:
+            if a not in ROLES:
+                raise ValueError(f"agent {a!r} is not one of {ROLES}")
+        if len(set(agents)) != len(agents):
+            raise ValueError(f"agents {agents} repeat a role")
+        self.possible_agents = [r for r in ROLES if r in agents]
+        self.agents = []
+        types = dict(action_types or {})
+        for role in types:
+            if role not in self.possible_agents:
+                raise ValueError(f"action_types names {role!r}, which is not an agent")
+            if types[role] not in ("command", "role"):
+                raise ValueError(f"action type of {role!r} must be 'command' or 'role', got {types[role]!r}")
+        self.action_types = {a: types.get(a, "command") for a in self.possible_agents}
+        self._obs_space = observation_space()
+        self._action_spaces = {a: self._make_action_space(a) for a in self.possible_agents}
+        self.render_mode = render_mode
+        self.width, self.height = int(width), int(height)
+        native_policy = policy._native if policy is not None else None
+        self._core = _core.Core(
+            max_steps=max_steps,
+            noise=noise,
+            reward=reward,
+            team_reward=tuple(team_reward),
+            blocker=blocker if policy is None else "learned",
+            policy=native_policy,
+        )
+        self._rng = None
+        self._closed = False
+
+    def _make_action_space(self, agent):
+        if self.action_types[agent] == "command":
+            return spaces.MultiDiscrete(np.array([16, 15], dtype=np.int64), dtype=np.int64)
+        if agent == "blocker":
+            return spaces.Discrete(_core.BLOCKER_ACTIONS)
+        return spaces.Discrete(_core.PRIMITIVE_ACTIONS)
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent):
+        return self._obs_space
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent):
+        return self._action_spaces[agent]
+
+    def reset(self, seed=None, options=None):
+        if self._closed:
+            raise RuntimeError("reset() on a closed fishpolo parallel env")
+        if seed is not None:
+            self._rng = np.random.default_rng(int(seed))
+            trial_seed = int(seed)
+        else:
+            if self._rng is None:
+                self._rng = np.random.default_rng(0)
+            trial_seed = int(self._rng.integers(0, 2**63 - 1))
+        self._core.reset(trial_seed, record=self.render_mode == "html")
+        self.agents = list(self.possible_agents)
+        obs = self._core.observe_all()
+        observations = {a: obs[ROLES.index(a)] for a in self.agents}
+        infos = {a: {"seed": trial_seed} for a in self.agents}
+        return observations, infos
+
+    def _control(self, agent, action):
+        if self.action_types[agent] == "command":
+            speed, turn = _actions.command(action)
+            return _actions.COMMAND, speed, turn, 0.0
+        if agent == "blocker":
+            return _actions.DISCRETE, _actions.integer(action, "the blocker's role action"), 0, 0.0
+        return _actions.PRIMITIVE, _actions.integer(action, f"the {agent}'s role action"), 0, 0.0
+
+    def step(self, actions):
+        if self._closed:
+            raise RuntimeError("step() on a closed fishpolo parallel env")
+        if not self.agents:
+            raise RuntimeError("the trial is over: call reset()")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"no action for {missing}")
+        extra = [a for a in actions if a not in self.agents]
+        if extra:
+            raise ValueError(f"actions for {extra}, which are not live agents")
+        controls = [
+            self._control(role, actions[role]) if role in self.agents else (_actions.STRATEGY, 0, 0, 0.0)
+            for role in ROLES
+        ]
+        obs, rewards, terminated, truncated = self._core.step_all(controls)
+        agents = self.agents
+        observations = {a: obs[ROLES.index(a)] for a in agents}
+        reward = {a: rewards[ROLES.index(a)] for a in agents}
+        terminations = {a: terminated for a in agents}
+        truncations = {a: truncated for a in agents}
+        infos = {a: {} for a in agents}
+        if terminated or truncated:
+            self.agents = []
+        return observations, reward, terminations, truncations, infos
+
+    def render(self):
+        return _render.render(self._core, self.render_mode, self.width, self.height)
+
+    def state(self):
+        """The blocker's observation vector (the whole scene in the disk frame)."""
+        return self._core.observe(1)
+
+    def close(self):
+        self._closed = True

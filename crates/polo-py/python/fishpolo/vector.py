@@ -1,0 +1,92 @@
+"""``VectorBlockerEnv``: N blocker games stepped together in Rust, the GIL released."""
+
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from . import _actions, _core
+from .blocker_env import blocker_action_space, observation_space
+
+
+class VectorBlockerEnv(VectorEnv):
+    """``num_envs`` :class:`BlockerEnv` games in one native object (Gymnasium's vector API).
+
+    ``step(actions)`` takes a numpy array (int64 of shape (N,) for ``"discrete"``, float32/64 of shape
+    (N,) or (N, 1) in [-1, 1] for ``"continuous"``, int64 (N, 2) for ``"command"``), checks every
+    action, then steps all worlds in Rust over ``threads`` threads (0 = every core) with the GIL
+    released, and returns ``(obs (N, 29) float64, rewards (N,), terminated (N,), truncated (N,), infos)``.
+
+    Autoreset is same-step (``AutoresetMode.SAME_STEP``): a world whose trial ends is reset within the
+    step; the returned observation is the new trial's first, ``infos["final_obs"]`` holds the ended
+    trial's last (masked by ``infos["_final_obs"]``). Trial k of world i after ``reset(seed=s)`` is the
+    Rust game's trial of seed ``s + i + k * N`` (``s`` = 0 without a seed).
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs,
+        action_type="discrete",
+        max_steps=3000,
+        noise=True,
+        defender=True,
+        threads=0,
+        heading_reference="blocking_point",
+    ):
+        self.num_envs = int(num_envs)
+        self.action_type = action_type
+        self.single_action_space = blocker_action_space(action_type)
+        self.single_observation_space = observation_space()
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self._core = _core.VectorCore(
+            self.num_envs,
+            action_type=action_type,
+            max_steps=max_steps,
+            noise=noise,
+            defender=defender,
+            threads=threads,
+            heading_reference=heading_reference,
+        )
+        self._closed = False
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None and not isinstance(seed, (int, np.integer)):
+            raise ValueError("VectorBlockerEnv.reset takes one integer seed (world i plays seed + i)")
+        seed = 0 if seed is None else int(seed)
+        if seed < 0:
+            raise ValueError(f"seed must be >= 0, got {seed}")
+        obs = self._core.reset(seed)
+        return obs, {"seed": np.array(self._core.seeds(), dtype=np.uint64)}
+
+    def step(self, actions):
+        actions = self._checked(actions)
+        obs, rewards, terminated, truncated, finals = self._core.step(actions)
+        done = terminated | truncated
+        infos = {}
+        if done.any():
+            final_obs = np.empty(self.num_envs, dtype=object)
+            for i in np.flatnonzero(done):
+                final_obs[i] = finals[i]
+            infos = {"final_obs": final_obs, "_final_obs": done, "final_info": {}, "_final_info": done}
+        return obs, rewards, terminated, truncated, infos
+
+    def _checked(self, actions):
+        array = np.asarray(actions)
+        if self.action_type == "continuous":
+            if array.dtype.kind != "f":
+                raise ValueError(f"continuous actions must be floats, got dtype {array.dtype}")
+            if array.shape == (self.num_envs, 1):
+                array = array[:, 0]
+            if array.shape != (self.num_envs,):
+                raise ValueError(f"continuous actions have shape ({self.num_envs},), got {array.shape}")
+            if not np.all(np.isfinite(array)) or np.any(np.abs(array) > 1.0):
+                raise ValueError("continuous actions must be finite and in [-1, 1]")
+            return np.ascontiguousarray(array, dtype=np.float64) * _actions.MAX_CHANGE
+        if array.dtype.kind not in "iu" or array.dtype == np.uint64:
+            raise ValueError(f"{self.action_type} actions must be integers, got dtype {array.dtype}")
+        return np.ascontiguousarray(array, dtype=np.int64)
+
+    def close(self, **kwargs):
+        self._closed = True

@@ -1,0 +1,207 @@
+//! Game settings from Python keywords, and the Rust game's own trial and evaluation for comparisons.
+
+use std::collections::HashMap;
+
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use strategies::blocker::{
+    ActionReference, BlockerKind, HeadingActionConfig, RewardConfig, make_brain,
+};
+use strategies::env::ScriptedBlocker;
+use strategies::{GameConfig, run_trial as rust_run_trial};
+
+use crate::error::{to_py, value_error};
+use crate::policy::LearnedPolicy;
+
+/// The game of the Python keywords: the default [`GameConfig`] with `max_steps`, calm water and exact
+/// vision unless `noise`, the defender on or parked, and reward magnitudes overridden by name.
+pub fn game_config(
+    max_steps: u32,
+    noise: bool,
+    defender: bool,
+    reward: Option<&HashMap<String, f64>>,
+) -> PyResult<GameConfig> {
+    let mut cfg = GameConfig {
+        max_steps,
+        defender_enabled: defender,
+        ..GameConfig::default()
+    };
+    if !noise {
+        cfg.world.disturbance = polo_sim::DisturbanceConfig::CALM;
+    }
+    if let Some(overrides) = reward {
+        cfg.reward = reward_config(overrides)?;
+    }
+    cfg.validate().map_err(to_py)?;
+    cfg.world
+        .validate()
+        .map_err(|e| value_error(e.to_string()))?;
+    Ok(cfg)
+}
+
+/// [`RewardConfig::default`] with the named fields replaced; unknown names and invalid values raise.
+fn reward_config(overrides: &HashMap<String, f64>) -> PyResult<RewardConfig> {
+    let mut r = RewardConfig::default();
+    let mut names: Vec<_> = overrides.keys().collect();
+    names.sort();
+    for name in names {
+        let value = overrides[name];
+        let slot = match name.as_str() {
+            "cross_between" => &mut r.cross_between,
+            "defender_turned_away" => &mut r.defender_turned_away,
+            "turn_away_angle" => &mut r.turn_away_angle,
+            "force_radius" => &mut r.force_radius,
+            "defender_holds_disk" => &mut r.defender_holds_disk,
+            "hold_distance" => &mut r.hold_distance,
+            "goal" => &mut r.goal,
+            "approach_defender" => &mut r.approach_defender,
+            "block_ahead" => &mut r.block_ahead,
+            "blocker_touches_disk" => &mut r.blocker_touches_disk,
+            other => return Err(value_error(format!("unknown reward term `{other}`"))),
+        };
+        *slot = value;
+    }
+    r.validate().map_err(value_error)?;
+    Ok(r)
+}
+
+/// The heading-action settings: the default (offsets from the defender's blocking point) or the
+/// literal `"own_heading"` reading.
+pub fn heading_config(reference: &str) -> PyResult<HeadingActionConfig> {
+    let reference = match reference {
+        "blocking_point" => ActionReference::BlockingPoint,
+        "own_heading" => ActionReference::OwnHeading,
+        other => {
+            return Err(value_error(format!(
+                "heading_reference `{other}` is not `blocking_point` or `own_heading`"
+            )));
+        }
+    };
+    Ok(HeadingActionConfig {
+        reference,
+        ..HeadingActionConfig::default()
+    })
+}
+
+/// The blocker kind of a Python name.
+pub fn blocker_kind(name: &str) -> PyResult<BlockerKind> {
+    name.parse().map_err(to_py)
+}
+
+/// Plays one trial of the Rust game (`strategies::run_trial`) and returns a dict: `steps`, `goal`,
+/// `rewards` (numpy float64, one per step), `total_reward` and `observed` (numpy float64 of shape
+/// (steps, 3, 3): each step's observed x, y (m) and heading (rad) of the three fish in the world frame,
+/// only for a scripted blocker).
+///
+/// The blocker is `blocker` (`none`, `random`, `handcoded`, `learned` with `policy`), or, when
+/// `actions` (indices 0..5) or `changes` (rad) are given, a brain scripted with those heading changes.
+#[pyfunction]
+#[pyo3(signature = (seed, blocker = "handcoded", policy = None, actions = None, changes = None,
+    max_steps = 3000, noise = true, defender = true, reward = None, heading_reference = "blocking_point"))]
+#[allow(clippy::too_many_arguments)]
+pub fn run_trial<'py>(
+    py: Python<'py>,
+    seed: u64,
+    blocker: &str,
+    policy: Option<PyRef<'_, LearnedPolicy>>,
+    actions: Option<Vec<i64>>,
+    changes: Option<Vec<f64>>,
+    max_steps: u32,
+    noise: bool,
+    defender: bool,
+    reward: Option<HashMap<String, f64>>,
+    heading_reference: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = game_config(max_steps, noise, defender, reward.as_ref())?;
+    let heading = heading_config(heading_reference)?;
+    let scripted = match (actions, changes) {
+        (Some(_), Some(_)) => return Err(value_error("give either actions or changes, not both")),
+        (Some(a), None) => {
+            let indices = a
+                .iter()
+                .map(|&i| usize::try_from(i).map_err(|_| value_error(format!("action {i} < 0"))))
+                .collect::<PyResult<Vec<_>>>()?;
+            Some(ScriptedBlocker::from_actions(heading, &indices).map_err(to_py)?)
+        }
+        (None, Some(c)) => Some(ScriptedBlocker::new(heading, c).map_err(to_py)?),
+        (None, None) => None,
+    };
+    let dict = PyDict::new(py);
+    let (report, seen) = match scripted {
+        Some(mut brain) => {
+            let report = py
+                .detach(|| rust_run_trial(&cfg, &mut brain, seed, false))
+                .map_err(to_py)?;
+            (report, Some(brain.seen))
+        }
+        None => {
+            let kind = blocker_kind(blocker)?;
+            let policy = policy.as_ref().map(|p| p.policy().clone());
+            let mut brain = make_brain(kind, policy.as_ref()).map_err(to_py)?;
+            let report = rust_run_trial(&cfg, brain.as_mut(), seed, false).map_err(to_py)?;
+            (report, None)
+        }
+    };
+    dict.set_item("steps", report.steps)?;
+    dict.set_item("goal", report.outcome.is_goal())?;
+    dict.set_item("total_reward", report.total_reward)?;
+    dict.set_item("rewards", PyArray1::from_vec(py, report.rewards))?;
+    if let Some(seen) = seen {
+        let flat: Vec<f64> = seen
+            .iter()
+            .flat_map(|o| {
+                o.fish
+                    .iter()
+                    .flat_map(|p| [p.position.x, p.position.y, p.heading])
+            })
+            .collect();
+        let array = PyArray1::from_vec(py, flat).reshape([seen.len(), 3, 3])?;
+        dict.set_item("observed", array)?;
+    }
+    Ok(dict)
+}
+
+/// The offence's win rate with a Rust blocker over `trials` seeds from `first_seed` (the held-out seeds
+/// from 1 000 000 by default), by `strategies::evaluation::evaluate`: a dict with `blocker`, `trials`,
+/// `wins`, `win_rate`, `ci95` (Wilson), `mean_steps_to_goal` and `mean_total_reward`.
+#[pyfunction]
+#[pyo3(signature = (blocker, trials, first_seed = strategies::evaluation::HELD_OUT_SEED_BASE,
+    policy = None, max_steps = 3000, noise = true, threads = 0))]
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate<'py>(
+    py: Python<'py>,
+    blocker: &str,
+    trials: u64,
+    first_seed: u64,
+    policy: Option<PyRef<'_, LearnedPolicy>>,
+    max_steps: u32,
+    noise: bool,
+    threads: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = game_config(max_steps, noise, true, None)?;
+    let kind = blocker_kind(blocker)?;
+    let policy = policy.as_ref().map(|p| p.policy().clone());
+    let end = first_seed
+        .checked_add(trials)
+        .ok_or_else(|| value_error("first_seed + trials overflows"))?;
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    let row = py
+        .detach(|| {
+            strategies::evaluation::evaluate(&cfg, kind, policy.as_ref(), first_seed..end, threads)
+        })
+        .map_err(to_py)?;
+    let dict = PyDict::new(py);
+    dict.set_item("blocker", row.blocker)?;
+    dict.set_item("trials", row.trials)?;
+    dict.set_item("wins", row.wins)?;
+    dict.set_item("win_rate", row.win_rate)?;
+    dict.set_item("ci95", row.ci95)?;
+    dict.set_item("mean_steps_to_goal", row.mean_steps_to_goal)?;
+    dict.set_item("mean_total_reward", row.mean_total_reward)?;
+    Ok(dict)
+}

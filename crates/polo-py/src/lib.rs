@@ -1,0 +1,53 @@
+//! `fishpolo._core`: the native half of the Python package `fishpolo` (PyO3).
+//!
+//! The Python classes in `python/fishpolo` (Gymnasium's `BlockerEnv`, the vector form, PettingZoo's
+//! parallel environment) are thin: every game rule, reward and observation comes from
+//! [`strategies::env::Match`], and this crate only converts between Python / numpy values and the Rust
+//! types, validates actions, releases the GIL while worlds step and rasterises frames.
+//!
+//! Errors never panic: bad settings and actions raise `ValueError` (or `TypeError` from PyO3's own
+//! conversions), missing or corrupt policy files `OSError` / `ValueError`.
+
+mod core;
+mod error;
+mod game;
+mod policy;
+mod render;
+mod vector;
+
+use pyo3::prelude::*;
+
+/// The native module `fishpolo._core`.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
+    m.add("OBSERVATION_LEN", strategies::env::OBSERVATION_LEN)?;
+    m.add(
+        "OBSERVATION_NAMES",
+        strategies::env::OBSERVATION_NAMES.to_vec(),
+    )?;
+    m.add("PRIMITIVE_ACTIONS", strategies::env::PRIMITIVE_ACTIONS)?;
+    m.add("BLOCKER_ACTIONS", strategies::blocker::BLOCKER_ACTIONS)?;
+    let (low, high) = strategies::blocker::heading::HEADING_CHANGE_RANGE;
+    m.add("HEADING_CHANGE_RANGE", (low, high))?;
+    m.add(
+        "HEADING_CHANGES",
+        strategies::blocker::HeadingAction::ALL
+            .iter()
+            .map(|a| a.heading_change())
+            .collect::<Vec<_>>(),
+    )?;
+    m.add(
+        "HELD_OUT_SEED_BASE",
+        strategies::evaluation::HELD_OUT_SEED_BASE,
+    )?;
+    m.add_function(wrap_pyfunction!(core::observation_bounds, m)?)?;
+    m.add_function(wrap_pyfunction!(game::run_trial, m)?)?;
+    m.add_function(wrap_pyfunction!(game::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(policy::load_policy, m)?)?;
+    m.add_function(wrap_pyfunction!(policy::train_policy, m)?)?;
+    m.add_class::<core::Core>()?;
+    m.add_class::<vector::VectorCore>()?;
+    m.add_class::<policy::LearnedPolicy>()?;
+    Ok(())
+}

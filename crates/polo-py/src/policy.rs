@@ -1,0 +1,138 @@
+//! The learned fuzzy blocker from `cargo xtask train`, loadable and playable from Python.
+
+use std::path::PathBuf;
+
+use polo_sim::FishCommand;
+use pyo3::prelude::*;
+use rand::SeedableRng;
+use rand::rngs::Xoshiro256PlusPlus;
+use strategies::blocker::{ControllerBlocker, Policy, Variant};
+use strategies::game::BLOCKER_STREAM;
+use strategies::training::{TrainConfig, Trainer};
+use strategies::{BlockerBrain, GameConfig, StrategyError};
+
+use crate::core::Core;
+use crate::error::{to_py, value_error};
+
+/// A learned blocker policy (the greedy table and its settings) and its Mamdani controller.
+///
+/// `act(env)` gives the gait command the Rust game's learned blocker would give in the environment's
+/// current state, as `numpy.array([speed_level, turn_level])`: step a `BlockerEnv(action_type="command")`
+/// with it to play the Rust game's learned trial from Python. The controller's decision hold restarts
+/// at the first step of every trial.
+#[pyclass(module = "fishpolo._core", unsendable)]
+pub struct LearnedPolicy {
+    policy: Policy,
+    brain: ControllerBlocker,
+    rng: Xoshiro256PlusPlus,
+    path: PathBuf,
+}
+
+impl LearnedPolicy {
+    /// The loaded policy.
+    pub fn policy(&self) -> &Policy {
+        &self.policy
+    }
+
+    /// A fresh controller brain of the policy.
+    pub fn brain(&self) -> Result<ControllerBlocker, StrategyError> {
+        ControllerBlocker::new(&self.policy)
+    }
+}
+
+#[pymethods]
+impl LearnedPolicy {
+    /// The command `[speed_level, turn_level]` for the blocker of `env` (a `Core`) now.
+    fn act(&mut self, env: PyRef<'_, Core>) -> PyResult<(u8, u8)> {
+        if env.game.steps() == 0 {
+            // A new trial: forget the held decision of the last one.
+            self.brain.end_trial();
+        }
+        let FishCommand {
+            speed_level,
+            turn_level,
+        } = self.brain.act(&env.observation(), &mut self.rng);
+        if let Some(e) = self.brain.error() {
+            return Err(value_error(format!("learned blocker: {e}")));
+        }
+        Ok((speed_level, turn_level))
+    }
+
+    /// Forgets the held decision (the start of a trial).
+    fn reset(&mut self) {
+        self.brain.end_trial();
+    }
+
+    /// Number of joint states with a rule.
+    #[getter]
+    fn rules(&self) -> usize {
+        self.policy.rules()
+    }
+
+    /// Control steps each decision is held.
+    #[getter]
+    fn hold_steps(&self) -> u32 {
+        self.policy.heading.hold_steps
+    }
+
+    /// The file the policy was read from.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.path.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "LearnedPolicy({:?}, rules={}, hold_steps={})",
+            self.path,
+            self.policy.rules(),
+            self.policy.heading.hold_steps
+        )
+    }
+}
+
+/// Reads a policy file written by `cargo xtask train` (`runs/<name>/policy.bin`). Missing files
+/// raise `OSError`; truncated, corrupt or wrong-version files `ValueError`.
+#[pyfunction]
+pub fn load_policy(path: PathBuf) -> PyResult<LearnedPolicy> {
+    let policy = Policy::load(&path).map_err(to_py)?;
+    let brain = ControllerBlocker::new(&policy).map_err(to_py)?;
+    Ok(LearnedPolicy {
+        policy,
+        brain,
+        rng: Xoshiro256PlusPlus::seed_from_u64(BLOCKER_STREAM),
+        path,
+    })
+}
+
+/// Trains the fuzzy Q-learning blocker (`strategies::training::Trainer`, the paper's variant by
+/// default, or `"fuzzyq"`) for `trials` trials of `max_steps` steps from run seed `seed` and writes its
+/// policy to `path`, as `cargo xtask train` does (one replica); returns the number of rules.
+#[pyfunction]
+#[pyo3(signature = (path, trials, seed = 1, max_steps = 3000, variant = "paper"))]
+pub fn train_policy(
+    py: Python<'_>,
+    path: PathBuf,
+    trials: usize,
+    seed: u64,
+    max_steps: u32,
+    variant: &str,
+) -> PyResult<usize> {
+    let variant: Variant = variant.parse().map_err(to_py)?;
+    if trials < 1 {
+        return Err(value_error("trials must be at least 1"));
+    }
+    let game = GameConfig {
+        max_steps,
+        ..GameConfig::default()
+    };
+    let policy = py
+        .detach(|| -> Result<Policy, StrategyError> {
+            let mut trainer = Trainer::new(TrainConfig::new(game, trials, seed, variant))?;
+            trainer.run_to_end(&mut |_| {})?;
+            Ok(trainer.policy())
+        })
+        .map_err(to_py)?;
+    policy.save(&path).map_err(to_py)?;
+    Ok(policy.rules())
+}

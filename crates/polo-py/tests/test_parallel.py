@@ -1,0 +1,86 @@
+"""The PettingZoo parallel environment."""
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+import fishpolo
+
+
+def test_parallel_api_all_command_agents():
+    parallel_api_test(fishpolo.parallel_env(max_steps=200), num_cycles=300)
+
+
+def test_parallel_api_role_actions_and_hand_coded_roles():
+    env = fishpolo.parallel_env(agents=["blocker", "defender"], action_types={"blocker": "role", "defender": "role"},
+                                max_steps=200)
+    parallel_api_test(env, num_cycles=300)
+    parallel_api_test(fishpolo.parallel_env(agents=["attacker"], action_types={"attacker": "role"}, max_steps=100),
+                      num_cycles=150)
+
+
+def test_parallel_seed_test():
+    parallel_seed_test(lambda: fishpolo.parallel_env(max_steps=200))
+    parallel_seed_test(lambda: fishpolo.parallel_env(agents=["blocker"], action_types={"blocker": "role"},
+                                                     max_steps=200))
+
+
+def test_blocker_only_parallel_env_is_the_blocker_env():
+    env = fishpolo.parallel_env(agents=["blocker"], action_types={"blocker": "role"}, blocker="none", max_steps=80)
+    single = fishpolo.BlockerEnv(max_steps=80)
+    obs, _ = env.reset(seed=11)
+    o, _ = single.reset(seed=11)
+    assert obs["blocker"].tobytes() == o.tobytes()
+    for i in range(80):
+        a = i % 5
+        obs, rewards, terms, truncs, _ = env.step({"blocker": a})
+        o, r, te, tr, _ = single.step(a)
+        assert obs["blocker"].tobytes() == o.tobytes() and rewards["blocker"] == r
+        if te or tr:
+            break
+    assert env.agents == []
+
+
+def test_rewards_are_zero_sum_between_attacker_and_defender():
+    env = fishpolo.parallel_env(max_steps=100)
+    env.reset(seed=2)
+    for _ in range(100):
+        actions = {a: env.action_space(a).sample() for a in env.agents}
+        _, rewards, terms, truncs, _ = env.step(actions)
+        assert rewards["defender"] == -rewards["attacker"]
+        if not env.agents:
+            break
+    assert all(truncs.values()) or all(terms.values())
+
+
+def test_hand_coded_everyone_else_reaches_a_goal_without_defender_interference():
+    # The attacker left to Python with its role actions: always "push along" (action 1) scores sometimes;
+    # here we only check the roles' action spaces and that a trial ends.
+    env = fishpolo.parallel_env(agents=["attacker"], action_types={"attacker": "role"}, max_steps=400)
+    assert env.action_space("attacker").n == 4
+    env.reset(seed=1_000_000)
+    while env.agents:
+        env.step({"attacker": 1})
+
+
+def test_bad_parallel_actions():
+    env = fishpolo.parallel_env(max_steps=50)
+    env.reset(seed=0)
+    good = {a: np.array([8, 7]) for a in env.agents}
+    with pytest.raises(ValueError):
+        env.step({"attacker": np.array([8, 7])})
+    with pytest.raises(ValueError):
+        env.step({**good, "attacker": np.array([99, 7])})
+    with pytest.raises(ValueError):
+        env.step({**good, "blocker": np.array([np.nan, 7.0])})
+    with pytest.raises(ValueError):
+        env.step({**good, "ghost": np.array([1, 1])})
+    env.step(good)
+    role = fishpolo.parallel_env(action_types={"attacker": "role"}, max_steps=50)
+    role.reset(seed=0)
+    with pytest.raises(ValueError):
+        role.step({"attacker": 4, "blocker": np.array([8, 7]), "defender": np.array([8, 7])})
+    with pytest.raises(ValueError):
+        fishpolo.parallel_env(agents=["goalie"])
+    with pytest.raises(ValueError):
+        fishpolo.parallel_env(action_types={"blocker": "joystick"})

@@ -1,0 +1,84 @@
+"""VectorBlockerEnv: same trials as single environments, autoreset seeds, bad actions."""
+
+import numpy as np
+import pytest
+
+import fishpolo
+
+
+def test_vector_equals_single_envs_and_autoresets():
+    n, steps = 6, 40
+    vec = fishpolo.VectorBlockerEnv(n, max_steps=25, threads=2)
+    obs, info = vec.reset(seed=100)
+    assert obs.shape == (n, fishpolo.OBSERVATION_LEN)
+    assert list(info["seed"]) == [100 + i for i in range(n)]
+    singles = [fishpolo.BlockerEnv(max_steps=25) for _ in range(n)]
+    single_obs = [e.reset(seed=100 + i)[0] for i, e in enumerate(singles)]
+    episodes = [0] * n
+    rng = np.random.default_rng(1)
+    for _ in range(steps):
+        actions = rng.integers(0, 5, size=n)
+        obs, rewards, terminated, truncated, infos = vec.step(actions)
+        for i, e in enumerate(singles):
+            o, r, te, tr, _ = e.step(int(actions[i]))
+            assert r == rewards[i] and te == terminated[i] and tr == truncated[i]
+            if te or tr:
+                assert infos["_final_obs"][i]
+                assert infos["final_obs"][i].tobytes() == o.tobytes()
+                episodes[i] += 1
+                o, _ = e.reset(seed=100 + i + episodes[i] * n)
+            assert obs[i].tobytes() == o.tobytes()
+    assert all(k >= 1 for k in episodes)
+
+
+def test_thread_count_does_not_change_results():
+    results = []
+    for threads in (1, 2):
+        vec = fishpolo.VectorBlockerEnv(64, max_steps=50, threads=threads)
+        vec.reset(seed=7)
+        rng = np.random.default_rng(3)
+        total = []
+        for _ in range(60):
+            obs, r, *_ = vec.step(rng.integers(0, 5, size=64))
+            total.append(obs.copy())
+            total.append(r.copy())
+        results.append(np.concatenate([t.ravel() for t in total]).tobytes())
+    assert results[0] == results[1]
+
+
+@pytest.mark.parametrize(
+    "action_type, bad",
+    [
+        ("discrete", np.array([0, 1, 2])),
+        ("discrete", np.array([0, 1, 2, 5])),
+        ("discrete", np.array([0.0, 1.0, 2.0, 3.0])),
+        ("continuous", np.array([0.0, 0.1, np.nan, 0.0])),
+        ("continuous", np.array([0.0, 0.1, 2.0, 0.0])),
+        ("continuous", np.array([0, 1, 0, 0])),
+        ("command", np.array([[1, 7], [1, 7], [1, 7], [16, 7]])),
+        ("command", np.array([1, 7, 1, 7])),
+    ],
+)
+def test_bad_vector_actions_raise_and_change_nothing(action_type, bad):
+    vec = fishpolo.VectorBlockerEnv(4, action_type=action_type, max_steps=50)
+    obs, _ = vec.reset(seed=1)
+    with pytest.raises(ValueError):
+        vec.step(bad)
+    good = vec.action_space.sample()
+    obs2, *_ = vec.step(good)
+    assert obs2.shape == obs.shape
+    fresh = fishpolo.VectorBlockerEnv(4, action_type=action_type, max_steps=50)
+    fresh.reset(seed=1)
+    assert fresh.step(good)[0].tobytes() == obs2.tobytes()
+
+
+def test_bad_vector_settings():
+    with pytest.raises(ValueError):
+        fishpolo.VectorBlockerEnv(0)
+    with pytest.raises(ValueError):
+        fishpolo.VectorBlockerEnv(2, action_type="joystick")
+    vec = fishpolo.VectorBlockerEnv(2)
+    with pytest.raises(ValueError):
+        vec.reset(seed=[1, 2])
+    with pytest.raises(ValueError):
+        vec.reset(seed=-1)
