@@ -2,10 +2,13 @@
 
     python examples/python/benchmark.py
 
-Prints, for the default game (3000-step trials, noise on, FORWARD actions): the Rust game's own cost per
-control step (``fishpolo.run_trial``), single ``BlockerEnv.step`` calls per second, and
-``VectorBlockerEnv(256)`` env-steps per second with 1 and 2 threads. The machine's load average is
-printed too: on a shared machine the figures scale with what else runs.
+Measures, on the default game (3000-step trials, noise on, FORWARD actions): the Rust game's own rate
+(``fishpolo.run_trial``), single ``BlockerEnv.step`` calls, and ``VectorBlockerEnv(256)`` with 1 and 2
+threads. Each figure is given per second of wall time and per second of CPU time of this process
+(``time.process_time``, all its threads). On an idle machine the two agree (for 2 threads, CPU time
+runs twice as fast as the wall clock); on a shared, overloaded one the wall-time figures measure the
+machine's load, and the CPU-time ones what the code costs: steps per CPU-second is the one-core rate,
+and twice it bounds what two idle cores give. The load average is printed beside them.
 """
 
 import os
@@ -16,43 +19,58 @@ import numpy as np
 import fishpolo
 
 
+def timed(fn):
+    wall, cpu = time.perf_counter(), time.process_time()
+    count = fn()
+    return count / (time.perf_counter() - wall), count / (time.process_time() - cpu)
+
+
 def best_of(runs, fn):
-    return max(fn() for _ in range(runs))
+    results = [timed(fn) for _ in range(runs)]
+    return max(r[0] for r in results), max(r[1] for r in results)
 
 
 def single(steps=30_000):
     env = fishpolo.BlockerEnv()
     env.reset(seed=1_000_000)
-    start = time.perf_counter()
-    for _ in range(steps):
-        _, _, terminated, truncated, _ = env.step(2)
-        if terminated or truncated:
-            env.reset()
-    return steps / (time.perf_counter() - start)
+
+    def run():
+        for _ in range(steps):
+            _, _, terminated, truncated, _ = env.step(2)
+            if terminated or truncated:
+                env.reset()
+        return steps
+
+    return run
 
 
 def vector(threads, n=256, steps=200):
     env = fishpolo.VectorBlockerEnv(n, threads=threads)
     env.reset(seed=0)
     actions = np.full(n, 2, dtype=np.int64)
-    start = time.perf_counter()
-    for _ in range(steps):
-        env.step(actions)
-    return n * steps / (time.perf_counter() - start)
+
+    def run():
+        for _ in range(steps):
+            env.step(actions)
+        return n * steps
+
+    return run
 
 
 def rust_game():
-    start = time.perf_counter()
-    report = fishpolo.run_trial(1_000_000, blocker="handcoded", defender=True)
-    return report["steps"] / (time.perf_counter() - start)
+    return fishpolo.run_trial(1_000_000, blocker="handcoded")["steps"]
 
 
 def main():
     print(f"load average before: {os.getloadavg()[0]:.2f} ({os.cpu_count()} cores)")
-    print(f"Rust game (run_trial, hand-coded blocker): {best_of(5, rust_game):,.0f} control steps/s")
-    print(f"BlockerEnv.step: {best_of(3, single):,.0f} steps/s")
-    for threads in (1, 2):
-        print(f"VectorBlockerEnv(256), {threads} thread(s): {best_of(3, lambda: vector(threads)):,.0f} env-steps/s")
+    rows = [
+        ("Rust game (run_trial, hand-coded blocker), control steps", best_of(5, rust_game)),
+        ("BlockerEnv.step, steps", best_of(3, single())),
+        ("VectorBlockerEnv(256), 1 thread, env-steps", best_of(3, vector(1))),
+        ("VectorBlockerEnv(256), 2 threads, env-steps", best_of(3, vector(2))),
+    ]
+    for name, (wall, cpu) in rows:
+        print(f"{name}: {wall:,.0f} per wall-second, {cpu:,.0f} per CPU-second")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

@@ -33,8 +33,9 @@ def test_check_env(action_type):
 
 
 def test_check_env_with_rendering():
-    env = fishpolo.BlockerEnv(max_steps=SHORT, render_mode="rgb_array", width=120, height=80)
-    check_env(env)
+    # Through gymnasium.make, so the checker also tries the other render mode ("html").
+    env = gym.make("fishpolo/Blocker-v0", max_steps=SHORT, render_mode="rgb_array", width=120, height=80)
+    check_env(env.unwrapped)
 
 
 def test_registered_with_gymnasium():
