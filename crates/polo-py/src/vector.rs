@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use strategies::env::{BLOCKER_ORDER, Control, OBSERVATION_LEN, TeamRewardConfig};
 use strategies::{Match, StrategyError};
 
-use crate::core::{COMMAND, DISCRETE, HEADING, control, strategy_brain};
+use crate::core::{COMMAND, DISCRETE, HEADING, control};
 use crate::error::{to_py, value_error};
 use crate::game::{game_config, heading_config};
 
@@ -75,10 +75,8 @@ impl VectorCore {
             .map_err(to_py)?;
         let mut games = Vec::with_capacity(num_envs);
         for _ in 0..num_envs {
-            // Clones share the calibrated model; each gets its own (idle-free) hand-coded brain slot.
-            let mut g = first.clone();
-            g.set_brain(Some(strategy_brain("none", None)?));
-            games.push(g);
+            // Clones share the calibrated model (the blocker is always driven by the actions).
+            games.push(first.clone());
         }
         let threads = if threads == 0 {
             std::thread::available_parallelism().map_or(1, |n| n.get())
