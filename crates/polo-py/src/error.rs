@@ -1,15 +1,20 @@
 //! Rust errors as Python exceptions.
 
 use pyo3::PyErr;
-use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use strategies::StrategyError;
 
-/// A `strategies` error as a Python exception: I/O errors as `OSError`, everything else (bad
-/// configuration, bad action, corrupt file) as `ValueError`, with the Rust message.
+/// A `strategies` error as a Python exception, with the Rust message (which names the file when there
+/// is one): a missing file as `FileNotFoundError`, other I/O errors as `OSError`, everything else (bad
+/// configuration, bad action, corrupt or wrong-version file) as `ValueError`.
 pub fn to_py(error: StrategyError) -> PyErr {
-    match error {
-        StrategyError::Io { .. } => PyOSError::new_err(error.to_string()),
-        other => PyValueError::new_err(other.to_string()),
+    let message = error.to_string();
+    match error.root() {
+        StrategyError::Rl(rl::RlError::FileMissing { .. }) => PyFileNotFoundError::new_err(message),
+        StrategyError::Io { .. } | StrategyError::Rl(rl::RlError::Io { .. }) => {
+            PyOSError::new_err(message)
+        }
+        _ => PyValueError::new_err(message),
     }
 }
 

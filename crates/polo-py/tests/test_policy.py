@@ -47,12 +47,20 @@ def test_learned_policy_as_the_parallel_envs_hand_coded_blocker(policy_file):
 
 
 def test_missing_and_corrupt_policy_files(tmp_path):
-    with pytest.raises(OSError):
+    with pytest.raises(FileNotFoundError, match="missing.bin"):
         fishpolo.load_policy(tmp_path / "missing.bin")
+    with pytest.raises(OSError):
+        fishpolo.load_policy(tmp_path)  # a directory
     bad = tmp_path / "bad.bin"
     bad.write_bytes(b"not a policy file at all, just bytes")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="bad.bin"):
         fishpolo.load_policy(bad)
+    good = tmp_path / "good.bin"
+    fishpolo.train_policy(good, trials=2, max_steps=50)
+    truncated = tmp_path / "truncated.bin"
+    truncated.write_bytes(good.read_bytes()[:-10])
+    with pytest.raises(ValueError):
+        fishpolo.load_policy(truncated)
 
 
 def test_evaluate_gives_the_rust_win_rate():
