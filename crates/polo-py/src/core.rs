@@ -72,10 +72,10 @@ pub fn strategy_brain(
         BlockerKind::HandCoded => {
             Box::new(InterceptorBlocker::new(InterceptorConfig::default()).map_err(to_py)?)
         }
-        BlockerKind::Learned => {
-            return Err(value_error(
-                "blocker `learned` needs a policy (fishpolo.load_policy)",
-            ));
+        kind @ (BlockerKind::Learned | BlockerKind::Forward | BlockerKind::Shuffled) => {
+            return Err(value_error(format!(
+                "blocker `{kind}` needs a policy (fishpolo.load_policy)"
+            )));
         }
     })
 }

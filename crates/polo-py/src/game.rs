@@ -128,25 +128,25 @@ pub fn run_trial<'py>(
         (None, None) => None,
     };
     let dict = PyDict::new(py);
-    let (report, seen) = match scripted {
+    let (report, rewards, seen) = match scripted {
         Some(mut brain) => {
-            let report = py
-                .detach(|| rust_run_trial(&cfg, &mut brain, seed, false))
+            let (report, rewards) = py
+                .detach(|| metered_trial(&cfg, &mut brain, seed))
                 .map_err(to_py)?;
-            (report, Some(brain.seen))
+            (report, rewards, Some(brain.seen))
         }
         None => {
             let kind = blocker_kind(blocker)?;
             let policy = policy.as_ref().map(|p| p.policy().clone());
             let mut brain = make_brain(kind, policy.as_ref()).map_err(to_py)?;
-            let report = rust_run_trial(&cfg, brain.as_mut(), seed, false).map_err(to_py)?;
-            (report, None)
+            let (report, rewards) = metered_trial(&cfg, brain.as_mut(), seed).map_err(to_py)?;
+            (report, rewards, None)
         }
     };
     dict.set_item("steps", report.steps)?;
     dict.set_item("goal", report.outcome.is_goal())?;
-    dict.set_item("total_reward", report.total_reward)?;
-    dict.set_item("rewards", PyArray1::from_vec(py, report.rewards))?;
+    dict.set_item("total_reward", rewards.iter().sum::<f64>())?;
+    dict.set_item("rewards", PyArray1::from_vec(py, rewards))?;
     if let Some(seen) = seen {
         let flat: Vec<f64> = seen
             .iter()
@@ -204,4 +204,15 @@ pub fn evaluate<'py>(
     dict.set_item("mean_steps_to_goal", row.mean_steps_to_goal)?;
     dict.set_item("mean_total_reward", row.mean_total_reward)?;
     Ok(dict)
+}
+
+/// One trial of `cfg` with `brain`, and the blocker's reward of every step (the game's reward terms).
+fn metered_trial(
+    cfg: &GameConfig,
+    brain: &mut dyn strategies::BlockerBrain,
+    seed: u64,
+) -> Result<(strategies::TrialReport, Vec<f64>), strategies::StrategyError> {
+    let mut meter = strategies::blocker::RewardMeter::new(brain, cfg.reward.clone());
+    let report = rust_run_trial(cfg, &mut meter, seed, false)?;
+    Ok((report, meter.step_rewards().to_vec()))
 }

@@ -51,10 +51,10 @@ impl LearnedPolicy {
         let FishCommand {
             speed_level,
             turn_level,
-        } = self.brain.act(&env.observation(), &mut self.rng);
-        if let Some(e) = self.brain.error() {
-            return Err(value_error(format!("learned blocker: {e}")));
-        }
+        } = self
+            .brain
+            .act(&env.observation(), &mut self.rng)
+            .map_err(|e| value_error(format!("learned blocker: {e}")))?;
         Ok((speed_level, turn_level))
     }
 
@@ -130,7 +130,7 @@ pub fn train_policy(
         .detach(|| -> Result<Policy, StrategyError> {
             let mut trainer = Trainer::new(TrainConfig::new(game, trials, seed, variant))?;
             trainer.run_to_end(&mut |_| {})?;
-            Ok(trainer.policy())
+            trainer.policy()
         })
         .map_err(to_py)?;
     policy.save(&path).map_err(to_py)?;

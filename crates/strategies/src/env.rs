@@ -19,11 +19,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, PushPhase, push_along, pushing_point, shake_head, tail_pat};
 use crate::attacker::Attacker;
-use crate::blocker::{HeadingAction, HeadingActionConfig, command_toward, step_reward};
+use crate::blocker::{HeadingAction, HeadingActionConfig, command_toward};
 use crate::defender::Defender;
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
 use crate::game::{ATTACKER, BLOCKER, BLOCKER_STREAM, BlockerBrain, DEFENDER, GameConfig};
+use crate::player::{StepFeedback, TrialEnd};
+use crate::reward::{RewardConfig, RewardTracker};
 use crate::training::gate_centre;
 
 /// Number of primitive actions a learning attacker or defender chooses from (paper section V,
@@ -56,7 +58,10 @@ pub enum Control {
 pub struct StepRewards {
     /// The attacker's reward ([`TeamRewardConfig`]).
     pub attacker: f64,
-    /// The blocker's reward: [`step_reward`] with the game's [`RewardConfig`](crate::blocker::RewardConfig).
+    /// The blocker's reward: the step's reward terms with the game's
+    /// [`RewardConfig`](crate::reward::RewardConfig), crossings debounced ([`RewardTracker`]); the
+    /// approach shaping is a learner's own (add `gamma Phi(s') - Phi(s)` with
+    /// [`approach_potential`](crate::reward::approach_potential) and your discount).
     pub blocker: f64,
     /// The defender's reward: the negative of the attacker's (zero-sum duel over the disk).
     pub defender: f64,
@@ -132,6 +137,7 @@ pub struct Match {
     /// Whether the attacker / defender is in the drive phase of a [`Control::Primitive`] push.
     engaged: [bool; 2],
     recording: Option<Recording>,
+    rewards: RewardTracker,
 }
 
 impl std::fmt::Debug for Match {
@@ -165,6 +171,7 @@ impl Clone for Match {
             seed: self.seed,
             engaged: self.engaged,
             recording: self.recording.clone(),
+            rewards: self.rewards.clone(),
         }
     }
 }
@@ -200,6 +207,7 @@ impl Match {
             seed: 0,
             engaged: [false; 2],
             recording: None,
+            rewards: RewardTracker::new(RewardConfig::default()),
         };
         m.reset(0, false)?;
         Ok(m)
@@ -257,6 +265,7 @@ impl Match {
         self.seed = seed;
         self.engaged = [false; 2];
         self.recording = record.then(|| Recording::new(&self.world));
+        self.rewards = RewardTracker::new(self.cfg.reward.clone());
         Ok(())
     }
 
@@ -284,7 +293,7 @@ impl Match {
         };
         let block = match controls[BLOCKER] {
             Control::Strategy => match self.brain.as_mut() {
-                Some(brain) => brain.act(&obs, &mut self.rng),
+                Some(brain) => brain.act(&obs, &mut self.rng)?,
                 None => FishCommand::STOP,
             },
             other => self.scripted(BLOCKER, other)?,
@@ -306,7 +315,7 @@ impl Match {
         if let Some(r) = self.recording.as_mut() {
             r.record(&self.world, &outcome);
         }
-        let blocker = step_reward(&self.cfg.reward, &self.before, &after, &outcome);
+        let blocker = self.rewards.step(&self.before, &after, &outcome).total();
         let goal = outcome.events.iter().any(|e| matches!(e, Event::Goal));
         let terminated = goal || outcome.terminated;
         let truncated = !terminated && (outcome.truncated || self.steps >= self.cfg.max_steps);
@@ -315,10 +324,23 @@ impl Match {
         let attacker = self.team.disk_progress * closed + if goal { self.team.goal } else { 0.0 };
         self.done = terminated || truncated;
         if let Some(brain) = self.brain.as_mut() {
-            brain.feedback(blocker, &after.observed, self.done);
-            if self.done {
+            let end = if terminated {
+                Some(TrialEnd::Goal)
+            } else if truncated {
+                Some(TrialEnd::TimeLimit)
+            } else {
+                None
+            };
+            let fed = brain.feedback(&StepFeedback {
+                before: &self.before,
+                after: &after,
+                outcome: &outcome,
+                end,
+            });
+            if self.done || fed.is_err() {
                 brain.end_trial();
             }
+            fed?;
         }
         self.before = after;
         Ok(MatchStep {
@@ -719,14 +741,16 @@ impl ScriptedBlocker {
 }
 
 impl BlockerBrain for ScriptedBlocker {
-    fn act(&mut self, obs: &polo_sim::Observation, _rng: &mut Xoshiro256PlusPlus) -> FishCommand {
+    fn act(
+        &mut self,
+        obs: &polo_sim::Observation,
+        _rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<FishCommand, StrategyError> {
         self.seen.push(*obs);
         let change = self.changes.get(self.next).copied().unwrap_or(0.0);
         self.next += 1;
-        command_toward(&self.heading, obs, change)
+        Ok(command_toward(&self.heading, obs, change))
     }
-
-    fn feedback(&mut self, _reward: f64, _next: &polo_sim::Observation, _done: bool) {}
 }
 
 #[cfg(test)]
@@ -755,6 +779,18 @@ mod tests {
         }
     }
 
+    /// `run_trial` with the blocker's reward of every step, as `RewardMeter` scores it.
+    fn metered(
+        cfg: &GameConfig,
+        brain: &mut dyn BlockerBrain,
+        seed: u64,
+    ) -> (crate::game::TrialReport, Vec<f64>) {
+        let mut meter = crate::blocker::RewardMeter::new(brain, cfg.reward.clone());
+        let report = run_trial(cfg, &mut meter, seed, false).unwrap();
+        let rewards = meter.step_rewards().to_vec();
+        (report, rewards)
+    }
+
     #[test]
     fn strategy_match_is_run_trial_bit_for_bit() {
         let cfg = short_game();
@@ -763,12 +799,12 @@ mod tests {
         ));
         for seed in [1_000_000, 1_000_001, 7, 42] {
             let mut brain = InterceptorBlocker::new(InterceptorConfig::default()).unwrap();
-            let report = run_trial(&cfg, &mut brain, seed, false).unwrap();
+            let (report, expected) = metered(&cfg, &mut brain, seed);
             let (rewards, steps, goal) = play(&mut m, seed);
             assert_eq!(steps, report.steps, "seed {seed}");
             assert_eq!(goal, report.outcome.is_goal(), "seed {seed}");
             let bits = |v: &[f64]| v.iter().map(|r| r.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&rewards), bits(&report.rewards), "seed {seed}");
+            assert_eq!(bits(&rewards), bits(&expected), "seed {seed}");
         }
     }
 
@@ -780,9 +816,9 @@ mod tests {
             .unwrap()
             .with_brain(Box::new(RandomBlocker::new(heading.clone()).unwrap()));
         let mut brain = RandomBlocker::new(heading).unwrap();
-        let report = run_trial(&cfg, &mut brain, 99, false).unwrap();
+        let (_, expected) = metered(&cfg, &mut brain, 99);
         let (rewards, _, _) = play(&mut m, 99);
-        assert_eq!(rewards, report.rewards);
+        assert_eq!(rewards, expected);
     }
 
     #[test]
@@ -791,7 +827,7 @@ mod tests {
         let actions: Vec<usize> = (0..cfg.max_steps as usize).map(|i| (i / 7) % 5).collect();
         let mut brain =
             ScriptedBlocker::from_actions(HeadingActionConfig::default(), &actions).unwrap();
-        let report = run_trial(&cfg, &mut brain, 1_000_003, false).unwrap();
+        let (report, expected) = metered(&cfg, &mut brain, 1_000_003);
         let mut m = Match::new(cfg).unwrap();
         m.reset(1_000_003, false).unwrap();
         for (i, &a) in actions.iter().enumerate() {
@@ -804,7 +840,7 @@ mod tests {
                     Control::Strategy,
                 ])
                 .unwrap();
-            assert_eq!(s.rewards.blocker.to_bits(), report.rewards[i].to_bits());
+            assert_eq!(s.rewards.blocker.to_bits(), expected[i].to_bits());
             if s.terminated || s.truncated {
                 break;
             }

@@ -173,12 +173,15 @@ pub const DEFAULT_RULES: RuleBuilding = RuleBuilding::Conservative {
 };
 
 impl TrainConfig {
-    /// A run of `trials` trials of `game` with the [`Preset::Default`] learner and `variant`.
+    /// A run of `trials` trials of `game` with the [`Preset::Default`] learner and `variant` (fuzzy
+    /// Q-learning without the preset's eligibility traces, which need crisp Q-learning).
     pub fn new(game: GameConfig, trials: usize, seed: u64, variant: Variant) -> Self {
-        Self {
-            variant,
-            ..Self::preset(Preset::Default, game, trials, seed)
+        let mut config = Self::preset(Preset::Default, game, trials, seed);
+        config.variant = variant;
+        if variant == Variant::FuzzyQ {
+            config.learner.traces = Traces::None;
         }
+        config
     }
 
     /// A run of `trials` trials of `game` in the configuration `preset`.

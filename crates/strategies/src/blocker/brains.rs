@@ -430,6 +430,7 @@ pub struct RewardMeter<'b> {
     tracker: RewardTracker,
     total: f64,
     paper: f64,
+    steps: Vec<f64>,
 }
 
 impl<'b> RewardMeter<'b> {
@@ -440,7 +441,13 @@ impl<'b> RewardMeter<'b> {
             tracker: RewardTracker::new(reward),
             total: 0.0,
             paper: 0.0,
+            steps: Vec::new(),
         }
+    }
+
+    /// The reward of every control step so far (the sum of its terms).
+    pub fn step_rewards(&self) -> &[f64] {
+        &self.steps
     }
 
     /// Sum of the reward terms so far.
@@ -467,6 +474,7 @@ impl BlockerBrain for RewardMeter<'_> {
         let terms = self.tracker.step(step.before, step.after, step.outcome);
         self.total += terms.total();
         self.paper += terms.paper_total();
+        self.steps.push(terms.total());
         self.brain.feedback(step)
     }
 
