@@ -165,8 +165,13 @@ pub fn study_table(replicas: &[ReplicaStudy]) -> Result<Table, ReportError> {
 /// The study's summary as a few Markdown lines.
 pub fn study_summary_markdown(s: &StudySummary) -> String {
     format!(
-        "- replicas: {}\n         - learned beats the hand-coded interceptor (McNemar p < 0.05): {} of {}\n         - paired difference learned - interceptor: mean {:+.3}, range {:+.3} .. {:+.3} \
-         (interceptor {:.3}, learned mean {:.3})\n         - beats both controls (FORWARD everywhere, shuffled table): {} of {}\n         - Fig. 15 steps-to-win trend below -{TREND_SE} SE: {} of {}\n         - Fig. 14 trend with the paper's reward terms only above +{TREND_SE} SE: {} of {} \
+        "- replicas: {}\n\
+         - learned beats the hand-coded interceptor (McNemar p < 0.05): {} of {}\n\
+         - paired difference learned - interceptor: mean {:+.3}, range {:+.3} .. {:+.3} \
+         (interceptor {:.3}, learned mean {:.3})\n\
+         - beats both controls (FORWARD everywhere, shuffled table): {} of {}\n\
+         - Fig. 15 steps-to-win trend below -{TREND_SE} SE: {} of {}\n\
+         - Fig. 14 trend with the paper's reward terms only above +{TREND_SE} SE: {} of {} \
          (as trained, with shaping: {} of {})\n",
         s.replicas,
         s.beat_handcoded,
@@ -190,6 +195,26 @@ pub fn study_summary_markdown(s: &StudySummary) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn study_summary_is_one_bullet_per_line() {
+        let summary = StudySummary {
+            replicas: 10,
+            beat_handcoded: 0,
+            mean_difference: -0.013,
+            difference_range: (-0.036, 0.0),
+            beat_controls: 0,
+            fig15_falls: 3,
+            fig14_paper_rises: 9,
+            fig14_rises: 6,
+            mean_win_rate: 0.66,
+            handcoded_win_rate: 0.673,
+        };
+        let text = study_summary_markdown(&summary);
+        assert_eq!(text.lines().count(), 6);
+        assert!(text.lines().all(|l| l.starts_with("- ")), "{text}");
+        assert!(text.contains("mean -0.013, range -0.036 .. +0.000"));
+    }
 
     #[test]
     fn paired_rows_render_counts_difference_and_p() {
