@@ -23,6 +23,7 @@ use crate::blocker::{HeadingAction, HeadingActionConfig, command_toward};
 use crate::defender::Defender;
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
+use crate::game::check_observation;
 use crate::game::{ATTACKER, BLOCKER, BLOCKER_STREAM, BlockerBrain, DEFENDER, GameConfig};
 use crate::player::{StepFeedback, TrialEnd};
 use crate::reward::{RewardConfig, RewardTracker};
@@ -531,21 +532,6 @@ fn check_control(fish: usize, control: &Control) -> Result<(), StrategyError> {
                 Ok(())
             }
         }
-    }
-}
-
-fn check_observation(obs: &polo_sim::Observation) -> Result<(), StrategyError> {
-    let finite = obs.disk.is_finite()
-        && obs
-            .fish
-            .iter()
-            .all(|p| p.position.is_finite() && p.heading.is_finite());
-    if finite {
-        Ok(())
-    } else {
-        Err(StrategyError::InvalidInput(format!(
-            "non-finite observation {obs:?}"
-        )))
     }
 }
 

@@ -192,7 +192,8 @@ pub fn run_trial(
     })
 }
 
-fn check_observation(obs: &Observation) -> Result<(), StrategyError> {
+/// Refuses an observation with a non-finite pose or disk position.
+pub(crate) fn check_observation(obs: &Observation) -> Result<(), StrategyError> {
     let finite = obs.disk.is_finite()
         && obs
             .fish
