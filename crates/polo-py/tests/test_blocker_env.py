@@ -185,11 +185,18 @@ def test_bad_settings_raise():
 
 def test_reward_overrides_change_the_reward():
     plain = fishpolo.BlockerEnv(max_steps=SHORT)
-    shaped = fishpolo.BlockerEnv(max_steps=SHORT, reward={"approach_defender": 0.0, "cross_between": 0.0,
-                                                          "defender_turned_away": 0.0})
-    _, r_plain = rollout(plain, 9, [2] * 50)
-    _, r_shaped = rollout(shaped, 9, [2] * 50)
-    assert not np.array_equal(r_plain, r_shaped)
+    harsher = fishpolo.BlockerEnv(max_steps=SHORT, reward={"defender_holds_disk": -1.0})
+    silent = fishpolo.BlockerEnv(max_steps=SHORT, reward={
+        "cross_between": 0.0, "defender_turned_away": 0.0, "defender_holds_disk": 0.0, "goal": 0.0,
+        "blocker_touches_disk": 0.0})
+    _, r_plain = rollout(plain, 9, [2] * SHORT)
+    _, r_harsher = rollout(harsher, 9, [2] * SHORT)
+    _, r_silent = rollout(silent, 9, [2] * SHORT)
+    assert np.any(np.asarray(r_plain) != 0.0)
+    assert not np.array_equal(r_plain, r_harsher)
+    # The per-step reward is the game's reward terms only (approach shaping is a learner's own): with
+    # every term off it is zero.
+    assert np.all(np.asarray(r_silent) == 0.0)
 
 
 def test_step_after_the_end_needs_reset_then_reuse_and_close():

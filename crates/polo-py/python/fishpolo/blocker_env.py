@@ -46,9 +46,10 @@ class BlockerEnv(gym.Env):
 
     Each step is ``action_repeat`` control periods of 0.1 s (default 1) with the action held.
 
-    **Reward**: the Rust game's blocker reward (``RewardConfig``: crossing between defender and disk,
-    forcing the defender to turn away, the defender holding the disk, a goal, plus the documented
-    approach shaping and disk-touch penalty); ``reward={"goal": 10.0, ...}`` overrides terms by name.
+    **Reward**: the Rust game's blocker reward terms (``RewardConfig``: crossing between defender and
+    disk, debounced, forcing the defender to turn away, the defender holding the disk, a goal, and the
+    disk-touch penalty; the potential-based approach shaping is a learner's own and not included);
+    ``reward={"goal": 10.0, ...}`` overrides terms by name.
     ``terminated`` at a goal, ``truncated`` at ``max_steps`` control steps.
 
     ``reset(seed=s)`` starts the Rust game's trial of seed ``s`` (``fishpolo.run_trial(s, ...)``
