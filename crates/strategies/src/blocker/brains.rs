@@ -341,8 +341,8 @@ pub fn command_for(heading: &HeadingActionConfig, heading_change: f64) -> FishCo
 }
 
 /// The gait command of a heading change (rad, left positive) in the observed situation, by the configured
-/// [`ActionReference`]: from the blocker's own heading ([`command_for`]), or from the bearing of the
-/// defender's blocking point, tracked by the heading controller at the point-to-point speed.
+/// [`ActionReference`]: from the blocker's own heading ([`command_for`]), or point-to-point swimming to
+/// the defender's blocking point rotated about the blocker by the heading change.
 pub fn command_toward(
     heading: &HeadingActionConfig,
     obs: &Observation,

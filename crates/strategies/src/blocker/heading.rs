@@ -8,9 +8,10 @@
 //! Because every term is symmetric, a rule fired alone defuzzifies (centroid) to exactly its centre.
 //!
 //! What the heading change is an offset from is [`HeadingActionConfig::reference`]:
-//! - [`ActionReference::BlockingPoint`] (default): from the bearing of the defender's blocking point
-//!   (`block_ahead` ahead of its nose), tracked every control step by the heading controller
-//!   (`crate::blocker::command_toward`); FORWARD is then the hand-coded interceptor.
+//! - [`ActionReference::BlockingPoint`] (default): the offset rotates the defender's blocking point
+//!   (`block_ahead` ahead of its nose) about the blocker, and point-to-point swimming goes to the rotated
+//!   point every control step (`crate::blocker::command_toward`); FORWARD is then exactly the hand-coded
+//!   interceptor.
 //! - [`ActionReference::OwnHeading`] (the literal reading): from the blocker's own heading; the turn level
 //!   is proportional to it, `turn = 7 - round(7 dtheta / (pi/2))` clamped to 0..=14 (0 = sharpest left,
 //!   7 = straight), so SHARP-LEFT -> 0, LEFT -> 3, FORWARD -> 7, RIGHT -> 11, SHARP-RIGHT -> 14, at
@@ -99,12 +100,12 @@ pub const HEADING_CHANGE_RANGE: (f64, f64) = (
 /// What the five heading changes are offsets from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum ActionReference {
-    /// The default (lead's decision, 05:25 UTC; a measured deviation from the literal reading): offsets
-    /// from the bearing of the defender's blocking point (`block_ahead` ahead of its nose), tracked every
-    /// control step by the hand-coded heading controller (`actions::swim_to` speeds, `actions::steer`
-    /// heading). FORWARD everywhere is then the hand-coded interceptor; learning chooses which side to
-    /// pass and when to cut across (the paper's Fig. 3: reactive steering hand-coded, the deliberative
-    /// choice learned).
+    /// The default, a measured deviation from the literal reading (`docs/blocker.md`): the offset
+    /// rotates the defender's blocking point (`block_ahead` ahead of its nose) about the blocker, and
+    /// point-to-point swimming (`actions::swim_to`) goes to the rotated point every control step.
+    /// FORWARD everywhere is then exactly the hand-coded interceptor; learning chooses which side to pass
+    /// and when to cut across (the paper's Fig. 3: reactive steering hand-coded, the deliberative choice
+    /// learned).
     #[default]
     BlockingPoint,
     /// The literal reading: offsets from the blocker's own heading, mapped to a turn level
