@@ -440,6 +440,16 @@ impl WorldConfig {
     /// [`SimError::OutOfRange`], [`SimError::GateWiderThanWall`], [`SimError::PocketTooSmall`],
     /// [`SimError::ControlPeriodNotMultiple`], [`SimError::StartRegionOutsideTank`].
     pub fn validate(&self) -> Result<(), SimError> {
+        self.validate_arena()?;
+        self.validate_hydro()?;
+        self.validate_contact()?;
+        self.validate_timing()?;
+        self.validate_disturbance()?;
+        self.validate_start()
+    }
+
+    /// The tank, the gate, the disk and the collision shape.
+    fn validate_arena(&self) -> Result<(), SimError> {
         positive("tank.length", self.tank.length)?;
         positive("tank.width", self.tank.width)?;
         positive("gate.width", self.gate.width)?;
@@ -474,6 +484,10 @@ impl WorldConfig {
         for r in self.shape.link_radius_ratios {
             in_range("shape.link_radius_ratios", r, 0.05, 2.0)?;
         }
+        Ok(())
+    }
+
+    fn validate_hydro(&self) -> Result<(), SimError> {
         let h = &self.hydro;
         positive("hydro.water_density", h.water_density)?;
         non_negative("hydro.surge_added_mass_ratio", h.surge_added_mass_ratio)?;
@@ -485,6 +499,10 @@ impl WorldConfig {
         non_negative("hydro.yaw_linear_drag", h.yaw_linear_drag)?;
         positive("hydro.yaw_drag_coefficient", h.yaw_drag_coefficient)?;
         positive("hydro.deflection_rate", h.deflection_rate)?;
+        Ok(())
+    }
+
+    fn validate_contact(&self) -> Result<(), SimError> {
         let c = &self.contact;
         for (what, e) in [
             ("contact.fish_disk_restitution", c.fish_disk_restitution),
@@ -506,7 +524,13 @@ impl WorldConfig {
                 value: 0.0,
             });
         }
+        Ok(())
+    }
+
+    /// The time step, the control period and the speculative margin that keeps bodies from tunnelling.
+    fn validate_timing(&self) -> Result<(), SimError> {
         let p = &self.physics;
+        let c = &self.contact;
         positive("physics.dt", p.dt)?;
         positive("physics.control_period", p.control_period)?;
         positive("physics.max_speed", p.max_speed)?;
@@ -544,13 +568,17 @@ impl WorldConfig {
                 value: 0.0,
             });
         }
+        Ok(())
+    }
+
+    fn validate_disturbance(&self) -> Result<(), SimError> {
         let d = &self.disturbance;
         non_negative("disturbance.current_std", d.current_std)?;
         non_negative("disturbance.yaw_current_std", d.yaw_current_std)?;
         positive("disturbance.correlation_time", d.correlation_time)?;
         non_negative("disturbance.vision_position_noise", d.vision_position_noise)?;
         non_negative("disturbance.vision_heading_noise", d.vision_heading_noise)?;
-        self.validate_start()
+        Ok(())
     }
 
     fn validate_start(&self) -> Result<(), SimError> {
