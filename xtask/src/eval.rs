@@ -51,6 +51,51 @@ pub struct EvalArgs {
 
 /// Runs the task.
 pub fn run(args: &EvalArgs) -> TaskResult {
+    let seeds = seed_range(args)?;
+    let game = game_config(args.noise, args.max_steps)?;
+    let threads = thread_count(args.threads)?;
+    let kinds = args
+        .blockers
+        .iter()
+        .map(|b| b.parse::<BlockerKind>())
+        .collect::<Result<Vec<_>, _>>()?;
+    let policy_path = args.policy.clone().unwrap_or_else(default_policy_path);
+    let shipped = args.policy.is_none() && !policy_path.exists();
+    let policy = if kinds.iter().any(|k| k.needs_policy()) {
+        Some(learned_policy(shipped, &policy_path, &game)?)
+    } else {
+        None
+    };
+    if let Some(fll) = &args.export_fll {
+        if shipped {
+            return Err("--export-fll needs a policy file: pass --policy or train first".into());
+        }
+        crate::export_fll::export(&policy_path, fll)?;
+    }
+    let out = args.out.clone().unwrap_or_else(|| {
+        match policy_path
+            .parent()
+            .filter(|_| policy.is_some() && !shipped)
+        {
+            Some(run) => run.to_path_buf(),
+            None => workspace_root().join("runs").join("eval"),
+        }
+    });
+    strategies::run_folder::ensure_writable_dir(&out)?;
+    println!(
+        "evaluating {} blocker(s) on seeds {}..{} ({} trials each, max {} steps, {threads} threads)",
+        kinds.len(),
+        seeds.start,
+        seeds.end,
+        args.trials,
+        args.max_steps
+    );
+    let trials = play_all(&game, &kinds, policy.as_ref(), &seeds, threads)?;
+    write_report(args, &out, &trials)
+}
+
+/// The evaluated seeds, checked: at least one, all held out, no overflow.
+fn seed_range(args: &EvalArgs) -> TaskResult<std::ops::Range<u64>> {
     if args.trials == 0 {
         return Err("--trials must be at least 1".into());
     }
@@ -70,52 +115,38 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         )
         .into());
     };
-    let game = game_config(args.noise, args.max_steps)?;
-    let threads = thread_count(args.threads)?;
-    let kinds = args
-        .blockers
-        .iter()
-        .map(|b| b.parse::<BlockerKind>())
-        .collect::<Result<Vec<_>, _>>()?;
-    let policy_path = args.policy.clone().unwrap_or_else(default_policy_path);
-    let shipped = args.policy.is_none() && !policy_path.exists();
-    let policy = if kinds.iter().any(|k| k.needs_policy()) {
-        let (policy, source) = if shipped {
-            (shipped_policy()?, "the shipped default policy".to_string())
-        } else {
-            (
-                Policy::load_for(&policy_path, &game)?,
-                policy_path.display().to_string(),
-            )
-        };
-        policy.validate_for(&game)?;
-        println!("learned blocker: {source} ({} rules)", policy.rules());
-        Some(policy)
+    Ok(args.first_seed..end_seed)
+}
+
+/// The policy of the learned blocker and the controls: the file, or the shipped one when there is none.
+fn learned_policy(
+    shipped: bool,
+    path: &std::path::Path,
+    game: &strategies::game::GameConfig,
+) -> TaskResult<Policy> {
+    let (policy, source) = if shipped {
+        (shipped_policy()?, "the shipped default policy".to_string())
     } else {
-        None
+        (Policy::load_for(path, game)?, path.display().to_string())
     };
-    if let Some(fll) = &args.export_fll {
-        if shipped {
-            return Err("--export-fll needs a policy file: pass --policy or train first".into());
-        }
-        crate::export_fll::export(&policy_path, fll)?;
-    }
-    let seeds = args.first_seed..end_seed;
-    println!(
-        "evaluating {} blocker(s) on seeds {}..{} ({} trials each, max {} steps, {threads} threads)",
-        kinds.len(),
-        seeds.start,
-        seeds.end,
-        args.trials,
-        args.max_steps
-    );
-    let mut rows: Vec<EvalRow> = Vec::new();
-    let mut trials: Vec<(BlockerKind, Vec<TrialResult>)> = Vec::new();
-    for &kind in &kinds {
+    policy.validate_for(game)?;
+    println!("learned blocker: {source} ({} rules)", policy.rules());
+    Ok(policy)
+}
+
+/// Plays every blocker on the same seeds, printing each row as it comes.
+fn play_all(
+    game: &strategies::game::GameConfig,
+    kinds: &[BlockerKind],
+    policy: Option<&Policy>,
+    seeds: &std::ops::Range<u64>,
+    threads: usize,
+) -> TaskResult<Vec<(BlockerKind, Vec<TrialResult>)>> {
+    let mut trials = Vec::new();
+    for &kind in kinds {
         let started = Instant::now();
-        let results = play(&game, kind, policy.as_ref(), seeds.clone(), threads)?;
+        let results = play(game, kind, policy, seeds.clone(), threads)?;
         let row = EvalRow::from_results(kind.name(), &results)?;
-        trials.push((kind, results));
         println!(
             "  {:<9} win rate {:.3} [{:.3}, {:.3}] in {:.1} s",
             kind.name(),
@@ -124,11 +155,24 @@ pub fn run(args: &EvalArgs) -> TaskResult {
             row.ci95.1,
             started.elapsed().as_secs_f64()
         );
-        rows.push(row);
+        trials.push((kind, results));
     }
+    Ok(trials)
+}
+
+/// Prints the table and the paired comparisons and writes both to `eval.md` and `eval.csv` in `out`.
+fn write_report(
+    args: &EvalArgs,
+    out: &std::path::Path,
+    trials: &[(BlockerKind, Vec<TrialResult>)],
+) -> TaskResult {
+    let rows = trials
+        .iter()
+        .map(|(kind, results)| EvalRow::from_results(kind.name(), results))
+        .collect::<Result<Vec<_>, _>>()?;
     let table = eval_table(&rows)?;
     println!("\n{}", table.to_text());
-    let pairs = paired_with_learned(&trials)?;
+    let pairs = paired_with_learned(trials)?;
     let pair_table = paired_table(&pairs)?;
     if !pairs.is_empty() {
         println!(
@@ -136,17 +180,6 @@ pub fn run(args: &EvalArgs) -> TaskResult {
             pair_table.to_text()
         );
     }
-
-    let out = args.out.clone().unwrap_or_else(|| {
-        if policy.is_some() && !shipped {
-            policy_path
-                .parent()
-                .map_or_else(|| workspace_root().join("runs/eval"), |p| p.to_path_buf())
-        } else {
-            workspace_root().join("runs").join("eval")
-        }
-    });
-    strategies::run_folder::ensure_writable_dir(&out)?;
     let heading = format!(
         "Offence win rate with each blocker: {} held-out seeds from {}, at most {} steps, noise {:?}.\n\n",
         args.trials, args.first_seed, args.max_steps, args.noise
