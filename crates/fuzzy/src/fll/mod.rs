@@ -51,5 +51,29 @@ pub(crate) fn is_identifier(name: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
 }
 
+/// Splits a term's value `NAME Kind parameters...` (both importers read terms so) and checks the name.
+fn split_term<'v, 'a>(
+    line: usize,
+    value: &'v [lexer::Tok<'a>],
+    end: usize,
+) -> Result<(&'v lexer::Tok<'a>, &'v lexer::Tok<'a>, &'v [lexer::Tok<'a>]), crate::error::FuzzyError>
+{
+    let [name, kind, params @ ..] = value else {
+        return Err(lexer::err(
+            line,
+            value.first().map_or(end, |t| t.col),
+            "expected `term: NAME Kind parameters...`",
+        ));
+    };
+    if !is_identifier(name.text) || KEYWORDS.contains(&name.text) {
+        return Err(lexer::err(
+            line,
+            name.col,
+            format!("`{}` is not a valid term name", name.text),
+        ));
+    }
+    Ok((name, kind, params))
+}
+
 /// Words of the rule grammar, which cannot be names.
 pub(crate) const KEYWORDS: &[&str] = &["if", "then", "is", "and", "or", "with", "not"];

@@ -10,7 +10,7 @@ use super::lexer::{
     Pos, Statement, Tok, boolean, err, exactly, finite_number, identifier, number, require_enabled,
     statement,
 };
-use super::{KEYWORDS, SAMPLED_MARK, is_identifier};
+use super::{SAMPLED_MARK, split_term};
 use crate::mamdani::MamdaniSystem;
 
 /// What an FLL `Centroid <resolution>` becomes.
@@ -241,20 +241,7 @@ fn variable_entry(
 }
 
 fn term(line: usize, value: &[Tok<'_>], end: usize) -> Result<(String, RawTerm), FuzzyError> {
-    let [name, kind, params @ ..] = value else {
-        return Err(err(
-            line,
-            value.first().map_or(end, |t| t.col),
-            "expected `term: NAME Kind parameters...`",
-        ));
-    };
-    if !is_identifier(name.text) || KEYWORDS.contains(&name.text) {
-        return Err(err(
-            line,
-            name.col,
-            format!("`{}` is not a valid term name", name.text),
-        ));
-    }
+    let (name, kind, params) = split_term(line, value, end)?;
     let nums = params
         .iter()
         .map(|t| finite_number(line, *t))

@@ -4,7 +4,7 @@ use crate::engine::{EngineTerm, Formula, FormulaError, Shape, Source};
 use crate::error::FuzzyError;
 
 use super::lexer::{Tok, err, number};
-use super::{KEYWORDS, is_identifier};
+use super::split_term;
 
 /// Number of shape parameters of each kind with a fixed count (a height may follow).
 fn arity(kind: &str) -> Option<usize> {
@@ -121,20 +121,7 @@ pub(super) fn term_decl(
     rest: &str,
     end: usize,
 ) -> Result<TermDecl, FuzzyError> {
-    let [name, kind, params @ ..] = value else {
-        return Err(err(
-            line,
-            value.first().map_or(end, |t| t.col),
-            "expected `term: NAME Kind parameters...`",
-        ));
-    };
-    if !is_identifier(name.text) || KEYWORDS.contains(&name.text) {
-        return Err(err(
-            line,
-            name.col,
-            format!("`{}` is not a valid term name", name.text),
-        ));
-    }
+    let (name, kind, params) = split_term(line, value, end)?;
     let after_kind = rest
         .find(kind.text)
         .map_or("", |i| rest[i + kind.text.len()..].trim());
