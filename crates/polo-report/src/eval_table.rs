@@ -59,7 +59,7 @@ pub fn eval_table(rows: &[EvalRow]) -> Result<Table, ReportError> {
 }
 
 /// Column titles of [`paired_table`].
-pub const PAIRED_COLUMNS: [&str; 9] = [
+pub const PAIRED_COLUMNS: [&str; 10] = [
     "first",
     "second",
     "trials",
@@ -69,6 +69,7 @@ pub const PAIRED_COLUMNS: [&str; 9] = [
     "difference",
     "95% CI",
     "McNemar p",
+    "smallest significant difference",
 ];
 
 /// One row per paired comparison: the discordant counts, the win-rate difference (first minus second)
@@ -97,6 +98,10 @@ pub fn paired_table(pairs: &[PairedComparison]) -> Result<Table, ReportError> {
             format!("{:+.3}", p.difference),
             format!("[{:+.3}, {:+.3}]", p.ci95.0, p.ci95.1),
             format_p(p.mcnemar_p),
+            match p.detectable_difference(strategies::study::ALPHA) {
+                Some(d) => format!("{d:+.3}"),
+                None => "-".to_string(),
+            },
         ])?;
     }
     Ok(table)
@@ -172,7 +177,8 @@ pub fn study_summary_markdown(s: &StudySummary) -> String {
          - beats both controls (FORWARD everywhere, shuffled table): {} of {}\n\
          - Fig. 15 steps-to-win trend below -{TREND_SE} SE: {} of {}\n\
          - Fig. 14 trend with the paper's reward terms only above +{TREND_SE} SE: {} of {} \
-         (as trained, with shaping: {} of {})\n",
+         (as trained, with shaping: {} of {})\n\
+         - smallest difference a replica's discordant seeds let be significant (p < 0.05): {}\n",
         s.replicas,
         s.beat_handcoded,
         s.replicas,
@@ -189,6 +195,10 @@ pub fn study_summary_markdown(s: &StudySummary) -> String {
         s.replicas,
         s.fig14_rises,
         s.replicas,
+        match s.mean_detectable_difference {
+            Some(d) => format!("{d:+.3} on average"),
+            None => "none could be".to_string(),
+        },
     )
 }
 
@@ -209,15 +219,18 @@ mod tests {
             fig14_rises: 6,
             mean_win_rate: 0.66,
             handcoded_win_rate: 0.673,
+            mean_detectable_difference: Some(0.042),
         };
         let text = study_summary_markdown(&summary);
-        assert_eq!(text.lines().count(), 6);
+        assert_eq!(text.lines().count(), 7);
+        assert!(text.contains("(p < 0.05): +0.042 on average"), "{text}");
         assert!(text.lines().all(|l| l.starts_with("- ")), "{text}");
         assert!(text.contains("mean -0.013, range -0.036 .. +0.000"));
     }
 
     #[test]
     fn paired_rows_render_counts_difference_and_p() {
+        // The last column: 200 discordant seeds need 115 vs 85 (exact p = 0.040, 114 vs 86 gives 0.056).
         let pair = PairedComparison {
             first: "learned".into(),
             second: "handcoded".into(),
@@ -235,7 +248,7 @@ mod tests {
         let row = md.lines().nth(2).unwrap();
         assert_eq!(
             row,
-            "| learned | handcoded | 1000 | 500 | 120 | 80 | +0.040 | [+0.012, +0.068] | 0.0057 |"
+            "| learned | handcoded | 1000 | 500 | 120 | 80 | +0.040 | [+0.012, +0.068] | 0.0057 | +0.030 |"
         );
         let nan = PairedComparison {
             mcnemar_p: f64::NAN,

@@ -284,6 +284,41 @@ impl PairedComparison {
     pub fn first_better(&self, alpha: f64) -> bool {
         self.difference > 0.0 && self.mcnemar_p < alpha
     }
+
+    /// The smallest win-rate difference this comparison could have shown at `p < alpha`, given its
+    /// number of discordant seeds ([`detectable_difference`]).
+    pub fn detectable_difference(&self, alpha: f64) -> Option<f64> {
+        detectable_difference(self.first_only + self.second_only, self.trials, alpha)
+    }
+}
+
+/// The smallest win-rate difference `(b - c) / trials` that the exact McNemar test declares
+/// significant (`p < alpha`) when `b + c = discordant` of the `trials` seeds are discordant; `None`
+/// when not even `b = discordant, c = 0` is, or when `discordant > trials`.
+///
+/// This is the resolution of a paired comparison: two blockers whose outcomes differ on 44% of 1000
+/// seeds (as any two different blockers of this game do, `docs/blocker.md`) cannot be told apart below
+/// a difference of about 0.04, however the seeds are chosen.
+pub fn detectable_difference(discordant: u64, trials: u64, alpha: f64) -> Option<f64> {
+    if discordant > trials || trials == 0 {
+        return None;
+    }
+    let significant = |b: u64| mcnemar_exact_p(b, discordant - b) < alpha;
+    if !significant(discordant) {
+        return None;
+    }
+    // The p-value falls as b grows past discordant / 2: bisect for the first significant b.
+    let (mut lo, mut hi) = (discordant / 2, discordant);
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if significant(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let b = if significant(lo) { lo } else { hi };
+    Some((2 * b) as f64 / trials as f64 - discordant as f64 / trials as f64)
 }
 
 /// Interval of a matched-pairs difference of proportions, `d +/- z se` with `d = (b - c) / n` and
@@ -418,6 +453,35 @@ mod tests {
             // Four times the trials at the same rate never widens the interval.
             let (lo4, hi4) = wilson_interval(4 * successes, 4 * n, Z_95);
             proptest::prop_assert!(hi4 - lo4 <= hi - lo + 1e-12);
+        }
+    }
+
+    #[test]
+    fn detectable_difference_is_the_first_significant_split() {
+        // 10 discordant of 100: 9 vs 1 gives p = 2 * 11 / 1024 = 0.021, 8 vs 2 gives 2 * 56 / 1024 = 0.109.
+        let d = detectable_difference(10, 100, 0.05).unwrap();
+        assert!((d - 0.08).abs() < 1e-12, "{d}");
+        // Too few discordant seeds to ever be significant: 5 vs 0 gives p = 2 / 32 = 0.0625.
+        assert_eq!(detectable_difference(5, 100, 0.05), None);
+        assert_eq!(detectable_difference(0, 100, 0.05), None);
+        assert_eq!(detectable_difference(101, 100, 0.05), None);
+        // 440 of 1000 (two independent coin flips at 0.69): about 1.96 sqrt(440) / 1000 = 0.041.
+        let d = detectable_difference(440, 1000, 0.05).unwrap();
+        assert!((0.040..0.046).contains(&d), "{d}");
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn detectable_difference_splits_significance(
+            (discordant, trials) in (6u64..600).prop_flat_map(|d| (proptest::strategy::Just(d), d..2 * d + 10)),
+        ) {
+            let Some(d) = detectable_difference(discordant, trials, 0.05) else {
+                return Ok(());
+            };
+            // d = (b - c) / trials with b + c = discordant: recover b and check both sides of the split.
+            let b = ((d * trials as f64 + discordant as f64) / 2.0).round() as u64;
+            proptest::prop_assert!(mcnemar_exact_p(b, discordant - b) < 0.05);
+            proptest::prop_assert!(mcnemar_exact_p(b - 1, discordant - b + 1) >= 0.05);
         }
     }
 

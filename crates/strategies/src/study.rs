@@ -163,6 +163,19 @@ pub struct StudySummary {
     pub mean_win_rate: f64,
     /// The interceptor's win rate on the same seeds.
     pub handcoded_win_rate: f64,
+    /// Mean over the replicas of the smallest difference against the interceptor that their number of
+    /// discordant seeds lets the McNemar test call significant at `ALPHA`
+    /// ([`PairedComparison::detectable_difference`]); `None` if no replica could be significant at all.
+    #[serde(default)]
+    pub mean_detectable_difference: Option<f64>,
+}
+
+fn mean_detectable_difference(replicas: &[ReplicaStudy]) -> Option<f64> {
+    let detectable: Vec<f64> = replicas
+        .iter()
+        .filter_map(|r| r.vs_handcoded.detectable_difference(ALPHA))
+        .collect();
+    (!detectable.is_empty()).then(|| detectable.iter().sum::<f64>() / detectable.len() as f64)
 }
 
 impl StudySummary {
@@ -194,6 +207,7 @@ impl StudySummary {
             fig14_rises: count(&|r| r.fig14.rises_beyond(TREND_SE)),
             mean_win_rate: replicas.iter().map(|r| r.learned.win_rate).sum::<f64>() / n as f64,
             handcoded_win_rate: hand.win_rate,
+            mean_detectable_difference: mean_detectable_difference(replicas),
         })
     }
 }
