@@ -4,6 +4,7 @@
 //! - `cargo xtask eval`: evaluate blockers on held-out seeds, print and write the table.
 //! - `cargo xtask export-fll`: write the learned blocker's controller as FLL (fuzzylite's format).
 //! - `cargo xtask study RUN_DIR`: evaluate every replica of a multi-seed run: trends, paired tests.
+//! - `cargo xtask probe`: the interceptor's hand-written neighbours, each paired with it on the same seeds.
 //! - `cargo xtask figures`: re-draw Figs. 14-15 of a run folder from its trials.csv.
 //! - `cargo xtask help`: list the tasks.
 //!
@@ -13,6 +14,7 @@ mod common;
 mod eval;
 mod export_fll;
 mod figures;
+mod probe;
 mod study;
 mod train;
 
@@ -39,6 +41,9 @@ enum Task {
     /// Evaluate every replica of a multi-seed run: Fig. 14/15 trends and paired tests against the
     /// interceptor and the controls.
     Study(study::StudyArgs),
+    /// Play the interceptor's hand-written neighbours (standoff, lateral shift, lead, ...) on the same
+    /// seeds and pair each with the interceptor.
+    Probe(probe::ProbeArgs),
     /// Write the learned blocker's Mamdani controller as FLL (fuzzylite's text format).
     ExportFll(export_fll::ExportFllArgs),
     /// Re-draw Figs. 14 and 15 of a run folder from its trials.csv.
@@ -51,7 +56,7 @@ fn main() {
     let cli = Cli::parse();
     if matches!(
         cli.task,
-        Some(Task::Train(_) | Task::Eval(_) | Task::Study(_))
+        Some(Task::Train(_) | Task::Eval(_) | Task::Study(_) | Task::Probe(_))
     ) {
         common::rerun_in_release_if_debug();
     }
@@ -59,6 +64,7 @@ fn main() {
         Some(Task::Train(args)) => train::run(&args),
         Some(Task::Eval(args)) => eval::run(&args),
         Some(Task::Study(args)) => study::run(&args),
+        Some(Task::Probe(args)) => probe::run(&args),
         Some(Task::ExportFll(args)) => export_fll::run(&args),
         Some(Task::Figures(args)) => figures::run(&args),
         Some(Task::Help) | None => {

@@ -24,6 +24,19 @@ pub enum SeedRange {
     Reporting,
 }
 
+/// The first `trials` seeds of `range`; errors unless `trials` is in 1..=the range's length.
+pub fn seeds_of(range: SeedRange, trials: u64) -> TaskResult<std::ops::Range<u64>> {
+    let range = match range {
+        SeedRange::Tuning => TUNING_SEEDS,
+        SeedRange::Reporting => REPORTING_SEEDS,
+    };
+    let available = range.end - range.start;
+    if trials == 0 || trials > available {
+        return Err(format!("--trials must be in 1..={available}").into());
+    }
+    Ok(range.start..range.start + trials)
+}
+
 /// Options of `cargo xtask study`.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
@@ -45,15 +58,7 @@ pub struct StudyArgs {
 
 /// Runs the task.
 pub fn run(args: &StudyArgs) -> TaskResult {
-    let range = match args.range {
-        SeedRange::Tuning => TUNING_SEEDS,
-        SeedRange::Reporting => REPORTING_SEEDS,
-    };
-    let available = range.end - range.start;
-    if args.trials == 0 || args.trials > available {
-        return Err(format!("--trials must be in 1..={available}").into());
-    }
-    let seeds = range.start..range.start + args.trials;
+    let seeds = seeds_of(args.range, args.trials)?;
     let manifest = RunManifest::read(&args.run)?;
     if !manifest.finished {
         return Err(format!(

@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
 use crate::error::StrategyError;
 use crate::game::{GameConfig, Outcome, run_trial};
+use crate::player::BlockerBrain;
 
 /// First evaluation seed: training trial seeds are always below it, so evaluation never replays a
 /// start the blocker learned on.
@@ -136,9 +137,29 @@ pub fn play(
     }
     // Fail early, before spawning threads, on a missing policy.
     make_brain(kind, policy)?;
+    play_brains(game, seeds, threads, &|| make_brain(kind, policy))
+}
+
+/// Plays one trial per seed in `seeds` with a fresh brain from `new_brain`, split over `threads`
+/// threads (at least 1); results in seed order, identical for every thread count. [`play`] is this with
+/// the brains of a [`BlockerKind`].
+///
+/// # Errors
+/// An empty seed range, or any error of `new_brain`, the game or the brain.
+pub fn play_brains(
+    game: &GameConfig,
+    seeds: Range<u64>,
+    threads: usize,
+    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
+) -> Result<Vec<TrialResult>, StrategyError> {
+    if seeds.is_empty() {
+        return Err(StrategyError::InvalidConfig(
+            "evaluation needs a non-empty seed range".into(),
+        ));
+    }
     let seed_list: Vec<u64> = seeds.collect();
     parallel_map(&seed_list, threads, |seed| {
-        let mut brain = make_brain(kind, policy)?;
+        let mut brain = new_brain()?;
         let mut meter = RewardMeter::new(brain.as_mut(), game.reward.clone());
         let report = run_trial(game, &mut meter, seed, false)?;
         let goal_step = match report.outcome {

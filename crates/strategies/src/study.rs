@@ -2,14 +2,17 @@
 //! trends (Figs. 14 and 15, slopes and standard errors) and paired comparisons against the hand-coded
 //! interceptor and the two control rows (FORWARD everywhere and a shuffled table through the same
 //! controller). A learned policy that does not beat both controls has learned nothing.
+//!
+//! [`probe`] measures the interceptor's hand-written neighbours the same way: how much better a blocker
+//! within reach of simple changes can be, against the resolution of a paired test.
 
 use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::{BlockerKind, Policy};
+use crate::blocker::{BlockerKind, InterceptorVariant, Policy, VariantBlocker};
 use crate::error::StrategyError;
-use crate::evaluation::{EvalRow, PairedComparison, TrialResult, play};
+use crate::evaluation::{EvalRow, PairedComparison, TrialResult, play, play_brains};
 use crate::game::GameConfig;
 use crate::training::TrialSummary;
 use crate::trend::TrendLine;
@@ -210,4 +213,50 @@ impl StudySummary {
             mean_detectable_difference: mean_detectable_difference(replicas),
         })
     }
+}
+
+/// One member of the interceptor's family ([`InterceptorVariant::family`]) as measured by [`probe`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ProbeRow {
+    /// The member's win rate and steps.
+    pub row: EvalRow,
+    /// The member against the interceptor (the family's first member), seed by seed.
+    pub vs_interceptor: PairedComparison,
+}
+
+/// Plays every member of `family` (the first is the reference, normally the interceptor) on `seeds`
+/// and pairs each with the first; `progress` is told each member's name before it plays.
+///
+/// # Errors
+/// An empty family or seed range, an invalid member, or any error of the game.
+pub fn probe(
+    game: &GameConfig,
+    family: &[(String, InterceptorVariant)],
+    seeds: Range<u64>,
+    threads: usize,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<ProbeRow>, StrategyError> {
+    let Some((reference_name, _)) = family.first() else {
+        return Err(StrategyError::InvalidInput(
+            "a probe needs at least one blocker".into(),
+        ));
+    };
+    let mut played: Vec<(String, Vec<TrialResult>)> = Vec::with_capacity(family.len());
+    for (name, variant) in family {
+        progress(name);
+        let results = play_brains(game, seeds.clone(), threads, &|| {
+            Ok(Box::new(VariantBlocker::new(*variant, game)?))
+        })?;
+        played.push((name.clone(), results));
+    }
+    let reference = &played[0].1;
+    played
+        .iter()
+        .map(|(name, results)| {
+            Ok(ProbeRow {
+                row: EvalRow::from_results(name, results)?,
+                vs_interceptor: PairedComparison::new(name, results, reference_name, reference)?,
+            })
+        })
+        .collect()
 }

@@ -8,6 +8,8 @@
 //! - the reinforcement signal of section IV-B item 4 lives in [`crate::reward`] (re-exported here).
 //! - [`controller`]: the Mamdani min + centroid controller built from the learned greedy actions.
 //! - [`policy`]: the learned greedy table and its settings, saved and loaded as a checked file.
+//! - [`variants`]: a parametric family of hand-written blockers around the interceptor (`cargo xtask
+//!   probe`).
 //! - [`brains`]: the learning blocker, the controller blocker and the baselines (none, random, hand-coded).
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
@@ -20,6 +22,7 @@ pub mod learning;
 pub mod policy;
 pub mod shipped;
 pub mod state;
+pub mod variants;
 
 pub use crate::reward::{
     CrossingDebounce, RewardConfig, RewardEvents, RewardScene, RewardTerms, RewardTracker,
@@ -42,3 +45,4 @@ pub use state::{
     BlockerFrame, JOINT_STATES, ORIENTATION_STATES, POSITION_STATES, ROBOT_STATES, StateConfig,
     StateEncoder,
 };
+pub use variants::{InterceptorVariant, VariantBlocker};
