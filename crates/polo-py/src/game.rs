@@ -62,7 +62,7 @@ fn reward_config(overrides: &HashMap<String, f64>) -> PyResult<RewardConfig> {
         };
         *slot = value;
     }
-    r.validate().map_err(value_error)?;
+    r.validate().map_err(to_py)?;
     Ok(r)
 }
 

@@ -130,9 +130,7 @@ impl ActionConfig {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "action {name} must be finite and > 0, got {v}"
-                )));
+                return Err(StrategyError::parameter(name, v, "finite and > 0"));
             }
         }
         let angles = [
@@ -143,9 +141,7 @@ impl ActionConfig {
         ];
         for (name, v) in angles {
             if !(v.is_finite() && v > 0.0 && v <= PI) {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "action {name} must be in (0, pi] rad, got {v}"
-                )));
+                return Err(StrategyError::parameter(name, v, "in (0, pi] rad"));
             }
         }
         let levels = [
@@ -158,17 +154,20 @@ impl ActionConfig {
         ];
         for (name, v) in levels {
             if v > FishCommand::MAX_SPEED {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "action {name} must be at most {}, got {v}",
-                    FishCommand::MAX_SPEED
-                )));
+                return Err(StrategyError::LevelTooHigh {
+                    name,
+                    value: v,
+                    max: FishCommand::MAX_SPEED,
+                });
             }
         }
         if self.min_speed_level > self.cruise_speed_level {
-            return Err(StrategyError::InvalidConfig(format!(
-                "min_speed_level {} exceeds cruise_speed_level {}",
-                self.min_speed_level, self.cruise_speed_level
-            )));
+            return Err(StrategyError::Misordered {
+                lower: "min_speed_level",
+                lower_value: f64::from(self.min_speed_level),
+                upper: "cruise_speed_level",
+                upper_value: f64::from(self.cruise_speed_level),
+            });
         }
         Ok(())
     }
@@ -344,9 +343,7 @@ pub fn push_along(
     slack: f64,
 ) -> Result<(FishCommand, PushPhase), StrategyError> {
     if !pose_is_finite(pose) {
-        return Err(StrategyError::InvalidInput(format!(
-            "non-finite fish pose {pose:?}"
-        )));
+        return Err(StrategyError::non_finite("fish pose", pose));
     }
     let frame = DiskFrame::new(disk, target)?;
     let local = frame.to_local(pose.position);

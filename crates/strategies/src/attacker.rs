@@ -85,10 +85,11 @@ impl PusherConfig {
         self.actions.validate()?;
         self.regions.validate()?;
         if !(self.push_slack.is_finite() && self.push_slack >= 1.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "push_slack must be finite and >= 1, got {}",
-                self.push_slack
-            )));
+            return Err(StrategyError::parameter(
+                "push_slack",
+                self.push_slack,
+                "finite and >= 1",
+            ));
         }
         for (name, v) in [
             ("orbit_radius", self.orbit_radius),
@@ -96,19 +97,18 @@ impl PusherConfig {
             ("wall_margin", self.wall_margin),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "{name} must be finite and > 0, got {v}"
-                )));
+                return Err(StrategyError::parameter(name, v, "finite and > 0 m"));
             }
         }
         if !(self.behind_angle.is_finite()
             && self.behind_angle > FRAC_PI_2
             && self.behind_angle <= PI)
         {
-            return Err(StrategyError::InvalidConfig(format!(
-                "behind_angle must be in (pi/2, pi] rad, got {}",
-                self.behind_angle
-            )));
+            return Err(StrategyError::parameter(
+                "behind_angle",
+                self.behind_angle,
+                "in (pi/2, pi] rad",
+            ));
         }
         Ok(())
     }
@@ -183,9 +183,7 @@ impl Pusher {
         tank: Option<(f64, f64)>,
     ) -> Result<Self, StrategyError> {
         if !gate_mouth.is_finite() {
-            return Err(StrategyError::InvalidInput(format!(
-                "non-finite gate mouth {gate_mouth}"
-            )));
+            return Err(StrategyError::non_finite("gate mouth", gate_mouth));
         }
         let pusher = Self::new(cfg)?;
         match tank {
@@ -197,10 +195,10 @@ impl Pusher {
     /// The same pusher keeping its orbit waypoints inside a tank of `length` x `width` (m, centred
     /// on the origin), `wall_margin` off the walls.
     pub fn with_tank(mut self, length: f64, width: f64) -> Result<Self, StrategyError> {
-        if !(length.is_finite() && width.is_finite() && length > 0.0 && width > 0.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "tank must be finite and positive, got {length} x {width} m"
-            )));
+        for (name, v) in [("tank length", length), ("tank width", width)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(StrategyError::parameter(name, v, "finite and > 0 m"));
+            }
         }
         self.bounds = Some(Bounds::tank(length, width, self.cfg.wall_margin));
         Ok(self)
@@ -367,10 +365,11 @@ impl AttackerConfig {
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.pusher.validate()?;
         if !(self.aim_depth.is_finite() && self.aim_depth >= 0.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "aim_depth must be finite and >= 0 m, got {}",
-                self.aim_depth
-            )));
+            return Err(StrategyError::parameter(
+                "aim_depth",
+                self.aim_depth,
+                "finite and >= 0 m",
+            ));
         }
         Ok(())
     }

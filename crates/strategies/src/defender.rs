@@ -125,45 +125,51 @@ impl DefenderConfig {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "defender {name} must be finite and > 0 m, got {v}"
-                )));
+                return Err(StrategyError::parameter(name, v, "finite and > 0 m"));
             }
         }
         if !(self.max_guard_angle.is_finite() && (0.0..=PI / 2.0).contains(&self.max_guard_angle)) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "max_guard_angle must be in [0, pi/2] rad, got {}",
-                self.max_guard_angle
-            )));
-        }
-        if !(self.threat_release.is_finite() && self.threat_release >= 1.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "threat_release must be finite and >= 1, got {}",
-                self.threat_release
-            )));
-        }
-        if self.face_speed_level > 15 || self.max_speed_level > 15 {
-            return Err(StrategyError::InvalidConfig(
-                "defender speed levels must be at most 15".into(),
+            return Err(StrategyError::parameter(
+                "max_guard_angle",
+                self.max_guard_angle,
+                "in [0, pi/2] rad",
             ));
         }
+        if !(self.threat_release.is_finite() && self.threat_release >= 1.0) {
+            return Err(StrategyError::parameter(
+                "threat_release",
+                self.threat_release,
+                "finite and >= 1",
+            ));
+        }
+        for (name, value) in [
+            ("face_speed_level", self.face_speed_level),
+            ("max_speed_level", self.max_speed_level),
+        ] {
+            if value > FishCommand::MAX_SPEED {
+                return Err(StrategyError::LevelTooHigh {
+                    name,
+                    value,
+                    max: FishCommand::MAX_SPEED,
+                });
+            }
+        }
         if !(self.avoid_radius.is_finite() && self.avoid_radius >= 0.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "avoid_radius must be finite and >= 0 m, got {}",
-                self.avoid_radius
-            )));
+            return Err(StrategyError::parameter(
+                "avoid_radius",
+                self.avoid_radius,
+                "finite and >= 0 m",
+            ));
         }
         if !(self.avoid_half_angle.is_finite() && (0.0..=PI).contains(&self.avoid_half_angle)) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "avoid_half_angle must be in [0, pi] rad, got {}",
-                self.avoid_half_angle
-            )));
+            return Err(StrategyError::parameter(
+                "avoid_half_angle",
+                self.avoid_half_angle,
+                "in [0, pi] rad",
+            ));
         }
         if !self.park_offset.is_finite() {
-            return Err(StrategyError::InvalidConfig(format!(
-                "park_offset must be finite, got {}",
-                self.park_offset
-            )));
+            return Err(StrategyError::non_finite("park_offset", self.park_offset));
         }
         Ok(())
     }

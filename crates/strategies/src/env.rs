@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, PushPhase, push_along, pushing_point, shake_head, tail_pat};
 use crate::attacker::Attacker;
-use crate::blocker::{HeadingAction, HeadingActionConfig, command_toward};
+use crate::blocker::{BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig, command_toward};
 use crate::defender::Defender;
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
@@ -94,13 +94,15 @@ impl Default for TeamRewardConfig {
 impl TeamRewardConfig {
     /// Checks that both values are finite.
     pub fn validate(&self) -> Result<(), StrategyError> {
-        if self.goal.is_finite() && self.disk_progress.is_finite() {
-            Ok(())
-        } else {
-            Err(StrategyError::InvalidConfig(format!(
-                "team reward {self:?} must be finite"
-            )))
+        for (name, value) in [
+            ("team reward goal", self.goal),
+            ("team reward disk_progress", self.disk_progress),
+        ] {
+            if !value.is_finite() {
+                return Err(StrategyError::parameter(name, value, "finite"));
+            }
         }
+        Ok(())
     }
 }
 
@@ -279,9 +281,7 @@ impl Match {
     /// non-finite observation.
     pub fn step(&mut self, controls: [Control; 3]) -> Result<MatchStep, StrategyError> {
         if self.done {
-            return Err(StrategyError::InvalidInput(
-                "the trial is over: reset the match before stepping it again".into(),
-            ));
+            return Err(StrategyError::MatchOver);
         }
         for (fish, control) in controls.iter().enumerate() {
             check_control(fish, control)?;
@@ -454,8 +454,8 @@ impl Match {
 
 /// Never called with [`Control::Strategy`]; an error rather than a panic if it were.
 fn unreachable_strategy() -> Result<FishCommand, StrategyError> {
-    Err(StrategyError::InvalidInput(
-        "a strategy control has no scripted command".into(),
+    Err(StrategyError::Internal(
+        "a strategy control has no scripted command",
     ))
 }
 
@@ -482,9 +482,11 @@ fn primitive(
         2 => (shake_head(pose, disk, cfg), false),
         3 => (tail_pat(pose, disk, cfg), false),
         other => {
-            return Err(StrategyError::InvalidInput(format!(
-                "primitive action {other} is not one of 0..{PRIMITIVE_ACTIONS}"
-            )));
+            return Err(StrategyError::ActionOutOfRange {
+                what: "primitive action",
+                action: usize::from(other),
+                count: PRIMITIVE_ACTIONS,
+            });
         }
     })
 }
@@ -497,37 +499,39 @@ fn check_control(fish: usize, control: &Control) -> Result<(), StrategyError> {
         Control::Command(c) => {
             if c.speed_level > FishCommand::MAX_SPEED || c.turn_level > FishCommand::SHARPEST_RIGHT
             {
-                Err(StrategyError::InvalidInput(format!(
-                    "fish {fish}: command speed level {} / turn level {} outside 0..=15 / 0..=14",
-                    c.speed_level, c.turn_level
-                )))
+                Err(StrategyError::CommandOutOfRange {
+                    fish,
+                    speed_level: c.speed_level,
+                    turn_level: c.turn_level,
+                })
             } else {
                 Ok(())
             }
         }
         Control::Heading(change) => {
             if fish != BLOCKER {
-                Err(StrategyError::InvalidInput(format!(
-                    "fish {fish}: a heading-change control is for the blocker (fish 1) only"
-                )))
+                Err(StrategyError::WrongControl {
+                    fish,
+                    reason: "a heading-change control is for the blocker (fish 1) only",
+                })
             } else if !(change.is_finite() && (low..=high).contains(&change)) {
-                Err(StrategyError::InvalidInput(format!(
-                    "blocker heading change {change} rad is not finite or outside [{low}, {high}]"
-                )))
+                Err(StrategyError::HeadingChangeOutOfRange { change, low, high })
             } else {
                 Ok(())
             }
         }
         Control::Primitive(action) => {
             if fish == BLOCKER {
-                Err(StrategyError::InvalidInput(
-                    "the blocker has no primitive actions: use a heading change or a command"
-                        .into(),
-                ))
+                Err(StrategyError::WrongControl {
+                    fish,
+                    reason: "the blocker has no primitive actions: use a heading change or a command",
+                })
             } else if usize::from(action) >= PRIMITIVE_ACTIONS {
-                Err(StrategyError::InvalidInput(format!(
-                    "fish {fish}: primitive action {action} is not one of 0..{PRIMITIVE_ACTIONS}"
-                )))
+                Err(StrategyError::ActionOutOfRange {
+                    what: "primitive action",
+                    action: usize::from(action),
+                    count: PRIMITIVE_ACTIONS,
+                })
             } else {
                 Ok(())
             }
@@ -623,17 +627,16 @@ pub fn observation(
     out: &mut [f64],
 ) -> Result<(), StrategyError> {
     if out.len() != OBSERVATION_LEN {
-        return Err(StrategyError::InvalidInput(format!(
-            "observation buffer has {} values, expected {OBSERVATION_LEN}",
-            out.len()
-        )));
+        return Err(StrategyError::WrongLength {
+            what: "the observation buffer",
+            got: out.len(),
+            expected: OBSERVATION_LEN,
+        });
     }
     let mut sorted = order;
     sorted.sort_unstable();
     if sorted != [0, 1, 2] {
-        return Err(StrategyError::InvalidInput(format!(
-            "observation order {order:?} is not a permutation of 0, 1, 2"
-        )));
+        return Err(StrategyError::ObservationOrder { order });
     }
     let obs = &snapshot.observed;
     check_observation(obs)?;
@@ -715,10 +718,10 @@ impl ScriptedBlocker {
             .map(|&a| {
                 HeadingAction::from_index(a)
                     .map(HeadingAction::heading_change)
-                    .ok_or_else(|| {
-                        StrategyError::InvalidInput(format!(
-                            "blocker action {a} is not one of 0..5"
-                        ))
+                    .ok_or_else(|| StrategyError::ActionOutOfRange {
+                        what: "blocker action",
+                        action: a,
+                        count: BLOCKER_ACTIONS,
                     })
             })
             .collect::<Result<Vec<_>, _>>()?;

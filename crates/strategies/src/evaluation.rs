@@ -130,9 +130,10 @@ pub fn play(
     threads: usize,
 ) -> Result<Vec<TrialResult>, StrategyError> {
     if seeds.is_empty() {
-        return Err(StrategyError::InvalidConfig(
-            "evaluation needs a non-empty seed range".into(),
-        ));
+        return Err(StrategyError::SeedRange {
+            start: seeds.start,
+            end: seeds.end,
+        });
     }
     // Fail early, before spawning threads, on a missing policy.
     make_brain(kind, policy)?;
@@ -174,9 +175,12 @@ impl EvalRow {
     /// # Errors
     /// No trials.
     pub fn from_results(name: &str, results: &[TrialResult]) -> Result<Self, StrategyError> {
-        let first_seed = results.first().map(|r| r.seed).ok_or_else(|| {
-            StrategyError::InvalidInput("an evaluation row needs at least one trial".into())
-        })?;
+        let first_seed = results
+            .first()
+            .map(|r| r.seed)
+            .ok_or_else(|| StrategyError::Empty {
+                what: "an evaluation row's trial list",
+            })?;
         let trials = results.len() as u64;
         let mut steps: Vec<u32> = results.iter().filter_map(|r| r.goal_step).collect();
         let wins = steps.len() as u64;
@@ -244,17 +248,16 @@ impl PairedComparison {
         second: &[TrialResult],
     ) -> Result<Self, StrategyError> {
         if first.is_empty() || first.len() != second.len() {
-            return Err(StrategyError::InvalidInput(format!(
-                "a paired comparison needs the same non-empty seeds ({} vs {} trials)",
-                first.len(),
-                second.len()
-            )));
+            return Err(StrategyError::Unpaired {
+                first: first.len(),
+                second: second.len(),
+            });
         }
         if let Some((a, b)) = first.iter().zip(second).find(|(a, b)| a.seed != b.seed) {
-            return Err(StrategyError::InvalidInput(format!(
-                "paired trials must share seeds: {} vs {}",
-                a.seed, b.seed
-            )));
+            return Err(StrategyError::SeedMismatch {
+                first: a.seed,
+                second: b.seed,
+            });
         }
         let count = |f: fn(bool, bool) -> bool| {
             first
@@ -365,9 +368,7 @@ where
     });
     slots
         .into_iter()
-        .map(|slot| {
-            slot.unwrap_or_else(|| Err(StrategyError::InvalidConfig("worker lost a result".into())))
-        })
+        .map(|slot| slot.unwrap_or_else(|| Err(StrategyError::Internal("a worker lost a result"))))
         .collect()
 }
 
@@ -491,12 +492,15 @@ mod tests {
         }
         let err = parallel_map(&items, 3, |x| {
             if x == 5 || x == 9 {
-                Err(StrategyError::InvalidInput(format!("bad {x}")))
+                Err(StrategyError::DuplicateSeed { seed: x })
             } else {
                 Ok(x)
             }
         })
         .unwrap_err();
-        assert!(err.to_string().contains("bad 5"));
+        assert!(
+            matches!(err, StrategyError::DuplicateSeed { seed: 5 }),
+            "{err}"
+        );
     }
 }

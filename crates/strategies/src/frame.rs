@@ -45,13 +45,14 @@ impl DiskFrame {
     /// to push is then undefined).
     pub fn new(disk: Vec2, target: Vec2) -> Result<Self, StrategyError> {
         if !disk.is_finite() || !target.is_finite() {
-            return Err(StrategyError::InvalidInput(format!(
-                "disk frame needs finite points, got disk {disk} and target {target}"
-            )));
+            return Err(StrategyError::non_finite(
+                "disk frame point",
+                (disk, target),
+            ));
         }
-        let axis = (target - disk).try_normalize().ok_or_else(|| {
-            StrategyError::InvalidInput(format!("disk {disk} coincides with its target {target}"))
-        })?;
+        let axis = (target - disk)
+            .try_normalize()
+            .ok_or_else(|| StrategyError::CoincidentPoints { disk, target })?;
         Ok(Self { origin: disk, axis })
     }
 

@@ -60,13 +60,9 @@ impl GameConfig {
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.attacker.validate()?;
         self.defender.validate()?;
-        self.reward
-            .validate()
-            .map_err(StrategyError::InvalidConfig)?;
+        self.reward.validate()?;
         if self.max_steps == 0 {
-            return Err(StrategyError::InvalidConfig(
-                "max_steps must be at least 1".into(),
-            ));
+            return Err(StrategyError::ZeroCount { name: "max_steps" });
         }
         Ok(())
     }
@@ -202,8 +198,6 @@ pub(crate) fn check_observation(obs: &Observation) -> Result<(), StrategyError> 
     if finite {
         Ok(())
     } else {
-        Err(StrategyError::InvalidInput(format!(
-            "non-finite observation {obs:?}"
-        )))
+        Err(StrategyError::non_finite("observation", obs))
     }
 }

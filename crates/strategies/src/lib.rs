@@ -31,7 +31,7 @@ pub use actions::{
 pub use attacker::{ActionKind, Attacker, AttackerConfig, Bounds, Decision, Pusher, PusherConfig};
 pub use defender::{Defender, DefenderConfig};
 pub use env::{Control, Match, MatchStep, StepRewards, TeamRewardConfig};
-pub use error::StrategyError;
+pub use error::{RunFolderProblem, StrategyError};
 pub use frame::{DiskFrame, Vec2, wrap_angle};
 pub use game::{DEFAULT_MAX_STEPS, GameConfig, Outcome, TrialReport, run_trial};
 pub use player::{ATTACKER, BLOCKER, BlockerBrain, DEFENDER, StepFeedback, TrialEnd};

@@ -68,26 +68,26 @@ impl RegionConfig {
     /// for the assistant sectors (their sum is below pi).
     pub fn validate(&self) -> Result<(), StrategyError> {
         if !(self.radius.is_finite() && self.radius > 0.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "region radius must be finite and > 0 m, got {}",
-                self.radius
-            )));
+            return Err(StrategyError::parameter(
+                "region radius",
+                self.radius,
+                "finite and > 0 m",
+            ));
         }
         for (name, a) in [
             ("pushing_half_angle", self.pushing_half_angle),
             ("overshot_half_angle", self.overshot_half_angle),
         ] {
             if !(a.is_finite() && a > 0.0 && a < PI) {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "{name} must be in (0, pi) rad, got {a}"
-                )));
+                return Err(StrategyError::parameter(name, a, "in (0, pi) rad"));
             }
         }
         if self.pushing_half_angle + self.overshot_half_angle >= PI {
-            return Err(StrategyError::InvalidConfig(format!(
-                "pushing_half_angle + overshot_half_angle must be < pi so the assistant sectors exist, got {}",
-                self.pushing_half_angle + self.overshot_half_angle
-            )));
+            return Err(StrategyError::parameter(
+                "pushing_half_angle + overshot_half_angle",
+                self.pushing_half_angle + self.overshot_half_angle,
+                "< pi so the assistant sectors exist",
+            ));
         }
         Ok(())
     }

@@ -36,9 +36,7 @@ pub fn run_replicas(
     on_checkpoint: OnCheckpoint<'_>,
 ) -> Result<(), StrategyError> {
     if options.threads == 0 {
-        return Err(StrategyError::InvalidConfig(
-            "threads must be at least 1".into(),
-        ));
+        return Err(StrategyError::ZeroCount { name: "threads" });
     }
     let threads = options.threads.min(trainers.len()).max(1);
     let mut lanes: Vec<Vec<(usize, &mut Trainer)>> = (0..threads).map(|_| Vec::new()).collect();
@@ -64,7 +62,7 @@ pub fn run_replicas(
                 h.join().unwrap_or_else(|_| {
                     vec![(
                         usize::MAX,
-                        StrategyError::InvalidInput("a training thread panicked".into()),
+                        StrategyError::WorkerPanicked { task: "training" },
                     )]
                 })
             })
@@ -231,7 +229,10 @@ mod tests {
             checkpoint_every: 1,
         };
         let err = run_replicas(&mut ts, &options, &|_, _| {}, &|_| {
-            Err(StrategyError::InvalidInput("disk full".into()))
+            Err(StrategyError::io(
+                std::path::Path::new("ckpt"),
+                std::io::Error::other("disk full"),
+            ))
         })
         .unwrap_err();
         assert!(err.to_string().contains("disk full"));

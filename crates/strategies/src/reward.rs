@@ -24,6 +24,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::blocking_point::{REWARD_BLOCK_AHEAD, blocking_point};
+use crate::error::StrategyError;
 use crate::frame::wrap_angle;
 
 /// Magnitudes and geometric thresholds of the blocker's reward.
@@ -134,47 +135,71 @@ impl RewardConfig {
 impl RewardConfig {
     /// Checks that every field is finite, that the signs follow the paper (positive, positive, negative,
     /// positive; zero switches a term off) and that the thresholds are positive.
-    pub fn validate(&self) -> Result<(), String> {
-        let finite = [
-            ("cross_between", self.cross_between),
-            ("defender_turned_away", self.defender_turned_away),
-            ("turn_away_angle", self.turn_away_angle),
-            ("force_radius", self.force_radius),
-            ("defender_holds_disk", self.defender_holds_disk),
-            ("hold_distance", self.hold_distance),
-            ("goal", self.goal),
-            ("approach_defender", self.approach_defender),
-            ("block_ahead", self.block_ahead),
-            ("blocker_touches_disk", self.blocker_touches_disk),
+    pub fn validate(&self) -> Result<(), StrategyError> {
+        const NON_NEGATIVE: &str = "finite and >= 0";
+        const NON_POSITIVE: &str = "finite and <= 0";
+        const POSITIVE: &str = "finite and > 0";
+        let rules = [
+            (
+                "reward.cross_between",
+                self.cross_between,
+                NON_NEGATIVE,
+                self.cross_between >= 0.0,
+            ),
+            (
+                "reward.defender_turned_away",
+                self.defender_turned_away,
+                NON_NEGATIVE,
+                self.defender_turned_away >= 0.0,
+            ),
+            (
+                "reward.turn_away_angle",
+                self.turn_away_angle,
+                "in (0, pi) rad",
+                self.turn_away_angle > 0.0 && self.turn_away_angle < std::f64::consts::PI,
+            ),
+            (
+                "reward.force_radius",
+                self.force_radius,
+                POSITIVE,
+                self.force_radius > 0.0,
+            ),
+            (
+                "reward.defender_holds_disk",
+                self.defender_holds_disk,
+                NON_POSITIVE,
+                self.defender_holds_disk <= 0.0,
+            ),
+            (
+                "reward.hold_distance",
+                self.hold_distance,
+                POSITIVE,
+                self.hold_distance > 0.0,
+            ),
+            ("reward.goal", self.goal, NON_NEGATIVE, self.goal >= 0.0),
+            (
+                "reward.approach_defender",
+                self.approach_defender,
+                NON_NEGATIVE,
+                self.approach_defender >= 0.0,
+            ),
+            (
+                "reward.block_ahead",
+                self.block_ahead,
+                NON_NEGATIVE,
+                self.block_ahead >= 0.0,
+            ),
+            (
+                "reward.blocker_touches_disk",
+                self.blocker_touches_disk,
+                NON_POSITIVE,
+                self.blocker_touches_disk <= 0.0,
+            ),
         ];
-        for (name, value) in finite {
-            if !value.is_finite() {
-                return Err(format!("reward.{name} = {value} is not finite"));
+        for (name, value, expected, ok) in rules {
+            if !(value.is_finite() && ok) {
+                return Err(StrategyError::parameter(name, value, expected));
             }
-        }
-        if self.cross_between < 0.0
-            || self.defender_turned_away < 0.0
-            || self.goal < 0.0
-            || self.approach_defender < 0.0
-        {
-            return Err(
-                "reward: cross_between, defender_turned_away, goal and approach_defender must be >= 0"
-                    .into(),
-            );
-        }
-        if self.defender_holds_disk > 0.0 || self.blocker_touches_disk > 0.0 {
-            return Err(
-                "reward.defender_holds_disk and reward.blocker_touches_disk must be <= 0".into(),
-            );
-        }
-        if !(self.turn_away_angle > 0.0 && self.turn_away_angle < std::f64::consts::PI) {
-            return Err("reward.turn_away_angle must lie in (0, pi)".into());
-        }
-        if self.block_ahead < 0.0 {
-            return Err("reward.block_ahead must be >= 0".into());
-        }
-        if self.force_radius <= 0.0 || self.hold_distance <= 0.0 {
-            return Err("reward.force_radius and reward.hold_distance must be > 0".into());
         }
         Ok(())
     }

@@ -18,7 +18,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::StrategyError;
+use crate::error::{RunFolderProblem, StrategyError};
 use crate::training::{TrainConfig, Trainer};
 
 /// The manifest and configuration of a run.
@@ -62,17 +62,14 @@ fn checkpoint_seed(name: &str) -> Option<Result<u64, String>> {
 /// Checks a run's seeds: at least one, none twice.
 pub fn check_seeds(seeds: &[u64]) -> Result<(), StrategyError> {
     if seeds.is_empty() {
-        return Err(StrategyError::InvalidConfig(
-            "a run needs at least one seed".into(),
-        ));
+        return Err(StrategyError::Empty {
+            what: "the run's seed list",
+        });
     }
     let mut sorted = seeds.to_vec();
     sorted.sort_unstable();
     if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
-        return Err(StrategyError::InvalidConfig(format!(
-            "seed {} is given more than once",
-            w[0]
-        )));
+        return Err(StrategyError::DuplicateSeed { seed: w[0] });
     }
     Ok(())
 }
@@ -158,27 +155,24 @@ impl RunManifest {
     /// that replica's configuration.
     pub fn validate(&self) -> Result<(), StrategyError> {
         if self.format != MANIFEST_FORMAT {
-            return Err(StrategyError::InvalidConfig(format!(
-                "manifest format {} (this build reads {MANIFEST_FORMAT}; a folder written before \
-                 manifests cannot be resumed)",
-                self.format
-            )));
+            return Err(StrategyError::Version {
+                what: "manifest",
+                found: self.format,
+                expected: MANIFEST_FORMAT,
+                hint: "; a folder written before manifests cannot be resumed",
+            });
         }
         check_seeds(&self.seeds)?;
         let recorded: Vec<u64> = self.replicas.iter().map(|r| r.seed).collect();
         if recorded != self.seeds {
-            return Err(StrategyError::InvalidConfig(format!(
-                "replica records {recorded:?} do not match the seeds {:?}",
-                self.seeds
-            )));
+            return Err(StrategyError::ReplicaRecords {
+                recorded,
+                seeds: self.seeds.clone(),
+            });
         }
         for record in &self.replicas {
             if config_digest(&self.replica_config(record.seed))? != record.config_digest {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "the configuration of seed {} does not match its recorded digest (edited \
-                     config.json?)",
-                    record.seed
-                )));
+                return Err(StrategyError::DigestMismatch { seed: record.seed });
             }
         }
         Ok(())
@@ -188,7 +182,10 @@ impl RunManifest {
     pub fn to_json(&self) -> Result<String, StrategyError> {
         serde_json::to_string_pretty(self)
             .map(|s| s + "\n")
-            .map_err(|e| StrategyError::InvalidConfig(format!("cannot encode the manifest: {e}")))
+            .map_err(|e| StrategyError::Encode {
+                what: "manifest",
+                source: Box::new(e),
+            })
     }
 
     /// Reads `config.json` of the run folder `dir` (typed; errors name the file).
@@ -196,15 +193,24 @@ impl RunManifest {
         let path = dir.join(CONFIG_FILE);
         let bytes = rl::checked::read_bounded(&path, MAX_MANIFEST_LEN, "run manifest")?;
         serde_json::from_slice(&bytes).map_err(|e| {
-            StrategyError::InvalidConfig(format!("not a run manifest: {e}")).in_file(&path)
+            StrategyError::Decode {
+                what: "run manifest",
+                source: e,
+            }
+            .in_file(&path)
         })
     }
 }
 
 /// FNV-1a 64 digest (16 hex digits) of a configuration's exact bincode image.
 pub fn config_digest(config: &TrainConfig) -> Result<String, StrategyError> {
-    let bytes = bincode::serde::encode_to_vec(config, bincode::config::standard())
-        .map_err(|e| StrategyError::InvalidConfig(format!("cannot encode: {e}")))?;
+    let bytes =
+        bincode::serde::encode_to_vec(config, bincode::config::standard()).map_err(|e| {
+            StrategyError::Encode {
+                what: "training configuration",
+                source: Box::new(e),
+            }
+        })?;
     Ok(format!("{:016x}", rl::checked::fnv1a64(&bytes)))
 }
 
@@ -228,18 +234,12 @@ pub struct RunFolder {
     _lock: fs::File,
 }
 
-fn folder_error(dir: &Path, reason: impl Into<String>) -> StrategyError {
-    StrategyError::RunFolder {
-        folder: dir.to_path_buf(),
-        reason: reason.into(),
-    }
+fn folder_error(dir: &Path, problem: RunFolderProblem) -> StrategyError {
+    StrategyError::run_folder(dir, problem)
 }
 
 fn io_error(path: &Path, source: std::io::Error) -> StrategyError {
-    StrategyError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
+    StrategyError::io(path, source)
 }
 
 impl RunFolder {
@@ -252,7 +252,7 @@ impl RunFolder {
     ) -> Result<Self, StrategyError> {
         manifest.validate()?;
         if dir.exists() && !dir.is_dir() {
-            return Err(folder_error(dir, "exists and is not a folder"));
+            return Err(folder_error(dir, RunFolderProblem::NotAFolder));
         }
         fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
         let lock = lock(dir)?;
@@ -261,11 +261,7 @@ impl RunFolder {
             if !overwrite {
                 return Err(folder_error(
                     dir,
-                    format!(
-                        "holds another run's files ({}): pass --resume to continue that run, \
-                         --overwrite to replace it, or another --out",
-                        foreign.join(", ")
-                    ),
+                    RunFolderProblem::ForeignFiles { files: foreign },
                 ));
             }
             remove_run_files(dir, &foreign)?;
@@ -283,7 +279,7 @@ impl RunFolder {
     /// foreign, renamed or differently configured checkpoint and a checkpoint of no replica.
     pub fn resume(dir: &Path) -> Result<(Self, Vec<Trainer>), StrategyError> {
         if !dir.is_dir() {
-            return Err(folder_error(dir, "is not a folder: nothing to resume"));
+            return Err(folder_error(dir, RunFolderProblem::NothingToResume));
         }
         let lock = lock(dir)?;
         let manifest = RunManifest::read(dir)?;
@@ -291,7 +287,7 @@ impl RunFolder {
             .validate()
             .map_err(|e| e.in_file(&dir.join(CONFIG_FILE)))?;
         if manifest.finished {
-            return Err(folder_error(dir, "the run has finished: nothing to resume"));
+            return Err(folder_error(dir, RunFolderProblem::Finished));
         }
         check_no_stray_checkpoints(dir, &manifest)?;
         let missing: Vec<String> = manifest
@@ -303,11 +299,7 @@ impl RunFolder {
         if !missing.is_empty() {
             return Err(folder_error(
                 dir,
-                format!(
-                    "cannot resume: missing {} (the run was stopped before every replica had a \
-                     checkpoint)",
-                    missing.join(", ")
-                ),
+                RunFolderProblem::MissingCheckpoints { files: missing },
             ));
         }
         let trainers = manifest
@@ -346,7 +338,7 @@ impl RunFolder {
         if !self.manifest.seeds.contains(&seed) {
             return Err(folder_error(
                 &self.dir,
-                format!("seed {seed} is not a replica of this run"),
+                RunFolderProblem::NotAReplica { seed },
             ));
         }
         let path = self.checkpoint_path(seed);
@@ -375,7 +367,9 @@ impl RunFolder {
         if let Some(t) = trainers.iter().find(|t| !t.finished()) {
             return Err(folder_error(
                 &self.dir,
-                format!("replica {} has not finished", t.config().seed),
+                RunFolderProblem::Unfinished {
+                    seed: t.config().seed,
+                },
             ));
         }
         for trainer in trainers {
@@ -413,13 +407,9 @@ fn lock(dir: &Path) -> Result<fs::File, StrategyError> {
         .map_err(|e| io_error(&path, e))?;
     match file.try_lock() {
         Ok(()) => Ok(file),
-        Err(fs::TryLockError::WouldBlock) => Err(folder_error(
-            dir,
-            format!(
-                "in use by another training process (it holds {})",
-                path.display()
-            ),
-        )),
+        Err(fs::TryLockError::WouldBlock) => {
+            Err(folder_error(dir, RunFolderProblem::Busy { lock: path }))
+        }
         Err(fs::TryLockError::Error(e)) => Err(io_error(&path, e)),
     }
 }
@@ -465,11 +455,10 @@ fn check_no_stray_checkpoints(dir: &Path, manifest: &RunManifest) -> Result<(), 
             Some(_) => {
                 return Err(folder_error(
                     dir,
-                    format!(
-                        "{name} is not a checkpoint of this run (seeds {:?}): remove it or resume \
-                         its own run",
-                        manifest.seeds
-                    ),
+                    RunFolderProblem::StrayCheckpoint {
+                        name,
+                        seeds: manifest.seeds.clone(),
+                    },
                 ));
             }
             None => {}
@@ -486,30 +475,23 @@ fn load_replica(
 ) -> Result<Trainer, StrategyError> {
     let path = dir.join(checkpoint_file_name(record.seed));
     let checkpoint = Trainer::load_checkpoint(&path)?;
-    let refuse = |reason: String| {
-        Err(StrategyError::RunFolder {
-            folder: path.clone(),
-            reason,
-        })
-    };
+    let refuse = |problem| Err(folder_error(&path, problem));
     if checkpoint.run_id != manifest.run_id {
-        return refuse(format!(
-            "belongs to run {}, not to this folder's run {} (a stale checkpoint of an earlier run?)",
-            checkpoint.run_id, manifest.run_id
-        ));
+        return refuse(RunFolderProblem::ForeignCheckpoint {
+            found: checkpoint.run_id,
+            expected: manifest.run_id.clone(),
+        });
     }
     let seed = checkpoint.trainer.config().seed;
     if seed != record.seed {
-        return refuse(format!(
-            "holds the replica of seed {seed}, not of seed {} as its name says",
-            record.seed
-        ));
+        return refuse(RunFolderProblem::RenamedCheckpoint {
+            found: seed,
+            named: record.seed,
+        });
     }
     let config = checkpoint.trainer.config();
     if config_digest(config)? != record.config_digest || *config != manifest.replica_config(seed) {
-        return refuse(format!(
-            "was trained with another configuration than config.json's for seed {seed}"
-        ));
+        return refuse(RunFolderProblem::ReconfiguredCheckpoint { seed });
     }
     Ok(checkpoint.trainer)
 }
@@ -518,7 +500,7 @@ fn load_replica(
 /// work rather than after (errors name the folder).
 pub fn ensure_writable_dir(dir: &Path) -> Result<(), StrategyError> {
     if dir.exists() && !dir.is_dir() {
-        return Err(folder_error(dir, "exists and is not a folder"));
+        return Err(folder_error(dir, RunFolderProblem::NotAFolder));
     }
     fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
     let probe = dir.join(format!(".write-probe.{}", std::process::id()));

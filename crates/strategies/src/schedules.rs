@@ -42,31 +42,32 @@ impl FromStr for ScheduleRange {
 
     /// Parses `START:END`, each a finite positive number.
     fn from_str(text: &str) -> Result<Self, Self::Err> {
-        let (a, b) = text.split_once(':').ok_or_else(|| {
-            StrategyError::InvalidConfig(format!("expected START:END, got `{text}`"))
-        })?;
-        let parse = |s: &str, name: &'static str| {
-            let v: f64 = s.trim().parse().map_err(|e| {
-                StrategyError::InvalidConfig(format!("{name} `{s}` is not a number: {e}"))
+        let (a, b) = text
+            .split_once(':')
+            .ok_or_else(|| StrategyError::UnknownChoice {
+                what: "schedule range",
+                given: text.to_owned(),
+                expected: "START:END",
             })?;
+        let parse = |s: &str, name: &'static str| {
+            let v: f64 = s
+                .trim()
+                .parse()
+                .map_err(|source| StrategyError::NotANumber {
+                    name,
+                    text: s.to_owned(),
+                    source,
+                })?;
             if v.is_finite() && v > 0.0 {
                 Ok(v)
             } else {
-                Err(invalid(name, v, "must be finite and positive"))
+                Err(StrategyError::parameter(name, v, "finite and > 0"))
             }
         };
         Ok(Self {
             start: parse(a, "START")?,
             end: parse(b, "END")?,
         })
-    }
-}
-
-fn invalid(name: &'static str, value: f64, reason: &str) -> StrategyError {
-    StrategyError::InvalidValue {
-        name,
-        value,
-        reason: reason.to_owned(),
     }
 }
 
@@ -86,14 +87,11 @@ fn decay(range: ScheduleRange, span: f64) -> Schedule {
 /// Refuses a decaying schedule whose END lies above its START (it would silently stay at START).
 fn check_decays(name: &'static str, range: ScheduleRange) -> Result<(), StrategyError> {
     if range.end > range.start {
-        return Err(invalid(
+        return Err(StrategyError::RisingDecay {
             name,
-            range.end,
-            &format!(
-                "END must be at most START {} (the schedule decays)",
-                range.start
-            ),
-        ));
+            start: range.start,
+            end: range.end,
+        });
     }
     Ok(())
 }
@@ -102,7 +100,7 @@ fn check_decays(name: &'static str, range: ScheduleRange) -> Result<(), Strategy
 pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
     for v in [range.start, range.end] {
         if v > 1.0 {
-            return Err(invalid("alpha", v, "must be at most 1"));
+            return Err(StrategyError::parameter("alpha", v, "at most 1"));
         }
     }
     check_decays("alpha", range)?;
@@ -114,7 +112,7 @@ pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, Stra
 pub fn gamma_ramp(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
     for v in [range.start, range.end] {
         if v > 1.0 {
-            return Err(invalid("gamma", v, "must be at most 1"));
+            return Err(StrategyError::parameter("gamma", v, "at most 1"));
         }
     }
     Ok(Schedule::LinearRamp {
@@ -183,7 +181,7 @@ impl LearnerSettings {
     /// n-step count and the rule thresholds.
     pub fn validate(&self) -> Result<(), StrategyError> {
         if self.n_step == 0 {
-            return Err(StrategyError::InvalidConfig("n_step must be >= 1".into()));
+            return Err(StrategyError::ZeroCount { name: "n_step" });
         }
         self.rules.validate()?;
         for (name, value) in [
@@ -191,11 +189,11 @@ impl LearnerSettings {
             ("initial_q", self.initial_q),
         ] {
             if !value.is_finite() || value.abs() > MAX_FORWARD_PRIOR {
-                return Err(invalid(
+                return Err(StrategyError::TooLarge {
                     name,
                     value,
-                    &format!("must be finite and at most {MAX_FORWARD_PRIOR:e} in magnitude"),
-                ));
+                    max: MAX_FORWARD_PRIOR,
+                });
             }
         }
         Ok(())
@@ -244,12 +242,12 @@ mod tests {
         let up = range("0.5:2").unwrap();
         assert!(matches!(
             alpha_decay(up, 100),
-            Err(StrategyError::InvalidValue { name: "alpha", .. })
+            Err(StrategyError::InvalidParameter { name: "alpha", .. })
         ));
         let hot = range("0.005:50").unwrap();
         assert!(matches!(
             temperature_decay(hot, 100),
-            Err(StrategyError::InvalidValue {
+            Err(StrategyError::RisingDecay {
                 name: "temperature",
                 ..
             })
@@ -277,7 +275,7 @@ mod tests {
         };
         assert!(matches!(
             LearnerSettings::with_overrides(10, &huge),
-            Err(StrategyError::InvalidValue {
+            Err(StrategyError::TooLarge {
                 name: "forward_prior",
                 ..
             })

@@ -172,9 +172,9 @@ impl StudySummary {
     /// No replica.
     pub fn new(baseline: &StudyBaseline, replicas: &[ReplicaStudy]) -> Result<Self, StrategyError> {
         if replicas.is_empty() {
-            return Err(StrategyError::InvalidInput(
-                "a study needs at least one replica".into(),
-            ));
+            return Err(StrategyError::Empty {
+                what: "the study's replica list",
+            });
         }
         let n = replicas.len();
         let count = |f: &dyn Fn(&ReplicaStudy) -> bool| replicas.iter().filter(|r| f(r)).count();

@@ -152,9 +152,11 @@ impl std::str::FromStr for Preset {
             "default" => Ok(Self::Default),
             "faithful" | "paper" => Ok(Self::Faithful),
             "blocking-point" => Ok(Self::BlockingPoint),
-            other => Err(StrategyError::InvalidConfig(format!(
-                "unknown preset `{other}` (expected default, faithful or blocking-point)"
-            ))),
+            other => Err(StrategyError::UnknownChoice {
+                what: "preset",
+                given: other.to_owned(),
+                expected: "default, faithful or blocking-point",
+            }),
         }
     }
 }
@@ -218,9 +220,7 @@ impl TrainConfig {
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.game.validate()?;
         if self.trials == 0 {
-            return Err(StrategyError::InvalidConfig(
-                "a run needs at least one trial".into(),
-            ));
+            return Err(StrategyError::ZeroCount { name: "trials" });
         }
         self.learner.validate()?;
         self.learner_config().validate()?;
@@ -448,16 +448,18 @@ impl Trainer {
         let learner = rl::persist::from_bytes(&file.learner)?;
         let mut trainer = Self::new(file.config)?;
         if learner.config() != trainer.learner.config() {
-            return Err(StrategyError::InvalidInput(
-                "checkpoint learner does not match its training configuration".into(),
-            ));
+            return Err(StrategyError::Corrupt {
+                what: "checkpoint",
+                reason: "its learner does not match its training configuration",
+            });
         }
         if file.history.len() > trainer.config.trials
             || file.history.iter().enumerate().any(|(i, s)| s.trial != i)
         {
-            return Err(StrategyError::InvalidInput(
-                "checkpoint history is not the run's first trials in order".into(),
-            ));
+            return Err(StrategyError::Corrupt {
+                what: "checkpoint",
+                reason: "its history is not the run's first trials in order",
+            });
         }
         trainer.learner = learner;
         trainer.history = file.history;
@@ -465,5 +467,46 @@ impl Trainer {
             run_id: file.run_id,
             trainer,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A checkpoint that passes the file checks but whose history is out of order is refused as
+    /// `Corrupt`, naming the file (a resumed run would otherwise renumber its trials).
+    #[test]
+    fn an_inconsistent_checkpoint_is_corrupt() {
+        let game = GameConfig {
+            max_steps: 50,
+            ..GameConfig::default()
+        };
+        let mut trainer = Trainer::new(TrainConfig::new(game, 3, 5, Variant::Paper)).unwrap();
+        trainer.run_trial().unwrap();
+        let mut history = trainer.history().to_vec();
+        history[0].trial = 1;
+        let file = CheckpointFile {
+            run_id: "run".into(),
+            config: trainer.config().clone(),
+            history,
+            learner: rl::persist::to_bytes(trainer.learner()).unwrap(),
+        };
+        let path =
+            std::env::temp_dir().join(format!("fishpolo-corrupt-{}.ckpt", std::process::id()));
+        checked::write(&path, &CHECKPOINT_FILE_KIND, &file).unwrap();
+        let err = Trainer::load_checkpoint(&path).unwrap_err();
+        std::fs::remove_file(&path).unwrap();
+        assert!(
+            matches!(
+                err.root(),
+                StrategyError::Corrupt {
+                    what: "checkpoint",
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains(&*path.to_string_lossy()), "{err}");
     }
 }

@@ -21,17 +21,15 @@ impl TrendLine {
     /// a single point is such a case.
     pub fn fit(points: &[(f64, f64)]) -> Result<Self, StrategyError> {
         if points.is_empty() {
-            return Err(StrategyError::InvalidInput(
-                "trend line of an empty series".into(),
-            ));
+            return Err(StrategyError::Empty {
+                what: "the trend line's series",
+            });
         }
         if let Some((x, y)) = points
             .iter()
             .find(|(x, y)| !x.is_finite() || !y.is_finite())
         {
-            return Err(StrategyError::InvalidInput(format!(
-                "trend line through a non-finite point ({x}, {y})"
-            )));
+            return Err(StrategyError::non_finite("trend line point", (x, y)));
         }
         let n = points.len() as f64;
         // Centred sums: far better conditioned than the textbook raw-moment formula for large x.
@@ -42,9 +40,7 @@ impl TrendLine {
             (sxx + dx * dx, sxy + dx * (y - mean_y))
         });
         if sxx == 0.0 {
-            return Err(StrategyError::InvalidInput(
-                "trend line needs at least two distinct x values".into(),
-            ));
+            return Err(StrategyError::NoSpread);
         }
         let slope = sxy / sxx;
         let intercept = mean_y - slope * mean_x;

@@ -236,7 +236,10 @@ fn a_failing_learned_controller_fails_the_evaluation_with_a_typed_error() {
         1,
     )
     .unwrap_err();
-    assert!(matches!(err, StrategyError::InvalidInput(_)), "{err:?}");
+    assert!(
+        matches!(err, StrategyError::CoincidentPoints { .. }),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("coincides"), "{err}");
 }
 

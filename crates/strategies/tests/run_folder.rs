@@ -47,7 +47,7 @@ fn interrupted_run(dir: &Path, played: usize, both: bool) -> RunManifest {
 
 fn run_folder_reason(err: &StrategyError) -> String {
     match err.root() {
-        StrategyError::RunFolder { reason, .. } => reason.clone(),
+        StrategyError::RunFolder { problem, .. } => problem.to_string(),
         other => panic!("expected a run-folder error, got {other:?}"),
     }
 }

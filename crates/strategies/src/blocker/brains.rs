@@ -85,10 +85,11 @@ impl FromStr for BlockerKind {
             "learned" => Ok(Self::Learned),
             "forward" => Ok(Self::Forward),
             "shuffled" => Ok(Self::Shuffled),
-            other => Err(StrategyError::InvalidConfig(format!(
-                "unknown blocker `{other}` (expected none, random, handcoded, forward, shuffled or \
-                 learned)"
-            ))),
+            other => Err(StrategyError::UnknownChoice {
+                what: "blocker",
+                given: other.to_owned(),
+                expected: "none, random, handcoded, forward, shuffled or learned",
+            }),
         }
     }
 }
@@ -102,11 +103,7 @@ pub fn make_brain(
     kind: BlockerKind,
     policy: Option<&Policy>,
 ) -> Result<Box<dyn BlockerBrain>, StrategyError> {
-    let policy_of = |name: &str| {
-        policy.ok_or_else(|| {
-            StrategyError::InvalidConfig(format!("the {name} blocker needs a policy"))
-        })
-    };
+    let policy_of = |name: &'static str| policy.ok_or(StrategyError::PolicyMissing { kind: name });
     Ok(match kind {
         BlockerKind::None => Box::new(IdleBlocker),
         BlockerKind::Random => Box::new(RandomBlocker::new(HeadingActionConfig::default())?),
@@ -132,9 +129,7 @@ pub fn observation_inputs(
     if inputs.iter().all(|v| v.is_finite()) {
         Ok(inputs)
     } else {
-        Err(StrategyError::InvalidInput(format!(
-            "observation gives non-finite blocker inputs {inputs:?}"
-        )))
+        Err(StrategyError::non_finite("blocker inputs", inputs))
     }
 }
 
@@ -302,10 +297,11 @@ impl InterceptorBlocker {
     /// An interceptor; errors if `standoff` is negative or not finite or the swim settings are invalid.
     pub fn new(config: InterceptorConfig) -> Result<Self, StrategyError> {
         if !(config.standoff.is_finite() && config.standoff >= 0.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "interceptor standoff {} m must be finite and >= 0",
-                config.standoff
-            )));
+            return Err(StrategyError::parameter(
+                "interceptor standoff",
+                config.standoff,
+                "finite and >= 0 m",
+            ));
         }
         config.swim.validate()?;
         Ok(Self { config })

@@ -47,19 +47,22 @@ impl BlockerController {
     /// state (`None`: no rule for that state).
     pub fn new(encoder: &StateEncoder, greedy: &[Option<u8>]) -> Result<Self, StrategyError> {
         if greedy.len() != JOINT_STATES {
-            return Err(StrategyError::InvalidConfig(format!(
-                "controller needs {JOINT_STATES} greedy entries, got {}",
-                greedy.len()
-            )));
+            return Err(StrategyError::WrongLength {
+                what: "the controller's greedy table",
+                got: greedy.len(),
+                expected: JOINT_STATES,
+            });
         }
         if let Some(bad) = greedy
             .iter()
             .flatten()
             .find(|&&a| usize::from(a) >= BLOCKER_ACTIONS)
         {
-            return Err(StrategyError::InvalidConfig(format!(
-                "greedy action {bad} is not one of 0..5"
-            )));
+            return Err(StrategyError::ActionOutOfRange {
+                what: "greedy action",
+                action: usize::from(*bad),
+                count: BLOCKER_ACTIONS,
+            });
         }
         let consequents = greedy.iter().map(|a| a.map(usize::from)).collect();
         let rules = ProductRuleBase::new(

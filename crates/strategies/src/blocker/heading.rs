@@ -160,29 +160,31 @@ impl HeadingActionConfig {
     /// Checks the speed level and that the sharpest change is finite and positive.
     pub fn validate(&self) -> Result<(), StrategyError> {
         if self.speed_level > FishCommand::MAX_SPEED {
-            return Err(StrategyError::InvalidConfig(format!(
-                "blocker speed_level {} exceeds {}",
-                self.speed_level,
-                FishCommand::MAX_SPEED
-            )));
+            return Err(StrategyError::LevelTooHigh {
+                name: "blocker speed_level",
+                value: self.speed_level,
+                max: FishCommand::MAX_SPEED,
+            });
         }
         if !(self.sharpest_change.is_finite() && self.sharpest_change > 0.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "blocker sharpest_change {} must be finite and > 0",
-                self.sharpest_change
-            )));
+            return Err(StrategyError::parameter(
+                "blocker sharpest_change",
+                self.sharpest_change,
+                "finite and > 0 rad",
+            ));
         }
         if !(self.block_ahead.is_finite() && self.block_ahead >= 0.0) {
-            return Err(StrategyError::InvalidConfig(format!(
-                "blocker block_ahead {} m must be finite and >= 0",
-                self.block_ahead
-            )));
+            return Err(StrategyError::parameter(
+                "blocker block_ahead",
+                self.block_ahead,
+                "finite and >= 0 m",
+            ));
         }
         self.steering.validate()?;
         if self.hold_steps == 0 {
-            return Err(StrategyError::InvalidConfig(
-                "blocker hold_steps must be >= 1".into(),
-            ));
+            return Err(StrategyError::ZeroCount {
+                name: "blocker hold_steps",
+            });
         }
         Ok(())
     }

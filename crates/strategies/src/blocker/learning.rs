@@ -55,9 +55,11 @@ impl FromStr for Variant {
         match s.trim().to_ascii_lowercase().as_str() {
             "paper" | "crisp" => Ok(Self::Paper),
             "fuzzyq" | "fuzzy-q" | "fuzzy" => Ok(Self::FuzzyQ),
-            other => Err(StrategyError::InvalidConfig(format!(
-                "unknown learning variant `{other}` (expected paper or fuzzyq)"
-            ))),
+            other => Err(StrategyError::UnknownChoice {
+                what: "learning variant",
+                given: other.to_owned(),
+                expected: "paper or fuzzyq",
+            }),
         }
     }
 }
@@ -89,9 +91,11 @@ impl FromStr for Credit {
         match s.trim().to_ascii_lowercase().as_str() {
             "decision" => Ok(Self::Decision),
             "smdp" | "semi-markov" => Ok(Self::SemiMarkov),
-            other => Err(StrategyError::InvalidConfig(format!(
-                "unknown credit `{other}` (expected decision or smdp)"
-            ))),
+            other => Err(StrategyError::UnknownChoice {
+                what: "credit",
+                given: other.to_owned(),
+                expected: "decision or smdp",
+            }),
         }
     }
 }
@@ -155,10 +159,7 @@ impl<'a> LearningBlocker<'a> {
         setup: &'a LearningSetup,
     ) -> Result<Self, StrategyError> {
         setup.heading.validate()?;
-        setup
-            .reward
-            .validate()
-            .map_err(StrategyError::InvalidConfig)?;
+        setup.reward.validate()?;
         Ok(Self {
             learner,
             encoder,
@@ -183,7 +184,7 @@ impl<'a> LearningBlocker<'a> {
         match self.setup.variant {
             Variant::Paper => {
                 let (state, _) = self.scratch.argmax().ok_or_else(|| {
-                    StrategyError::InvalidInput("blocker state activates no cell".into())
+                    StrategyError::Internal("a finite blocker state activates no cell")
                 })?;
                 Ok(Activation::crisp(state))
             }

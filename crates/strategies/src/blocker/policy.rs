@@ -49,10 +49,10 @@ impl std::str::FromStr for RuleBuilding {
 
     /// `greedy`, or `conservative:MIN_VISITS:MARGIN` (checked).
     fn from_str(text: &str) -> Result<Self, Self::Err> {
-        let bad = || {
-            StrategyError::InvalidConfig(format!(
-                "rules `{text}`: expected greedy or conservative:MIN_VISITS:MARGIN"
-            ))
+        let bad = || StrategyError::UnknownChoice {
+            what: "rules",
+            given: text.to_owned(),
+            expected: "greedy or conservative:MIN_VISITS:MARGIN",
         };
         let text = text.trim();
         if text.eq_ignore_ascii_case("greedy") {
@@ -79,13 +79,17 @@ impl std::str::FromStr for RuleBuilding {
 impl RuleBuilding {
     /// Checks the thresholds.
     pub fn validate(&self) -> Result<(), StrategyError> {
-        if let Self::Conservative { min_visits, margin } = *self
-            && (min_visits == 0 || !(margin.is_finite() && margin >= 0.0))
-        {
-            return Err(StrategyError::InvalidConfig(format!(
-                "conservative rules need min_visits >= 1 and a finite margin >= 0 (got {min_visits}, \
-                 {margin})"
-            )));
+        if let Self::Conservative { min_visits, margin } = *self {
+            if min_visits == 0 {
+                return Err(StrategyError::ZeroCount { name: "min_visits" });
+            }
+            if !(margin.is_finite() && margin >= 0.0) {
+                return Err(StrategyError::parameter(
+                    "margin",
+                    margin,
+                    "finite and >= 0",
+                ));
+            }
         }
         Ok(())
     }
@@ -133,10 +137,11 @@ impl Policy {
     /// Checks the table's length and actions and the settings (state encoding and heading actions).
     pub fn validate(&self) -> Result<(), StrategyError> {
         if self.greedy.len() != JOINT_STATES {
-            return Err(StrategyError::InvalidConfig(format!(
-                "policy has {} states, expected {JOINT_STATES}",
-                self.greedy.len()
-            )));
+            return Err(StrategyError::WrongLength {
+                what: "the policy's greedy table",
+                got: self.greedy.len(),
+                expected: JOINT_STATES,
+            });
         }
         if let Some(a) = self
             .greedy
@@ -144,15 +149,14 @@ impl Policy {
             .flatten()
             .find(|&&a| usize::from(a) >= BLOCKER_ACTIONS)
         {
-            return Err(StrategyError::InvalidConfig(format!(
-                "policy action {a} is not one of 0..5"
-            )));
+            return Err(StrategyError::ActionOutOfRange {
+                what: "policy action",
+                action: usize::from(*a),
+                count: BLOCKER_ACTIONS,
+            });
         }
         if !self.gate.is_finite() {
-            return Err(StrategyError::InvalidConfig(format!(
-                "policy gate {} is not finite",
-                self.gate
-            )));
+            return Err(StrategyError::non_finite("policy gate", self.gate));
         }
         StateEncoder::new(self.state.clone())?;
         self.heading.validate()
@@ -168,11 +172,10 @@ impl Policy {
             .cmple(Vec2::splat(GATE_TOLERANCE))
             .all()
         {
-            return Err(StrategyError::InvalidConfig(format!(
-                "policy was learned for the gate at {}, but this game's gate is at {gate} (another tank \
-                 length or a mirrored gate)",
-                self.gate
-            )));
+            return Err(StrategyError::GateMismatch {
+                policy: self.gate,
+                game: gate,
+            });
         }
         Ok(())
     }
@@ -192,11 +195,12 @@ impl Policy {
     ) -> Result<Self, StrategyError> {
         rules.validate()?;
         if q.states() != JOINT_STATES || q.actions() != BLOCKER_ACTIONS {
-            return Err(StrategyError::InvalidConfig(format!(
-                "a policy needs a {JOINT_STATES} x {BLOCKER_ACTIONS} table, got {} x {}",
-                q.states(),
-                q.actions()
-            )));
+            return Err(StrategyError::TableShape {
+                states: q.states(),
+                actions: q.actions(),
+                expected_states: JOINT_STATES,
+                expected_actions: BLOCKER_ACTIONS,
+            });
         }
         let greedy = (0..JOINT_STATES)
             .map(|s| rules.rule(q, s))

@@ -148,10 +148,10 @@ impl StateEncoder {
         inputs: &[f64; STATE_INPUTS],
     ) -> Result<SparseActivation, StrategyError> {
         if let Some(i) = inputs.iter().position(|v| !v.is_finite()) {
-            return Err(StrategyError::InvalidInput(format!(
-                "blocker state input {i} is not finite: {}",
-                inputs[i]
-            )));
+            return Err(StrategyError::non_finite(
+                "blocker state input",
+                (i, inputs[i]),
+            ));
         }
         Ok(self.partition.try_activate(inputs, TNorm::Product)?)
     }
