@@ -129,7 +129,17 @@ impl LineChart {
         Ok(svg)
     }
 
+    /// Everything but the data: the page and title, the grid, the plot box with its tick labels,
+    /// and the axis labels.
     fn write_frame(&self, svg: &mut String, plot: &Plot) {
+        self.write_page(svg);
+        write_grid(svg, plot);
+        write_box_and_ticks(svg, plot);
+        self.write_axis_labels(svg, plot);
+    }
+
+    /// The `<svg>` element's opening, the white background and the title.
+    fn write_page(&self, svg: &mut String) {
         let (w, h) = (num(self.width, 1), num(self.height, 1));
         let _ = writeln!(
             svg,
@@ -145,56 +155,10 @@ impl LineChart {
             num(self.width / 2.0, 1),
             xml_escape(&self.title)
         );
-        svg.push_str(r##"<g stroke="#dddddd" stroke-width="1">"##);
-        svg.push('\n');
-        for x in plot.x_axis.ticks() {
-            let px = num(plot.px(x), 2);
-            let _ = writeln!(
-                svg,
-                r#"<line x1="{px}" y1="{}" x2="{px}" y2="{}"/>"#,
-                num(plot.y0, 2),
-                num(plot.y1, 2)
-            );
-        }
-        for y in plot.y_axis.ticks() {
-            let py = num(plot.py(y), 2);
-            let _ = writeln!(
-                svg,
-                r#"<line x1="{}" y1="{py}" x2="{}" y2="{py}"/>"#,
-                num(plot.x0, 2),
-                num(plot.x1, 2)
-            );
-        }
-        svg.push_str("</g>\n");
-        let _ = writeln!(
-            svg,
-            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black"/>"#,
-            num(plot.x0, 2),
-            num(plot.y1, 2),
-            num(plot.x1 - plot.x0, 2),
-            num(plot.y0 - plot.y1, 2)
-        );
-        svg.push_str("<g text-anchor=\"middle\">\n");
-        for x in plot.x_axis.ticks() {
-            let _ = writeln!(
-                svg,
-                r#"<text x="{}" y="{}">{}</text>"#,
-                num(plot.px(x), 2),
-                num(plot.y0 + 16.0, 2),
-                tick_label(x, plot.x_axis.step)
-            );
-        }
-        svg.push_str("</g>\n<g text-anchor=\"end\">\n");
-        for y in plot.y_axis.ticks() {
-            let _ = writeln!(
-                svg,
-                r#"<text x="{}" y="{}">{}</text>"#,
-                num(plot.x0 - 6.0, 2),
-                num(plot.py(y) + 4.0, 2),
-                tick_label(y, plot.y_axis.step)
-            );
-        }
-        svg.push_str("</g>\n");
+    }
+
+    /// The x and y axis titles (the y title rotated along the axis).
+    fn write_axis_labels(&self, svg: &mut String, plot: &Plot) {
         let _ = writeln!(
             svg,
             r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
@@ -210,6 +174,64 @@ impl LineChart {
             cy = num(cy, 2)
         );
     }
+}
+
+/// Light grid lines at every tick of both axes.
+fn write_grid(svg: &mut String, plot: &Plot) {
+    svg.push_str(r##"<g stroke="#dddddd" stroke-width="1">"##);
+    svg.push('\n');
+    for x in plot.x_axis.ticks() {
+        let px = num(plot.px(x), 2);
+        let _ = writeln!(
+            svg,
+            r#"<line x1="{px}" y1="{}" x2="{px}" y2="{}"/>"#,
+            num(plot.y0, 2),
+            num(plot.y1, 2)
+        );
+    }
+    for y in plot.y_axis.ticks() {
+        let py = num(plot.py(y), 2);
+        let _ = writeln!(
+            svg,
+            r#"<line x1="{}" y1="{py}" x2="{}" y2="{py}"/>"#,
+            num(plot.x0, 2),
+            num(plot.x1, 2)
+        );
+    }
+    svg.push_str("</g>\n");
+}
+
+/// The plot's black frame and the tick values under the x axis and left of the y axis.
+fn write_box_and_ticks(svg: &mut String, plot: &Plot) {
+    let _ = writeln!(
+        svg,
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black"/>"#,
+        num(plot.x0, 2),
+        num(plot.y1, 2),
+        num(plot.x1 - plot.x0, 2),
+        num(plot.y0 - plot.y1, 2)
+    );
+    svg.push_str("<g text-anchor=\"middle\">\n");
+    for x in plot.x_axis.ticks() {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{}" y="{}">{}</text>"#,
+            num(plot.px(x), 2),
+            num(plot.y0 + 16.0, 2),
+            tick_label(x, plot.x_axis.step)
+        );
+    }
+    svg.push_str("</g>\n<g text-anchor=\"end\">\n");
+    for y in plot.y_axis.ticks() {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{}" y="{}">{}</text>"#,
+            num(plot.x0 - 6.0, 2),
+            num(plot.py(y) + 4.0, 2),
+            tick_label(y, plot.y_axis.step)
+        );
+    }
+    svg.push_str("</g>\n");
 }
 
 /// The `points` attribute value of a polyline in plot coordinates, then the closing of the element.
