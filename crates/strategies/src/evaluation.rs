@@ -154,9 +154,10 @@ pub fn play_brains(
     new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
 ) -> Result<Vec<TrialResult>, StrategyError> {
     if seeds.is_empty() {
-        return Err(StrategyError::InvalidConfig(
-            "evaluation needs a non-empty seed range".into(),
-        ));
+        return Err(StrategyError::SeedRange {
+            start: seeds.start,
+            end: seeds.end,
+        });
     }
     let seed_list: Vec<u64> = seeds.collect();
     parallel_map(&seed_list, threads, |seed| {

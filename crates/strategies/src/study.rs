@@ -237,9 +237,9 @@ pub fn probe(
     progress: &dyn Fn(&str),
 ) -> Result<Vec<ProbeRow>, StrategyError> {
     let Some((reference_name, _)) = family.first() else {
-        return Err(StrategyError::InvalidInput(
-            "a probe needs at least one blocker".into(),
-        ));
+        return Err(StrategyError::Empty {
+            what: "the probe's blocker family",
+        });
     };
     let mut played: Vec<(String, Vec<TrialResult>)> = Vec::with_capacity(family.len());
     for (name, variant) in family {

@@ -62,30 +62,50 @@ impl InterceptorVariant {
     /// Checks every parameter's range.
     pub fn validate(&self) -> Result<(), StrategyError> {
         let checks = [
-            ("standoff", self.standoff, self.standoff >= 0.0),
-            ("lateral", self.lateral, self.lateral.abs() <= 1.0),
-            ("lead", self.lead, (0.0..=5.0).contains(&self.lead)),
+            (
+                "standoff",
+                self.standoff,
+                self.standoff >= 0.0,
+                "finite and >= 0 m",
+            ),
+            (
+                "lateral",
+                self.lateral,
+                self.lateral.abs() <= 1.0,
+                "finite, within +-1 m",
+            ),
+            (
+                "lead",
+                self.lead,
+                (0.0..=5.0).contains(&self.lead),
+                "in [0, 5] s",
+            ),
             (
                 "toward_disk",
                 self.toward_disk,
                 (0.0..=1.0).contains(&self.toward_disk),
+                "in [0, 1]",
             ),
             (
                 "smoothing",
                 self.smoothing,
                 (0.0..1.0).contains(&self.smoothing),
+                "in [0, 1)",
             ),
             (
                 "support_beyond",
-                self.support_beyond.unwrap_or(0.0),
+                self.support_beyond.unwrap_or(1.0),
                 self.support_beyond.is_none_or(|r| r > 0.0),
+                "finite and > 0 m",
             ),
         ];
-        for (name, value, in_range) in checks {
+        for (name, value, in_range, expected) in checks {
             if !(value.is_finite() && in_range) {
-                return Err(StrategyError::InvalidConfig(format!(
-                    "interceptor variant {name} = {value} is out of range"
-                )));
+                return Err(StrategyError::InvalidParameter {
+                    name,
+                    value,
+                    expected,
+                });
             }
         }
         self.swim.validate()
