@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
 use crate::error::StrategyError;
 use crate::game::{GameConfig, Outcome, run_trial};
+use crate::parallel::try_map_in_order;
 
 /// First evaluation seed: training trial seeds are always below it, so evaluation never replays a
 /// start the blocker learned on.
@@ -137,8 +138,7 @@ pub fn play(
     }
     // Fail early, before spawning threads, on a missing policy.
     make_brain(kind, policy)?;
-    let seed_list: Vec<u64> = seeds.collect();
-    parallel_map(&seed_list, threads, |seed| {
+    try_map_in_order(seeds.collect(), threads, "evaluation", |_, seed| {
         let mut brain = make_brain(kind, policy)?;
         let mut meter = RewardMeter::new(brain.as_mut(), game.reward.clone());
         let report = run_trial(game, &mut meter, seed, false)?;
@@ -323,55 +323,6 @@ pub fn mcnemar_exact_p(b: u64, c: u64) -> f64 {
     (2.0 * tail).min(1.0)
 }
 
-/// Applies `job` to every item on `threads` scoped threads (item `i` goes to thread `i % threads`) and
-/// returns the results in item order; the first error in item order wins.
-pub(crate) fn parallel_map<T, R, F>(
-    items: &[T],
-    threads: usize,
-    job: F,
-) -> Result<Vec<R>, StrategyError>
-where
-    T: Copy + Sync,
-    R: Send,
-    F: Fn(T) -> Result<R, StrategyError> + Sync,
-{
-    let threads = threads.clamp(1, items.len().max(1));
-    if threads == 1 {
-        return items.iter().map(|&item| job(item)).collect();
-    }
-    let mut slots: Vec<Option<Result<R, StrategyError>>> = (0..items.len()).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let job = &job;
-        let handles: Vec<_> = (0..threads)
-            .map(|t| {
-                scope.spawn(move || {
-                    items
-                        .iter()
-                        .enumerate()
-                        .skip(t)
-                        .step_by(threads)
-                        .map(|(i, &item)| (i, job(item)))
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        for handle in handles {
-            match handle.join() {
-                Ok(done) => {
-                    for (i, result) in done {
-                        slots[i] = Some(result);
-                    }
-                }
-                Err(panic) => std::panic::resume_unwind(panic),
-            }
-        }
-    });
-    slots
-        .into_iter()
-        .map(|slot| slot.unwrap_or_else(|| Err(StrategyError::Internal("a worker lost a result"))))
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -481,26 +432,5 @@ mod tests {
         ];
         assert!(PairedComparison::new("a", &a, "b", &shifted).is_err());
         assert!(PairedComparison::new("a", &a, "b", &b[..2]).is_err());
-    }
-
-    #[test]
-    fn parallel_map_keeps_item_order_and_first_error() {
-        let items: Vec<u64> = (0..37).collect();
-        for threads in 1..5 {
-            let out = parallel_map(&items, threads, |x| Ok(x * x)).unwrap();
-            assert_eq!(out, items.iter().map(|x| x * x).collect::<Vec<_>>());
-        }
-        let err = parallel_map(&items, 3, |x| {
-            if x == 5 || x == 9 {
-                Err(StrategyError::DuplicateSeed { seed: x })
-            } else {
-                Ok(x)
-            }
-        })
-        .unwrap_err();
-        assert!(
-            matches!(err, StrategyError::DuplicateSeed { seed: 5 }),
-            "{err}"
-        );
     }
 }

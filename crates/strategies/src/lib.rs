@@ -18,6 +18,7 @@ pub mod reward;
 
 pub mod blocker;
 pub mod evaluation;
+mod parallel;
 pub mod replicas;
 pub mod run_folder;
 pub mod schedules;

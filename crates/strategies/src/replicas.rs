@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::blocker::Policy;
 use crate::error::StrategyError;
+use crate::parallel::try_map_in_order;
 use crate::training::{TrainConfig, Trainer, TrialSummary};
 
 /// How [`run_replicas`] runs.
@@ -38,41 +39,20 @@ pub fn run_replicas(
     if options.threads == 0 {
         return Err(StrategyError::ZeroCount { name: "threads" });
     }
-    let threads = options.threads.min(trainers.len()).max(1);
-    let mut lanes: Vec<Vec<(usize, &mut Trainer)>> = (0..threads).map(|_| Vec::new()).collect();
-    for (i, trainer) in trainers.iter_mut().enumerate() {
-        lanes[i % threads].push((i, trainer));
-    }
     let failed = AtomicBool::new(false);
-    let lane = |lane: Vec<(usize, &mut Trainer)>| -> Vec<(usize, StrategyError)> {
-        let mut errors = Vec::new();
-        for (index, trainer) in lane {
-            if let Err(e) = run_one(index, trainer, options, &failed, on_trial, on_checkpoint) {
+    try_map_in_order(
+        trainers.iter_mut().collect(),
+        options.threads,
+        "training",
+        |index, trainer| {
+            let result = run_one(index, trainer, options, &failed, on_trial, on_checkpoint);
+            if result.is_err() {
                 failed.store(true, Ordering::SeqCst);
-                errors.push((index, e));
             }
-        }
-        errors
-    };
-    let mut errors: Vec<(usize, StrategyError)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = lanes.into_iter().map(|l| scope.spawn(|| lane(l))).collect();
-        handles
-            .into_iter()
-            .flat_map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    vec![(
-                        usize::MAX,
-                        StrategyError::WorkerPanicked { task: "training" },
-                    )]
-                })
-            })
-            .collect()
-    });
-    errors.sort_by_key(|(index, _)| *index);
-    match errors.into_iter().next() {
-        Some((_, e)) => Err(e),
-        None => Ok(()),
-    }
+            result
+        },
+    )?;
+    Ok(())
 }
 
 fn run_one(
