@@ -13,20 +13,17 @@
 //! disk frame ([`OBSERVATION_LEN`] values, named by [`OBSERVATION_NAMES`], SI units).
 
 use polo_sim::{Event, FishCommand, Pose, Recording, Snapshot, StepOutcome, World};
-use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, PushPhase, push_along, pushing_point, shake_head, tail_pat};
-use crate::attacker::Attacker;
 use crate::blocker::{BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig, command_toward};
-use crate::defender::Defender;
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
 use crate::game::check_observation;
-use crate::game::{ATTACKER, BLOCKER, BLOCKER_STREAM, BlockerBrain, DEFENDER, GameConfig};
-use crate::player::{StepFeedback, TrialEnd};
-use crate::reward::{RewardConfig, RewardTracker};
+use crate::game::{ATTACKER, BLOCKER, BlockerBrain, DEFENDER, GameConfig, TrialState};
+use crate::player::TrialEnd;
+use crate::reward::RewardTracker;
 use crate::training::gate_centre;
 
 /// Number of primitive actions a learning attacker or defender chooses from (paper section V,
@@ -126,20 +123,13 @@ pub struct Match {
     cfg: GameConfig,
     team: TeamRewardConfig,
     heading: HeadingActionConfig,
-    world: World,
-    gate_mouth: Vec2,
+    /// The world and the players: the game's own step (`run_trial`'s).
+    trial: TrialState,
     gate: Vec2,
-    attacker: Attacker,
-    defender: Defender,
-    rng: Xoshiro256PlusPlus,
     brain: Option<Box<dyn BlockerBrain + Send>>,
-    before: Snapshot,
-    steps: u32,
-    done: bool,
     seed: u64,
     /// Whether the attacker / defender is in the drive phase of a [`Control::Primitive`] push.
     engaged: [bool; 2],
-    recording: Option<Recording>,
     rewards: RewardTracker,
 }
 
@@ -147,8 +137,8 @@ impl std::fmt::Debug for Match {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Match")
             .field("seed", &self.seed)
-            .field("steps", &self.steps)
-            .field("done", &self.done)
+            .field("steps", &self.trial.steps)
+            .field("done", &self.is_done())
             .finish_non_exhaustive()
     }
 }
@@ -161,19 +151,11 @@ impl Clone for Match {
             cfg: self.cfg.clone(),
             team: self.team,
             heading: self.heading.clone(),
-            world: self.world.clone(),
-            gate_mouth: self.gate_mouth,
+            trial: self.trial.clone(),
             gate: self.gate,
-            attacker: self.attacker.clone(),
-            defender: self.defender.clone(),
-            rng: self.rng.clone(),
             brain: None,
-            before: self.before,
-            steps: self.steps,
-            done: self.done,
             seed: self.seed,
             engaged: self.engaged,
-            recording: self.recording.clone(),
             rewards: self.rewards.clone(),
         }
     }
@@ -184,33 +166,18 @@ impl Match {
     /// [`Match::reset`] is cheap, so reuse a match across trials.
     pub fn new(cfg: GameConfig) -> Result<Self, StrategyError> {
         cfg.validate()?;
-        let mut world_config = cfg.world.clone();
-        world_config.physics.max_steps = cfg.max_steps;
-        let world = World::new(world_config)?;
-        let gate_mouth = world.gate_mouth_center();
-        let tank = world.config().tank;
-        let attacker = Attacker::in_tank(&cfg.attacker, gate_mouth, tank.length, tank.width)?;
-        let defender = Defender::in_tank(&cfg.defender, gate_mouth, tank.length, tank.width)?;
+        let trial = TrialState::new(&cfg, 0, false)?;
         let gate = gate_centre(&cfg);
-        let before = world.snapshot();
         let mut m = Self {
-            cfg,
             team: TeamRewardConfig::default(),
             heading: HeadingActionConfig::default(),
-            world,
-            gate_mouth,
+            trial,
             gate,
-            attacker,
-            defender,
-            rng: Xoshiro256PlusPlus::seed_from_u64(BLOCKER_STREAM),
             brain: None,
-            before,
-            steps: 0,
-            done: false,
             seed: 0,
             engaged: [false; 2],
-            recording: None,
-            rewards: RewardTracker::new(RewardConfig::default()),
+            rewards: RewardTracker::new(cfg.reward.clone()),
+            cfg,
         };
         m.reset(0, false)?;
         Ok(m)
@@ -249,25 +216,15 @@ impl Match {
     /// brain first (`end_trial`). With `record`, the trial's frames are kept for a replay
     /// ([`Match::recording`]).
     pub fn reset(&mut self, seed: u64, record: bool) -> Result<(), StrategyError> {
-        if !self.done
-            && self.steps > 0
+        if !self.is_done()
+            && self.trial.steps > 0
             && let Some(brain) = self.brain.as_mut()
         {
             brain.end_trial();
         }
-        self.world.reset(seed);
-        let tank = self.world.config().tank;
-        self.attacker =
-            Attacker::in_tank(&self.cfg.attacker, self.gate_mouth, tank.length, tank.width)?;
-        self.defender =
-            Defender::in_tank(&self.cfg.defender, self.gate_mouth, tank.length, tank.width)?;
-        self.rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ BLOCKER_STREAM);
-        self.before = self.world.snapshot();
-        self.steps = 0;
-        self.done = false;
+        self.trial.reset(&self.cfg, seed, record)?;
         self.seed = seed;
         self.engaged = [false; 2];
-        self.recording = record.then(|| Recording::new(&self.world));
         self.rewards = RewardTracker::new(self.cfg.reward.clone());
         Ok(())
     }
@@ -280,70 +237,50 @@ impl Match {
     /// control for a fish other than the blocker; a primitive action for the blocker or beyond 3; a
     /// non-finite observation.
     pub fn step(&mut self, controls: [Control; 3]) -> Result<MatchStep, StrategyError> {
-        if self.done {
+        if self.is_done() {
             return Err(StrategyError::MatchOver);
         }
         for (fish, control) in controls.iter().enumerate() {
             check_control(fish, control)?;
         }
-        let obs = self.before.observed;
-        check_observation(&obs)?;
+        check_observation(&self.trial.before.observed)?;
         let attack = match controls[ATTACKER] {
-            Control::Strategy => self.attacker.act(&obs.fish[ATTACKER], obs.disk)?.command,
+            Control::Strategy => self.trial.attacker_command()?,
             other => self.scripted(ATTACKER, other)?,
         };
         let block = match controls[BLOCKER] {
             Control::Strategy => match self.brain.as_mut() {
-                Some(brain) => brain.act(&obs, &mut self.rng)?,
+                Some(brain) => self.trial.blocker_command(brain.as_mut())?,
                 None => FishCommand::STOP,
             },
             other => self.scripted(BLOCKER, other)?,
         };
         let defend = match controls[DEFENDER] {
-            Control::Strategy if self.cfg.defender_enabled => {
-                let others = [obs.fish[ATTACKER], obs.fish[BLOCKER]];
-                self.defender
-                    .act_among(&obs.fish[DEFENDER], obs.disk, &others)?
-                    .command
-            }
-            Control::Strategy => self.defender.park(&obs.fish[DEFENDER]),
+            Control::Strategy => self.trial.defender_command(&self.cfg)?,
             other => self.scripted(DEFENDER, other)?,
         };
         let commands = [attack, block, defend];
-        let outcome = self.world.step(&commands);
-        self.steps += 1;
-        let after = self.world.snapshot();
-        if let Some(r) = self.recording.as_mut() {
-            r.record(&self.world, &outcome);
+        let before = self.trial.before;
+        let brain = self
+            .brain
+            .as_deref_mut()
+            .map(|b| b as &mut dyn BlockerBrain);
+        let stepped = self.trial.advance(&self.cfg, commands, brain);
+        if (self.is_done() || stepped.is_err())
+            && let Some(brain) = self.brain.as_mut()
+        {
+            brain.end_trial();
         }
-        let blocker = self.rewards.step(&self.before, &after, &outcome).total();
+        let outcome = stepped?;
+        let after = self.trial.before;
+        let blocker = self.rewards.step(&before, &after, &outcome).total();
         let goal = outcome.events.iter().any(|e| matches!(e, Event::Goal));
-        let terminated = goal || outcome.terminated;
-        let truncated = !terminated && (outcome.truncated || self.steps >= self.cfg.max_steps);
-        let closed = self.before.disk.position.distance(self.gate_mouth)
-            - after.disk.position.distance(self.gate_mouth);
+        let terminated = self.trial.end == Some(TrialEnd::Goal);
+        let truncated = self.trial.end == Some(TrialEnd::TimeLimit);
+        let gate_mouth = self.trial.gate_mouth;
+        let closed =
+            before.disk.position.distance(gate_mouth) - after.disk.position.distance(gate_mouth);
         let attacker = self.team.disk_progress * closed + if goal { self.team.goal } else { 0.0 };
-        self.done = terminated || truncated;
-        if let Some(brain) = self.brain.as_mut() {
-            let end = if terminated {
-                Some(TrialEnd::Goal)
-            } else if truncated {
-                Some(TrialEnd::TimeLimit)
-            } else {
-                None
-            };
-            let fed = brain.feedback(&StepFeedback {
-                before: &self.before,
-                after: &after,
-                outcome: &outcome,
-                end,
-            });
-            if self.done || fed.is_err() {
-                brain.end_trial();
-            }
-            fed?;
-        }
-        self.before = after;
         Ok(MatchStep {
             outcome,
             commands,
@@ -359,7 +296,7 @@ impl Match {
 
     /// The command of a scripted (non-strategy) control.
     fn scripted(&mut self, fish: usize, control: Control) -> Result<FishCommand, StrategyError> {
-        let obs = &self.before.observed;
+        let obs = &self.trial.before.observed;
         Ok(match control {
             Control::Strategy => unreachable_strategy()?,
             Control::Command(command) => command,
@@ -367,11 +304,11 @@ impl Match {
             Control::Primitive(action) => {
                 let (target, actions, slack, slot) = if fish == ATTACKER {
                     let p = &self.cfg.attacker.pusher;
-                    (self.attacker.target(), p.actions, p.push_slack, 0)
+                    (self.trial.attacker.target(), p.actions, p.push_slack, 0)
                 } else {
                     let p = &self.cfg.defender.pusher;
                     (
-                        self.defender.clear_target(obs.disk),
+                        self.trial.defender.clear_target(obs.disk),
                         p.actions,
                         p.push_slack,
                         1,
@@ -405,12 +342,12 @@ impl Match {
 
     /// The world (read only).
     pub fn world(&self) -> &World {
-        &self.world
+        &self.trial.world
     }
 
     /// The state at the start of the next step (true and observed).
     pub fn snapshot(&self) -> &Snapshot {
-        &self.before
+        &self.trial.before
     }
 
     /// Centre of the gate the offence attacks (m, world frame): the disk frame's x axis points at it.
@@ -420,12 +357,12 @@ impl Match {
 
     /// Control steps played in this trial.
     pub fn steps(&self) -> u32 {
-        self.steps
+        self.trial.steps
     }
 
     /// Whether the trial is over (goal or step limit).
     pub fn is_done(&self) -> bool {
-        self.done
+        self.trial.end.is_some()
     }
 
     /// The seed of the current trial.
@@ -435,17 +372,17 @@ impl Match {
 
     /// The trial's replay frames, when [`Match::reset`] was asked to record.
     pub fn recording(&self) -> Option<&Recording> {
-        self.recording.as_ref()
+        self.trial.recording.as_ref()
     }
 
     /// The observation of `order` (fish indices, the observer first) at the start of the next step,
     /// see [`observation`].
     pub fn observe(&self, order: [usize; 3], out: &mut [f64]) -> Result<(), StrategyError> {
         observation(
-            &self.before,
+            &self.trial.before,
             self.gate,
             order,
-            self.steps,
+            self.trial.steps,
             self.cfg.max_steps,
             out,
         )
