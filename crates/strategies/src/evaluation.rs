@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
 use crate::error::StrategyError;
 use crate::game::{GameConfig, Outcome, run_trial};
-use crate::parallel::try_map_in_order;
+use crate::parallel::map_in_order;
 
 /// First evaluation seed: training trial seeds are always below it, so evaluation never replays a
 /// start the blocker learned on.
@@ -138,7 +138,7 @@ pub fn play(
     }
     // Fail early, before spawning threads, on a missing policy.
     make_brain(kind, policy)?;
-    try_map_in_order(seeds.collect(), threads, "evaluation", |_, seed| {
+    let trials = map_in_order(seeds.collect(), threads, "evaluation", |_, seed| {
         let mut brain = make_brain(kind, policy)?;
         let mut meter = RewardMeter::new(brain.as_mut(), game.reward.clone());
         let report = run_trial(game, &mut meter, seed, false)?;
@@ -146,12 +146,14 @@ pub fn play(
             Outcome::Goal { step } => Some(step),
             Outcome::Defended => None,
         };
-        Ok(TrialResult {
+        Ok::<_, StrategyError>(TrialResult {
             seed,
             goal_step,
             total_reward: meter.total(),
         })
-    })
+    })?;
+    // Every trial has run; the first failure in seed order is the one reported.
+    trials.into_iter().collect()
 }
 
 /// Plays `kind` on `seeds` (see [`play`]) and tallies the offence's wins.

@@ -63,50 +63,27 @@ where
         .collect()
 }
 
-/// [`map_in_order`] of a fallible job: every item runs, and the first error in item order wins.
-pub(crate) fn try_map_in_order<T, R, F>(
-    items: Vec<T>,
-    threads: usize,
-    task: &'static str,
-    job: F,
-) -> Result<Vec<R>, StrategyError>
-where
-    T: Send,
-    R: Send,
-    F: Fn(usize, T) -> Result<R, StrategyError> + Sync,
-{
-    map_in_order(items, threads, task, job)?
-        .into_iter()
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn results_keep_item_order_and_the_first_error_wins() {
+    fn results_keep_item_order() {
         let items: Vec<u64> = (0..37).collect();
         for threads in 1..5 {
-            let out = try_map_in_order(items.clone(), threads, "test", |_, x| Ok(x * x)).unwrap();
+            let out = map_in_order(items.clone(), threads, "test", |_, x| x * x).unwrap();
             assert_eq!(out, items.iter().map(|x| x * x).collect::<Vec<_>>());
         }
-        let err = try_map_in_order(items, 3, "test", |_, x| {
-            if x == 5 || x == 9 {
-                Err(StrategyError::DuplicateSeed { seed: x })
-            } else {
-                Ok(x)
-            }
+        // Every item runs; the first failure in item order is the one a caller reports.
+        let results = map_in_order(items, 3, "test", |_, x| {
+            if x == 5 || x == 9 { Err(x) } else { Ok(x) }
         })
-        .unwrap_err();
-        assert!(
-            matches!(err, StrategyError::DuplicateSeed { seed: 5 }),
-            "{err}"
-        );
+        .unwrap();
+        assert_eq!(results.into_iter().collect::<Result<Vec<_>, _>>(), Err(5));
     }
 
     #[test]
-    fn item_i_runs_on_worker_i_mod_threads_in_order() {
+    fn item_i_runs_on_worker_i_mod_threads() {
         let out = map_in_order((0..10).collect(), 3, "test", |i, x: usize| {
             (i, x, std::thread::current().id())
         })

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::blocker::Policy;
 use crate::error::StrategyError;
-use crate::parallel::try_map_in_order;
+use crate::parallel::map_in_order;
 use crate::training::{TrainConfig, Trainer, TrialSummary};
 
 /// How [`run_replicas`] runs.
@@ -40,7 +40,7 @@ pub fn run_replicas(
         return Err(StrategyError::ZeroCount { name: "threads" });
     }
     let failed = AtomicBool::new(false);
-    try_map_in_order(
+    map_in_order(
         trainers.iter_mut().collect(),
         options.threads,
         "training",
@@ -51,8 +51,9 @@ pub fn run_replicas(
             }
             result
         },
-    )?;
-    Ok(())
+    )?
+    .into_iter()
+    .collect()
 }
 
 fn run_one(

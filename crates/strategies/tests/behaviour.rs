@@ -7,21 +7,9 @@
 use polo_sim::{FishCommand, Observation};
 use rand::rngs::Xoshiro256PlusPlus;
 use strategies::StrategyError;
+use strategies::blocker::IdleBlocker;
 use strategies::game::{GameConfig, Outcome, TrialReport, run_trial};
 use strategies::player::{BlockerBrain, StepFeedback, TrialEnd};
-
-/// A blocker that keeps its tail still where it starts: no blocker in play.
-struct Still;
-
-impl BlockerBrain for Still {
-    fn act(
-        &mut self,
-        _obs: &Observation,
-        _rng: &mut Xoshiro256PlusPlus,
-    ) -> Result<FishCommand, StrategyError> {
-        Ok(FishCommand::STOP)
-    }
-}
 
 /// Counts the calls the game makes, to check the brain protocol.
 #[derive(Default)]
@@ -64,7 +52,7 @@ const TRIALS: u64 = 100;
 fn wins(cfg: &GameConfig, seeds: std::ops::Range<u64>) -> u64 {
     seeds
         .filter(|&seed| {
-            let report = run_trial(cfg, &mut Still, seed, false).expect("trial runs");
+            let report = run_trial(cfg, &mut IdleBlocker, seed, false).expect("trial runs");
             assert!(report.steps <= cfg.max_steps);
             report.outcome.is_goal()
         })
@@ -132,10 +120,10 @@ fn a_trial_is_a_pure_function_of_config_and_seed() {
         max_steps: 400,
         ..GameConfig::default()
     };
-    let a = run_trial(&cfg, &mut Still, 17, false).unwrap();
-    let b = run_trial(&cfg, &mut Still, 17, false).unwrap();
+    let a = run_trial(&cfg, &mut IdleBlocker, 17, false).unwrap();
+    let b = run_trial(&cfg, &mut IdleBlocker, 17, false).unwrap();
     assert!(same(&a, &b));
-    let c = run_trial(&cfg, &mut Still, 18, false).unwrap();
+    let c = run_trial(&cfg, &mut IdleBlocker, 18, false).unwrap();
     assert!(!same(&a, &c), "different seeds gave identical trials");
 }
 
@@ -173,14 +161,14 @@ fn bad_configurations_are_rejected() {
         max_steps: 0,
         ..GameConfig::default()
     };
-    assert!(run_trial(&zero_steps, &mut Still, 0, false).is_err());
+    assert!(run_trial(&zero_steps, &mut IdleBlocker, 0, false).is_err());
     let mut nan_gain = GameConfig::default();
     nan_gain.attacker.pusher.actions.heading_gain = f64::NAN;
-    assert!(run_trial(&nan_gain, &mut Still, 0, false).is_err());
+    assert!(run_trial(&nan_gain, &mut IdleBlocker, 0, false).is_err());
     let mut bad_regions = GameConfig::default();
     bad_regions.defender.pusher.regions.radius = -1.0;
-    assert!(run_trial(&bad_regions, &mut Still, 0, false).is_err());
+    assert!(run_trial(&bad_regions, &mut IdleBlocker, 0, false).is_err());
     let mut bad_world = GameConfig::default();
     bad_world.world.tank.length = f64::NAN;
-    assert!(run_trial(&bad_world, &mut Still, 0, false).is_err());
+    assert!(run_trial(&bad_world, &mut IdleBlocker, 0, false).is_err());
 }
