@@ -106,7 +106,7 @@ pub struct TrainArgs {
     /// loses at most this many trials per replica.
     #[arg(long, default_value_t = 100)]
     pub checkpoint_every: usize,
-    /// Run folder [default: runs/<variant>-s<seeds>-t<trials>].
+    /// Run folder [default: runs/{variant}-s{seeds}-t{trials}].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace the files of another run found in the run folder (without it such a folder is refused).

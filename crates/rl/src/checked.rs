@@ -153,7 +153,7 @@ pub fn write<T: Serialize>(path: &Path, kind: &FileKind, value: &T) -> Result<()
     write_atomic(path, &encode(kind, value)?)
 }
 
-/// Reads a file of `kind` written by [`write`], reading at most [`FileKind::max_len`] bytes.
+/// Reads a file of `kind` written by [`write()`], reading at most [`FileKind::max_len`] bytes.
 ///
 /// # Errors
 /// [`RlError::FileMissing`], [`RlError::Io`], or any error of [`decode`] wrapped in

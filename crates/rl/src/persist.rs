@@ -1,4 +1,4 @@
-//! Saving and loading learners, as [`checked`](crate::checked) files of kind [`LEARNER_FILE`]: the
+//! Saving and loading learners, as [`checked`] files of kind [`LEARNER_FILE`]: the
 //! payload is the learner's configuration, tables, statistics and random stream.
 
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! The blocker, the learned role of the offence (paper section IV).
 //!
 //! - [`state`]: blocker and defender in the disk frame, fuzzified into 72 x 72 = 5184 joint states.
-//! - [`blocking_point`]: the defender's blocking point, which the reward, the heading actions and the
+//! - [`blocking_point`](mod@blocking_point): the defender's blocking point, which the reward, the heading actions and the
 //!   interceptor aim at.
 //! - [`heading`]: the five fuzzy heading changes SHARP-LEFT .. SHARP-RIGHT and their gait commands.
 //! - [`learning`]: the learning blocker (crisp or fuzzy Q-learning, held decisions, shaping, n-step).

@@ -122,7 +122,7 @@ impl RuleBuilding {
 /// [`BlockerController`](crate::blocker::BlockerController)).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Policy {
-    /// Greedy action (0..5, see [`HeadingAction`](crate::blocker::HeadingAction)) of each of the 5184
+    /// Greedy action (0..5, see [`HeadingAction`]) of each of the 5184
     /// joint states; `None` for states never visited while learning (no rule).
     pub greedy: Vec<Option<u8>>,
     /// The state encoding the table was learned with.
