@@ -171,6 +171,8 @@ pub(crate) struct PlTable {
     starts: Vec<usize>,
     /// `(term, degree just right of the interval start, degree just left of its end)`.
     entries: Vec<(usize, f64, f64)>,
+    /// The largest number of entries of one interval (2 for a Ruspini output).
+    widest: usize,
 }
 
 impl PlTable {
@@ -199,10 +201,12 @@ impl PlTable {
             }
             starts.push(entries.len());
         }
+        let widest = starts.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0);
         Self {
             breaks,
             starts,
             entries,
+            widest,
         }
     }
 
@@ -215,6 +219,9 @@ impl PlTable {
         aggregation: Aggregation,
         mut emit: impl FnMut(Piece),
     ) {
+        if aggregation == Aggregation::Max && self.widest <= 2 {
+            return self.max_pieces_of_pairs(strengths, implication, &mut emit);
+        }
         with_scratch(strengths.len(), |scratch| {
             for (i, w) in self.breaks.windows(2).enumerate() {
                 let mut count = 0;
@@ -238,6 +245,89 @@ impl PlTable {
                 }
             }
         });
+    }
+}
+
+impl PlTable {
+    /// [`PlTable::for_each_piece`] under max aggregation when no interval holds more than two terms: the
+    /// same pieces as [`interval_pieces`] (the same operations in the same order), with the lines and clip
+    /// cuts in locals instead of scratch buffers.
+    fn max_pieces_of_pairs(
+        &self,
+        strengths: &[f64],
+        implication: Implication,
+        emit: &mut impl FnMut(Piece),
+    ) {
+        for (i, w) in self.breaks.windows(2).enumerate() {
+            let mut lines = [(0.0, 0.0, 0.0); 2];
+            let mut count = 0;
+            for &(term, va, vb) in &self.entries[self.starts[i]..self.starts[i + 1]] {
+                let s = strengths[term];
+                if s > 0.0 {
+                    lines[count] = (va, vb, s);
+                    count += 1;
+                }
+            }
+            if count > 0 {
+                pair_pieces(&lines[..count], w[0], w[1], implication, emit);
+            }
+        }
+    }
+}
+
+/// The max of one or two implied lines on one breakpoint interval `[xa, xb]`, split at the clip cuts; see
+/// [`interval_pieces`], whose max-aggregation branch this reproduces for `lines.len() <= 2`.
+#[inline]
+fn pair_pieces(
+    lines: &[(f64, f64, f64)],
+    xa: f64,
+    xb: f64,
+    implication: Implication,
+    emit: &mut impl FnMut(Piece),
+) {
+    // Clip crossings in (0, 1), sorted; 0 and 1 bound them.
+    let mut cuts = [0.0, 1.0, 1.0, 1.0];
+    let mut ncuts = 1;
+    if implication == Implication::Min {
+        for &(va, vb, s) in lines {
+            if (va - s) * (vb - s) < 0.0 {
+                cuts[ncuts] = (s - va) / (vb - va);
+                ncuts += 1;
+            }
+        }
+        if ncuts == 3 && cuts[2] < cuts[1] {
+            cuts.swap(1, 2);
+        }
+    }
+    cuts[ncuts] = 1.0;
+    let implied = |(va, vb, s): (f64, f64, f64), t: f64| {
+        let lin = va + (vb - va) * t;
+        implication.apply(s, lin)
+    };
+    let width = xb - xa;
+    for c in cuts[..=ncuts].windows(2) {
+        let (t0, t1) = (c[0], c[1]);
+        if t1 <= t0 {
+            continue;
+        }
+        let (sa, sb) = (xa + width * t0, xa + width * t1);
+        if let [p, q] = *lines {
+            max_of_two(
+                (implied(p, t0), implied(p, t1)),
+                (implied(q, t0), implied(q, t1)),
+                sa,
+                sb,
+                emit,
+            );
+        } else {
+            let l = lines[0];
+            emit(Piece {
+                x0: sa,
+                x1: sb,
+                m0: implied(l, t0),
+                m1: implied(l, t1),
+            });
+        }
     }
 }
 

@@ -28,9 +28,67 @@ pub struct MamdaniSystem {
     settings: InferenceSettings,
     #[serde(skip)]
     offsets: Vec<usize>,
-    /// Per rule, its atoms as (index into the flat degree buffer, negated): derived, not stored.
+    /// Every rule's atoms as (index into the flat degree buffer, negated), rule after rule: derived, not
+    /// stored. Rule `r`'s atoms are `atoms[atom_starts[r]..atom_starts[r + 1]]`.
     #[serde(skip)]
-    atoms: Vec<Vec<(usize, bool)>>,
+    atoms: Vec<(usize, bool)>,
+    #[serde(skip)]
+    atom_starts: Vec<usize>,
+    /// Rules grouped by the degree slot of their first atom, where skipping them when that degree is 0 is
+    /// exact (see [`FirstAtomIndex`]); `None` when the operators do not allow it.
+    #[serde(skip)]
+    first_atom: Option<FirstAtomIndex>,
+}
+
+/// The rules of a max-aggregated system grouped by the degree slot of their first atom.
+///
+/// A conjunction by `Min` or `Product` of degrees in [0, 1] is 0 when one of them is 0, and a rule of
+/// strength 0 does not fire; so a rule `a and ...` with `a` not negated can only fire when `a`'s degree is
+/// positive. Under max aggregation the merged strength of a term is the maximum over its rules, which does
+/// not depend on the order the rules are visited in, so only the rules of positive first-atom slots (and
+/// the rules that cannot be indexed) need a visit.
+#[derive(Debug, Clone, PartialEq)]
+struct FirstAtomIndex {
+    /// `rules[starts[slot]..starts[slot + 1]]` are the indexed rules whose first atom reads `slot`.
+    starts: Vec<usize>,
+    rules: Vec<usize>,
+    /// Rules visited whatever the degrees (disjunctions, a negated first atom).
+    always: Vec<usize>,
+}
+
+impl FirstAtomIndex {
+    /// The index, when `settings` allow skipping (max aggregation, `Min` or `Product` conjunction).
+    fn new(
+        rules: &[Rule],
+        atoms: &[(usize, bool)],
+        atom_starts: &[usize],
+        slots: usize,
+        settings: InferenceSettings,
+    ) -> Option<Self> {
+        let conjunction_absorbs = matches!(settings.and, crate::TNorm::Min | crate::TNorm::Product);
+        if settings.aggregation != crate::Aggregation::Max || !conjunction_absorbs {
+            return None;
+        }
+        let mut per_slot: Vec<Vec<usize>> = vec![Vec::new(); slots];
+        let mut always = Vec::new();
+        for (r, rule) in rules.iter().enumerate() {
+            match atoms[atom_starts[r]] {
+                (slot, false) if rule.connective == Connective::And => per_slot[slot].push(r),
+                _ => always.push(r),
+            }
+        }
+        let mut starts = vec![0];
+        let mut flat = Vec::with_capacity(rules.len());
+        for list in per_slot {
+            flat.extend(list);
+            starts.push(flat.len());
+        }
+        Some(Self {
+            starts,
+            rules: flat,
+            always,
+        })
+    }
 }
 
 #[derive(Deserialize)]
@@ -109,15 +167,17 @@ impl MamdaniSystem {
             acc += v.terms().len();
         }
         offsets.push(acc);
-        let atoms = rules
-            .iter()
-            .map(|r| {
+        let mut atoms = Vec::new();
+        let mut atom_starts = vec![0];
+        for r in &rules {
+            atoms.extend(
                 r.antecedent
                     .iter()
-                    .map(|a| (offsets[a.variable] + a.term, a.negated))
-                    .collect()
-            })
-            .collect();
+                    .map(|a| (offsets[a.variable] + a.term, a.negated)),
+            );
+            atom_starts.push(atoms.len());
+        }
+        let first_atom = FirstAtomIndex::new(&rules, &atoms, &atom_starts, acc, settings);
         Ok(Self {
             inputs,
             outputs,
@@ -125,6 +185,8 @@ impl MamdaniSystem {
             settings,
             offsets,
             atoms,
+            atom_starts,
+            first_atom,
         })
     }
 
@@ -196,15 +258,29 @@ impl MamdaniSystem {
             );
         }
         let mut strengths = [[0.0; STACK_TERMS]; STACK_OUTPUTS];
-        for (r, rule) in self.rules.iter().enumerate() {
-            let strength = self.firing_strength(r, &degrees) * rule.weight;
-            if strength <= 0.0 {
-                continue;
-            }
+        let mut fire = |rule: &Rule, strength: f64| {
             for c in &rule.consequents {
                 let slot = &mut strengths[c.output][c.term];
                 *slot = self.settings.merge(*slot, strength);
             }
+        };
+        match &self.first_atom {
+            Some(index) => {
+                for (slot, &mu) in degrees[..self.offsets[self.inputs.len()]]
+                    .iter()
+                    .enumerate()
+                {
+                    if mu > 0.0 {
+                        for &r in &index.rules[index.starts[slot]..index.starts[slot + 1]] {
+                            self.fire_rule(r, &degrees, &mut fire);
+                        }
+                    }
+                }
+                for &r in &index.always {
+                    self.fire_rule(r, &degrees, &mut fire);
+                }
+            }
+            None => self.for_each_fired(&degrees, fire),
         }
         for ((o, var), per_term) in out.iter_mut().zip(&self.outputs).zip(&strengths) {
             let mut fired = [FiredTerm {
@@ -271,11 +347,7 @@ impl MamdaniSystem {
                 (i, init)
             })
             .collect();
-        for (r, rule) in self.rules.iter().enumerate() {
-            let strength = self.firing_strength(r, &degrees) * rule.weight;
-            if strength <= 0.0 {
-                continue;
-            }
+        self.for_each_fired(&degrees, |rule, strength| {
             for c in &rule.consequents {
                 let list = &mut fired[c.output].1;
                 if merge {
@@ -287,29 +359,64 @@ impl MamdaniSystem {
                     });
                 }
             }
-        }
+        });
         Ok(fired)
     }
 
+    /// Calls `f(rule, strength)` for every rule that fires (strength, weight included, > 0), in rule order.
     #[inline]
-    fn firing_strength(&self, r: usize, degrees: &[f64]) -> f64 {
+    fn for_each_fired(&self, degrees: &[f64], mut f: impl FnMut(&Rule, f64)) {
+        for r in 0..self.rules.len() {
+            self.fire_rule(r, degrees, &mut f);
+        }
+    }
+
+    /// Calls `f(rule, strength)` if rule `r` fires (strength, weight included, > 0).
+    ///
+    /// A conjunction by `Min` or `Product` stops at the first atom of degree 0: the strength is then 0
+    /// whatever follows (degrees lie in [0, 1]), so the rule would not fire anyway.
+    #[inline]
+    fn fire_rule(&self, r: usize, degrees: &[f64], f: &mut impl FnMut(&Rule, f64)) {
         let rule = &self.rules[r];
         let atom = |&(i, negated): &(usize, bool)| {
             let mu = degrees[i];
             if negated { 1.0 - mu } else { mu }
         };
-        let atoms = self.atoms[r].iter();
-        match (rule.connective, self.settings.and) {
-            (Connective::And, crate::TNorm::Min) => atoms
-                .map(atom)
-                .fold(1.0, |acc, mu| if mu < acc { mu } else { acc }),
-            (Connective::And, crate::TNorm::Product) => atoms.map(atom).product(),
-            (Connective::And, t) => {
-                atoms.fold(crate::TNorm::IDENTITY, |acc, a| t.apply(acc, atom(a)))
+        let atoms = &self.atoms[self.atom_starts[r]..self.atom_starts[r + 1]];
+        let degree = match (rule.connective, self.settings.and) {
+            (Connective::And, crate::TNorm::Min) => {
+                let mut acc = 1.0;
+                for a in atoms {
+                    let mu = atom(a);
+                    if mu < acc {
+                        acc = mu;
+                    }
+                    if acc <= 0.0 {
+                        break;
+                    }
+                }
+                acc
             }
-            (Connective::Or, _) => atoms.fold(crate::SNorm::IDENTITY, |acc, a| {
+            (Connective::And, crate::TNorm::Product) => {
+                let mut acc = 1.0;
+                for a in atoms {
+                    acc *= atom(a);
+                    if acc <= 0.0 {
+                        break;
+                    }
+                }
+                acc
+            }
+            (Connective::And, t) => atoms
+                .iter()
+                .fold(crate::TNorm::IDENTITY, |acc, a| t.apply(acc, atom(a))),
+            (Connective::Or, _) => atoms.iter().fold(crate::SNorm::IDENTITY, |acc, a| {
                 self.settings.or.apply(acc, atom(a))
             }),
+        };
+        let strength = degree * rule.weight;
+        if strength > 0.0 {
+            f(rule, strength);
         }
     }
 }

@@ -221,25 +221,12 @@ impl ProductPartition {
             heap.resize(total, (0, 0.0));
             &mut heap[..]
         };
-        // Breadth-first expansion in place: each variable splits every partial cell into its active terms;
-        // walking backwards never overwrites an entry before it is split.
-        cells[0] = (0, TNorm::IDENTITY);
-        let mut len = 1;
-        for k in 0..d {
-            let [(o0, d0), (o1, d1)] = terms[k];
-            if counts[k] == 2 {
-                for i in (0..len).rev() {
-                    let (flat, deg) = cells[i];
-                    cells[2 * i + 1] = (flat + o1, tnorm.apply(deg, d1));
-                    cells[2 * i] = (flat + o0, tnorm.apply(deg, d0));
-                }
-                len *= 2;
-            } else {
-                for c in &mut cells[..len] {
-                    *c = (c.0 + o0, tnorm.apply(c.1, d0));
-                }
-            }
-        }
+        // The T-norm is matched once, outside the expansion loops (the same operation per cell).
+        let len = match tnorm {
+            TNorm::Min => expand_cells(cells, &terms[..d], &counts[..d], crate::tolerance::fl_min),
+            TNorm::Product => expand_cells(cells, &terms[..d], &counts[..d], |a, b| a * b),
+            t => expand_cells(cells, &terms[..d], &counts[..d], |a, b| t.apply(a, b)),
+        };
         for &(flat, deg) in &cells[..len] {
             if deg > 0.0 {
                 f(flat, deg);
@@ -305,4 +292,33 @@ impl ProductPartition {
             .map(|(&s, p)| (flat / s) % p.len())
             .collect())
     }
+}
+
+/// Breadth-first expansion in place: each variable splits every partial cell into its active terms
+/// (`counts[k]` of them, `(flat offset, degree)` in `terms[k]`), combining degrees with `tnorm`; walking
+/// backwards never overwrites an entry before it is split. Returns the number of cells.
+#[inline]
+fn expand_cells(
+    cells: &mut [(usize, f64)],
+    terms: &[[(usize, f64); 2]],
+    counts: &[usize],
+    tnorm: impl Fn(f64, f64) -> f64,
+) -> usize {
+    cells[0] = (0, TNorm::IDENTITY);
+    let mut len = 1;
+    for (&[(o0, d0), (o1, d1)], &count) in terms.iter().zip(counts) {
+        if count == 2 {
+            for i in (0..len).rev() {
+                let (flat, deg) = cells[i];
+                cells[2 * i + 1] = (flat + o1, tnorm(deg, d1));
+                cells[2 * i] = (flat + o0, tnorm(deg, d0));
+            }
+            len *= 2;
+        } else {
+            for c in &mut cells[..len] {
+                *c = (c.0 + o0, tnorm(c.1, d0));
+            }
+        }
+    }
+    len
 }

@@ -41,25 +41,15 @@ pub fn is_ge(a: f64, b: f64) -> bool {
 /// The smaller of `a` and `b`, ignoring a NaN operand (fuzzylite's `Op::min`).
 #[inline]
 pub fn fl_min(a: f64, b: f64) -> f64 {
-    if a.is_nan() {
-        b
-    } else if b.is_nan() || a < b {
-        a
-    } else {
-        b
-    }
+    // `a < b` is false when either is NaN: then `a` is kept only if `b` is the NaN.
+    if a < b || b.is_nan() { a } else { b }
 }
 
 /// The larger of `a` and `b`, ignoring a NaN operand (fuzzylite's `Op::max`).
 #[inline]
 pub fn fl_max(a: f64, b: f64) -> f64 {
-    if a.is_nan() {
-        b
-    } else if b.is_nan() || a > b {
-        a
-    } else {
-        b
-    }
+    // `a > b` is false when either is NaN: then `a` is kept only if `b` is the NaN.
+    if a > b || b.is_nan() { a } else { b }
 }
 
 /// Maps `x` linearly from `[from_min, from_max]` to `[to_min, to_max]` (fuzzylite's `Op::scale`).

@@ -238,26 +238,34 @@ impl Group {
         self.odometer(active, &bounds[..=self.vars.len()], out);
     }
 
-    /// Visits every combination of one active term per variable.
+    /// Visits every combination of one active term per variable. The cell index is kept as a running sum
+    /// (integers: the same cells in the same order as summing the offsets afresh).
     fn odometer(&self, active: &[usize], bounds: &[usize], out: &mut Vec<u32>) {
         let d = self.vars.len();
         let mut pos = [0usize; 16];
         pos[..d].copy_from_slice(&bounds[..d]);
+        let mut cell: usize = pos[..d].iter().map(|&p| active[p]).sum();
         loop {
-            let cell: usize = pos[..d].iter().map(|&p| active[p]).sum();
             let (a, b) = (self.starts[cell] as usize, self.starts[cell + 1] as usize);
-            out.extend_from_slice(&self.rules[a..b]);
+            match &self.rules[a..b] {
+                [] => {}
+                [r] => out.push(*r),
+                rules => out.extend_from_slice(rules),
+            }
             let mut k = d;
             loop {
                 if k == 0 {
                     return;
                 }
                 k -= 1;
+                cell -= active[pos[k]];
                 pos[k] += 1;
                 if pos[k] < bounds[k + 1] {
+                    cell += active[pos[k]];
                     break;
                 }
                 pos[k] = bounds[k];
+                cell += active[pos[k]];
             }
         }
     }
