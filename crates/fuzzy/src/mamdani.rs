@@ -283,19 +283,8 @@ impl MamdaniSystem {
             None => self.for_each_fired(&degrees, fire),
         }
         for ((o, var), per_term) in out.iter_mut().zip(&self.outputs).zip(&strengths) {
-            let mut fired = [FiredTerm {
-                term: 0,
-                strength: 0.0,
-            }; STACK_TERMS];
-            let mut n = 0;
-            for (term, &strength) in per_term[..var.terms().len()].iter().enumerate() {
-                if strength > 0.0 {
-                    fired[n] = FiredTerm { term, strength };
-                    n += 1;
-                }
-            }
-            *o = var.defuzzify(
-                &fired[..n],
+            *o = var.defuzzify_merged(
+                &per_term[..var.terms().len()],
                 self.settings.implication,
                 self.settings.aggregation,
             );

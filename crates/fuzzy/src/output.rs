@@ -214,16 +214,51 @@ impl OutputVariable {
         implication: Implication,
         aggregation: Aggregation,
     ) -> Option<f64> {
-        self.aggregate(fired, implication, aggregation)
-            .defuzzify(self.defuzzifier)
-            .or(self.default)
-            .map(|v| {
-                if self.lock_range {
-                    v.clamp(self.min, self.max)
-                } else {
-                    v
-                }
-            })
+        let value = self
+            .aggregate(fired, implication, aggregation)
+            .defuzzify(self.defuzzifier);
+        self.finish(value)
+    }
+
+    /// [`defuzzify`](Self::defuzzify) of one merged strength per term (`strengths[term]`, 0 = not fired;
+    /// at most 16 terms). The exact centroid over the precomputed table reads the strengths directly; it
+    /// is the same computation as through a list of the fired terms, which every other case builds.
+    pub(crate) fn defuzzify_merged(
+        &self,
+        strengths: &[f64],
+        implication: Implication,
+        aggregation: Aggregation,
+    ) -> Option<f64> {
+        if let (Some(table), Defuzzifier::Centroid) = (&self.table, self.defuzzifier) {
+            let mut m = Moments::new(self.range());
+            table.for_each_piece(strengths, implication, aggregation, |p| m.add(p));
+            if let Some(c) = m.centroid() {
+                return self.finish(Some(c.clamp(self.min, self.max)));
+            }
+        }
+        let mut fired = [FiredTerm {
+            term: 0,
+            strength: 0.0,
+        }; 16];
+        let mut n = 0;
+        for (term, &strength) in strengths.iter().enumerate() {
+            if strength > 0.0 {
+                fired[n] = FiredTerm { term, strength };
+                n += 1;
+            }
+        }
+        self.defuzzify(&fired[..n], implication, aggregation)
+    }
+
+    /// A defuzzified value, or the default when there is none; clamped to the range with lock-range.
+    fn finish(&self, value: Option<f64>) -> Option<f64> {
+        value.or(self.default).map(|v| {
+            if self.lock_range {
+                v.clamp(self.min, self.max)
+            } else {
+                v
+            }
+        })
     }
 }
 
@@ -369,33 +404,13 @@ impl AggregatedOutput<'_> {
     /// `u = (x - min) / (max - min)`, so they cannot overflow (`x^2` passes f64's limit near 1e154); below it
     /// in `x` itself, which keeps results bit-identical to the plain formula.
     pub fn centroid(&self) -> Option<f64> {
-        let (min, max) = self.var.range();
-        let (origin, width) = if min.abs().max(max.abs()) > RAW_MOMENT_LIMIT {
-            (min, max - min)
-        } else {
-            (0.0, 1.0)
-        };
-        let (mut area, mut moment) = (0.0, 0.0);
-        let exact = self.for_each_piece(|p| {
-            let p = if width == 1.0 && origin == 0.0 {
-                p
-            } else {
-                Piece {
-                    x0: (p.x0 - origin) / width,
-                    x1: (p.x1 - origin) / width,
-                    ..p
-                }
-            };
-            area += p.area();
-            moment += p.moment();
-        });
-        if !exact {
+        let mut m = Moments::new(self.var.range());
+        if !self.for_each_piece(|p| m.add(p)) {
             return self.sampled_centroid(self.var.fallback_resolution);
         }
-        if area > 0.0 {
-            Some(self.clamp(origin + width * (moment / area)))
-        } else {
-            self.point_masses().map(|(mean, _, _)| mean)
+        match m.centroid() {
+            Some(c) => Some(self.clamp(c)),
+            None => self.point_masses().map(|(mean, _, _)| mean),
         }
     }
 
@@ -589,6 +604,51 @@ struct SampledStats {
     bisector: Option<f64>,
     maxima: Option<(f64, f64)>,
     first_plateau: Option<(f64, f64)>,
+}
+
+/// `int mu` and `int u mu` summed piece by piece, `u` being `x` itself up to [`RAW_MOMENT_LIMIT`] and the
+/// range's unit coordinate `(x - min) / (max - min)` beyond (so the moment cannot overflow).
+struct Moments {
+    origin: f64,
+    width: f64,
+    area: f64,
+    moment: f64,
+}
+
+impl Moments {
+    fn new((min, max): (f64, f64)) -> Self {
+        let (origin, width) = if min.abs().max(max.abs()) > RAW_MOMENT_LIMIT {
+            (min, max - min)
+        } else {
+            (0.0, 1.0)
+        };
+        Self {
+            origin,
+            width,
+            area: 0.0,
+            moment: 0.0,
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, p: Piece) {
+        let p = if self.width == 1.0 && self.origin == 0.0 {
+            p
+        } else {
+            Piece {
+                x0: (p.x0 - self.origin) / self.width,
+                x1: (p.x1 - self.origin) / self.width,
+                ..p
+            }
+        };
+        self.area += p.area();
+        self.moment += p.moment();
+    }
+
+    /// The centroid in `x` (not clamped), when the area is positive.
+    fn centroid(&self) -> Option<f64> {
+        (self.area > 0.0).then(|| self.origin + self.width * (self.moment / self.area))
+    }
 }
 
 /// Distance s from `p.x0` where the area under the piece reaches `target` (0 < target <= area).

@@ -224,19 +224,8 @@ impl ProductRuleBase {
 
     /// Defuzzifies one merged strength per output term (at most `STACK_TERMS` terms).
     fn defuzzify_strengths(&self, strengths: &[f64]) -> Option<f64> {
-        let mut fired = [FiredTerm {
-            term: 0,
-            strength: 0.0,
-        }; STACK_TERMS];
-        let mut count = 0;
-        for (term, &strength) in strengths.iter().enumerate() {
-            if strength > 0.0 {
-                fired[count] = FiredTerm { term, strength };
-                count += 1;
-            }
-        }
         let (imp, agg) = (self.settings.implication, self.settings.aggregation);
-        self.output.defuzzify(&fired[..count], imp, agg)
+        self.output.defuzzify_merged(strengths, imp, agg)
     }
 
     /// `(output term, strength)` of the rule of `cell` activated with `degree`, if it exists and fires.
