@@ -300,10 +300,6 @@ fn pair_pieces(
         }
     }
     cuts[ncuts] = 1.0;
-    let implied = |(va, vb, s): (f64, f64, f64), t: f64| {
-        let lin = va + (vb - va) * t;
-        implication.apply(s, lin)
-    };
     let width = xb - xa;
     for c in cuts[..=ncuts].windows(2) {
         let (t0, t1) = (c[0], c[1]);
@@ -311,23 +307,7 @@ fn pair_pieces(
             continue;
         }
         let (sa, sb) = (xa + width * t0, xa + width * t1);
-        if let [p, q] = *lines {
-            max_of_two(
-                (implied(p, t0), implied(p, t1)),
-                (implied(q, t0), implied(q, t1)),
-                sa,
-                sb,
-                emit,
-            );
-        } else {
-            let l = lines[0];
-            emit(Piece {
-                x0: sa,
-                x1: sb,
-                m0: implied(l, t0),
-                m1: implied(l, t1),
-            });
-        }
+        max_sub_pieces(lines, (t0, t1), (sa, sb), implication, &mut [], emit);
     }
 }
 
@@ -369,8 +349,47 @@ fn interval_pieces(
     emit: &mut impl FnMut(Piece),
 ) {
     let lines = &scratch.lines[..count];
-    // Clip crossings (min implication): where a term's line meets its strength.
-    let cuts = &mut *scratch.cuts;
+    let cuts = clip_cuts(lines, implication, scratch.cuts);
+    let width = xb - xa;
+    for c in cuts.windows(2) {
+        let (t0, t1) = (c[0], c[1]);
+        if t1 <= t0 {
+            continue;
+        }
+        let (sa, sb) = (xa + width * t0, xa + width * t1);
+        match aggregation {
+            Aggregation::Max => {
+                max_sub_pieces(lines, (t0, t1), (sa, sb), implication, scratch.sub, emit)
+            }
+            Aggregation::Sum | Aggregation::BoundedSum => {
+                let (mut ua, mut ub) = (0.0, 0.0);
+                for &l in lines {
+                    ua += implied(implication, l, t0);
+                    ub += implied(implication, l, t1);
+                }
+                if aggregation == Aggregation::BoundedSum {
+                    bounded_piece(ua, ub, sa, sb, emit);
+                } else {
+                    emit(Piece {
+                        x0: sa,
+                        x1: sb,
+                        m0: ua,
+                        m1: ub,
+                    });
+                }
+            }
+        }
+    }
+}
+
+/// `0`, the clip crossings (min implication: where a term's line `(va, vb)` meets its strength `s`, as a
+/// fraction of the interval) and `1`, sorted, written into `cuts` (room for `lines.len() + 2`).
+#[inline]
+fn clip_cuts<'c>(
+    lines: &[(f64, f64, f64)],
+    implication: Implication,
+    cuts: &'c mut [f64],
+) -> &'c [f64] {
     let mut ncuts = 0;
     cuts[ncuts] = 0.0;
     ncuts += 1;
@@ -397,64 +416,45 @@ fn interval_pieces(
             cuts[j] = x;
         }
     }
+    cuts
+}
 
-    let implied = |(va, vb, s): (f64, f64, f64), t: f64| {
-        let lin = va + (vb - va) * t;
-        implication.apply(s, lin)
-    };
-    let width = xb - xa;
-    for c in cuts.windows(2) {
-        let (t0, t1) = (c[0], c[1]);
-        if t1 <= t0 {
-            continue;
+/// The implied degree of the line `(va, vb)` fired with strength `s`, at fraction `t` of its interval.
+#[inline]
+fn implied(implication: Implication, (va, vb, s): (f64, f64, f64), t: f64) -> f64 {
+    let lin = va + (vb - va) * t;
+    implication.apply(s, lin)
+}
+
+/// The max of the implied `lines` between two clip cuts `t0 < t1` (at `sa`, `sb`), where each of them is
+/// linear; `sub` is scratch for their end values.
+#[inline]
+fn max_sub_pieces(
+    lines: &[(f64, f64, f64)],
+    (t0, t1): (f64, f64),
+    (sa, sb): (f64, f64),
+    implication: Implication,
+    sub: &mut [(f64, f64)],
+    emit: &mut impl FnMut(Piece),
+) {
+    let ends = |l| (implied(implication, l, t0), implied(implication, l, t1));
+    match *lines {
+        [l] => {
+            let (m0, m1) = ends(l);
+            emit(Piece {
+                x0: sa,
+                x1: sb,
+                m0,
+                m1,
+            });
         }
-        let (sa, sb) = (xa + width * t0, xa + width * t1);
-        match aggregation {
-            Aggregation::Max => {
-                if count == 1 {
-                    let l = lines[0];
-                    emit(Piece {
-                        x0: sa,
-                        x1: sb,
-                        m0: implied(l, t0),
-                        m1: implied(l, t1),
-                    });
-                    continue;
-                }
-                if count == 2 {
-                    let (p, q) = (lines[0], lines[1]);
-                    max_of_two(
-                        (implied(p, t0), implied(p, t1)),
-                        (implied(q, t0), implied(q, t1)),
-                        sa,
-                        sb,
-                        emit,
-                    );
-                    continue;
-                }
-                let sub = &mut scratch.sub[..count];
-                for (slot, &l) in sub.iter_mut().zip(lines) {
-                    *slot = (implied(l, t0), implied(l, t1));
-                }
-                upper_envelope(sub, sa, sb, emit);
+        [p, q] => max_of_two(ends(p), ends(q), sa, sb, emit),
+        _ => {
+            let sub = &mut sub[..lines.len()];
+            for (slot, &l) in sub.iter_mut().zip(lines) {
+                *slot = ends(l);
             }
-            Aggregation::Sum | Aggregation::BoundedSum => {
-                let (mut ua, mut ub) = (0.0, 0.0);
-                for &l in lines {
-                    ua += implied(l, t0);
-                    ub += implied(l, t1);
-                }
-                if aggregation == Aggregation::BoundedSum {
-                    bounded_piece(ua, ub, sa, sb, emit);
-                } else {
-                    emit(Piece {
-                        x0: sa,
-                        x1: sb,
-                        m0: ua,
-                        m1: ub,
-                    });
-                }
-            }
+            upper_envelope(sub, sa, sb, emit);
         }
     }
 }

@@ -119,46 +119,7 @@ impl MamdaniSystem {
             return Err(FuzzyError::too_few("mamdani outputs", 1, 0));
         }
         for (r, rule) in rules.iter().enumerate() {
-            let what = format!("rule {r}");
-            if rule.antecedent.is_empty() {
-                return Err(FuzzyError::too_few(&format!("{what} antecedent"), 1, 0));
-            }
-            if rule.consequents.is_empty() {
-                return Err(FuzzyError::too_few(&format!("{what} consequents"), 1, 0));
-            }
-            check_weight(rule.weight)?;
-            for a in &rule.antecedent {
-                let var = inputs.get(a.variable).ok_or_else(|| {
-                    FuzzyError::out_of_range(
-                        &format!("{what} input variable"),
-                        a.variable,
-                        inputs.len(),
-                    )
-                })?;
-                if a.term >= var.terms().len() {
-                    return Err(FuzzyError::out_of_range(
-                        &format!("{what} term of `{}`", var.name()),
-                        a.term,
-                        var.terms().len(),
-                    ));
-                }
-            }
-            for c in &rule.consequents {
-                let out = outputs.get(c.output).ok_or_else(|| {
-                    FuzzyError::out_of_range(
-                        &format!("{what} output variable"),
-                        c.output,
-                        outputs.len(),
-                    )
-                })?;
-                if c.term >= out.terms().len() {
-                    return Err(FuzzyError::out_of_range(
-                        &format!("{what} term of `{}`", out.name()),
-                        c.term,
-                        out.terms().len(),
-                    ));
-                }
-            }
+            check_rule(r, rule, &inputs, &outputs)?;
         }
         let mut offsets = Vec::with_capacity(inputs.len() + 1);
         let mut acc = 0;
@@ -408,4 +369,46 @@ impl MamdaniSystem {
             f(rule, strength);
         }
     }
+}
+
+/// Rule `r` has atoms and consequents naming existing variables and terms, and a weight in [0, 1].
+fn check_rule(
+    r: usize,
+    rule: &Rule,
+    inputs: &[LinguisticVariable],
+    outputs: &[OutputVariable],
+) -> Result<(), FuzzyError> {
+    let what = format!("rule {r}");
+    if rule.antecedent.is_empty() {
+        return Err(FuzzyError::too_few(&format!("{what} antecedent"), 1, 0));
+    }
+    if rule.consequents.is_empty() {
+        return Err(FuzzyError::too_few(&format!("{what} consequents"), 1, 0));
+    }
+    check_weight(rule.weight)?;
+    for a in &rule.antecedent {
+        let var = inputs.get(a.variable).ok_or_else(|| {
+            FuzzyError::out_of_range(&format!("{what} input variable"), a.variable, inputs.len())
+        })?;
+        if a.term >= var.terms().len() {
+            return Err(FuzzyError::out_of_range(
+                &format!("{what} term of `{}`", var.name()),
+                a.term,
+                var.terms().len(),
+            ));
+        }
+    }
+    for c in &rule.consequents {
+        let out = outputs.get(c.output).ok_or_else(|| {
+            FuzzyError::out_of_range(&format!("{what} output variable"), c.output, outputs.len())
+        })?;
+        if c.term >= out.terms().len() {
+            return Err(FuzzyError::out_of_range(
+                &format!("{what} term of `{}`", out.name()),
+                c.term,
+                out.terms().len(),
+            ));
+        }
+    }
+    Ok(())
 }

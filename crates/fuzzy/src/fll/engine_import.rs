@@ -9,7 +9,8 @@ use crate::error::FuzzyError;
 use crate::norms::{SNorm, TNorm};
 
 use super::lexer::{
-    Pos, Statement, Tok, boolean, err, exactly, finite_number, identifier, number, statement,
+    Pos, Statement, Tok, boolean, err, exactly, finite_number, identifier, number,
+    resolution_number, statement,
 };
 use super::rule_tree::{Names, parse_engine_rule};
 use super::shapes::{TermDecl, term_decl};
@@ -332,19 +333,9 @@ fn tnorm(line: usize, t: Tok<'_>) -> Result<Option<TNorm>, FuzzyError> {
         .ok_or_else(|| err(line, t.col, format!("unknown T-norm `{}`", t.text)))
 }
 
+/// The resolution word `t`, fuzzylite's default 100 without one.
 fn resolution(line: usize, t: Option<&Tok<'_>>) -> Result<usize, FuzzyError> {
-    let Some(t) = t else {
-        return Ok(100);
-    };
-    let r = finite_number(line, *t)?;
-    if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
-        return Err(err(
-            line,
-            t.col,
-            format!("resolution must be a positive integer, found `{}`", t.text),
-        ));
-    }
-    Ok(r as usize)
+    t.map_or(Ok(100), |t| resolution_number(line, *t))
 }
 
 fn defuzzifier(st: &Statement<'_>) -> Result<EngineDefuzzifier, FuzzyError> {

@@ -55,6 +55,19 @@ pub(super) fn number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> {
     Ok(v)
 }
 
+/// A defuzzifier's resolution: a whole number of samples in [1, 1e9].
+pub(super) fn resolution_number(line: usize, t: Tok<'_>) -> Result<usize, FuzzyError> {
+    let r = finite_number(line, t)?;
+    if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
+        return Err(err(
+            line,
+            t.col,
+            format!("resolution must be a positive integer, found `{}`", t.text),
+        ));
+    }
+    Ok(r as usize)
+}
+
 pub(super) fn finite_number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> {
     let v = number(line, t)?;
     if v.is_finite() {

@@ -34,6 +34,7 @@ mod export;
 mod lexer;
 mod parser;
 mod rule_tree;
+mod rule_words;
 mod rules;
 mod shapes;
 

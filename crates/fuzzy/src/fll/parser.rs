@@ -8,7 +8,7 @@ use crate::output::Defuzzifier;
 use super::builder::build;
 use super::lexer::{
     Pos, Statement, Tok, boolean, err, exactly, finite_number, identifier, number, require_enabled,
-    statement,
+    resolution_number, statement,
 };
 use super::{SAMPLED_MARK, split_term};
 use crate::mamdani::MamdaniSystem;
@@ -367,17 +367,7 @@ fn defuzzifier(
         return Err(err(line, end, "`defuzzifier` needs a value"));
     };
     let resolution = match value.get(1) {
-        Some(t) if kind.text != "WeightedAverage" => {
-            let r = finite_number(line, *t)?;
-            if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
-                return Err(err(
-                    line,
-                    t.col,
-                    format!("resolution must be a positive integer, found `{}`", t.text),
-                ));
-            }
-            Some(r as usize)
-        }
+        Some(t) if kind.text != "WeightedAverage" => Some(resolution_number(line, *t)?),
         Some(t) if !matches!(t.text, "Automatic" | "TakagiSugeno") => {
             return Err(err(
                 line,

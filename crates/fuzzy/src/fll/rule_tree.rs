@@ -4,7 +4,8 @@
 use crate::engine::{Antecedent, Conclusion, EngineRule, Hedge, Proposition, VariableRef};
 use crate::error::FuzzyError;
 
-use super::lexer::{Tok, err, finite_number};
+use super::lexer::Tok;
+use super::rule_words::RuleWords;
 
 /// Variable and term names of the engine being built.
 pub(super) struct Names<'a> {
@@ -56,47 +57,15 @@ fn words(text: &str, col: usize) -> Vec<Tok<'_>> {
 }
 
 struct Cursor<'t, 'n> {
-    toks: Vec<Tok<'t>>,
-    i: usize,
-    line: usize,
-    end_col: usize,
+    w: RuleWords<'t>,
     names: &'n Names<'n>,
 }
 
-impl<'t> Cursor<'t, '_> {
-    fn peek(&self) -> Option<&str> {
-        self.toks.get(self.i).map(|t| t.text)
-    }
-
-    fn next(&mut self, what: &str) -> Result<Tok<'t>, FuzzyError> {
-        let t = self.toks.get(self.i).copied().ok_or_else(|| {
-            err(
-                self.line,
-                self.end_col,
-                format!("expected {what}, the rule ends early"),
-            )
-        })?;
-        self.i += 1;
-        Ok(t)
-    }
-
-    fn expect(&mut self, word: &str) -> Result<(), FuzzyError> {
-        let t = self.next(&format!("`{word}`"))?;
-        if t.text == word {
-            Ok(())
-        } else {
-            Err(err(
-                self.line,
-                t.col,
-                format!("expected `{word}`, found `{}`", t.text),
-            ))
-        }
-    }
-
+impl Cursor<'_, '_> {
     fn disjunction(&mut self) -> Result<Antecedent, FuzzyError> {
         let mut left = self.conjunction()?;
-        while self.peek() == Some("or") {
-            self.i += 1;
+        while self.w.peek() == Some("or") {
+            self.w.skip();
             left = Antecedent::Or(Box::new(left), Box::new(self.conjunction()?));
         }
         Ok(left)
@@ -104,18 +73,18 @@ impl<'t> Cursor<'t, '_> {
 
     fn conjunction(&mut self) -> Result<Antecedent, FuzzyError> {
         let mut left = self.operand()?;
-        while self.peek() == Some("and") {
-            self.i += 1;
+        while self.w.peek() == Some("and") {
+            self.w.skip();
             left = Antecedent::And(Box::new(left), Box::new(self.operand()?));
         }
         Ok(left)
     }
 
     fn operand(&mut self) -> Result<Antecedent, FuzzyError> {
-        if self.peek() == Some("(") {
-            self.i += 1;
+        if self.w.peek() == Some("(") {
+            self.w.skip();
             let inner = self.disjunction()?;
-            self.expect(")")?;
+            self.w.expect(")")?;
             return Ok(inner);
         }
         let (variable, hedges, term) = self.proposition(false)?;
@@ -131,26 +100,19 @@ impl<'t> Cursor<'t, '_> {
         &mut self,
         conclusion: bool,
     ) -> Result<(VariableRef, Vec<Hedge>, Option<usize>), FuzzyError> {
-        let var = self.next("a variable name")?;
+        let var = self.w.next("a variable name")?;
         let (variable, terms) = self
             .names
             .variable(var.text)
             .filter(|(v, _)| !conclusion || matches!(v, VariableRef::Output(_)))
             .ok_or_else(|| {
-                err(
-                    self.line,
-                    var.col,
-                    format!(
-                        "unknown {}variable `{}`",
-                        if conclusion { "output " } else { "" },
-                        var.text
-                    ),
-                )
+                self.w
+                    .unknown_variable(var, if conclusion { "output " } else { "" })
             })?;
-        self.expect("is")?;
+        self.w.expect("is")?;
         let mut hedges = Vec::new();
         loop {
-            let t = self.next("a hedge or a term")?;
+            let t = self.w.next("a hedge or a term")?;
             if let Some(h) = Hedge::from_fll_name(t.text) {
                 hedges.push(h);
                 if h == Hedge::Any && !conclusion {
@@ -158,14 +120,30 @@ impl<'t> Cursor<'t, '_> {
                 }
                 continue;
             }
-            let k = terms.iter().position(|n| *n == t.text).ok_or_else(|| {
-                err(
-                    self.line,
-                    t.col,
-                    format!("`{}` has no term `{}`", var.text, t.text),
-                )
-            })?;
-            return Ok((variable, hedges, Some(k)));
+            return Ok((variable, hedges, Some(self.w.term_index(var, terms, t)?)));
+        }
+    }
+
+    /// `then`'s conclusions: `OUT is HEDGE* TERM [and ...]`.
+    fn conclusions(&mut self) -> Result<Vec<Conclusion>, FuzzyError> {
+        let mut conclusions = Vec::new();
+        loop {
+            let (variable, hedges, term) = self.proposition(true)?;
+            let (VariableRef::Output(output), Some(term)) = (variable, term) else {
+                return Err(self.w.error(
+                    self.w.end_col(),
+                    "a conclusion needs an output variable and a term",
+                ));
+            };
+            conclusions.push(Conclusion {
+                output,
+                hedges,
+                term,
+            });
+            if self.w.peek() != Some("and") {
+                return Ok(conclusions);
+            }
+            self.w.skip();
         }
     }
 }
@@ -178,57 +156,14 @@ pub(super) fn parse_engine_rule(
     names: &Names<'_>,
 ) -> Result<EngineRule, FuzzyError> {
     let mut c = Cursor {
-        toks: words(text, col),
-        i: 0,
-        line,
-        end_col: col + text.chars().count(),
+        w: RuleWords::new(words(text, col), line, col + text.chars().count()),
         names,
     };
-    c.expect("if")?;
+    c.w.expect("if")?;
     let antecedent = c.disjunction()?;
-    c.expect("then")?;
-    let mut conclusions = Vec::new();
-    loop {
-        let (variable, hedges, term) = c.proposition(true)?;
-        let (VariableRef::Output(output), Some(term)) = (variable, term) else {
-            return Err(err(
-                line,
-                c.end_col,
-                "a conclusion needs an output variable and a term",
-            ));
-        };
-        conclusions.push(Conclusion {
-            output,
-            hedges,
-            term,
-        });
-        if c.peek() != Some("and") {
-            break;
-        }
-        c.i += 1;
-    }
-    let mut weight = 1.0;
-    if let Some(t) = c.toks.get(c.i).copied() {
-        if t.text != "with" {
-            return Err(err(
-                line,
-                t.col,
-                format!(
-                    "expected `and`, `with` or the end of the rule, found `{}`",
-                    t.text
-                ),
-            ));
-        }
-        c.i += 1;
-        weight = finite_number(line, c.next("a weight")?)?;
-        if let Some(extra) = c.toks.get(c.i) {
-            return Err(err(
-                line,
-                extra.col,
-                format!("unexpected `{}` after the weight", extra.text),
-            ));
-        }
-    }
+    c.w.expect("then")?;
+    let conclusions = c.conclusions()?;
+    let (weight, _) = c.w.weight_tail()?;
     Ok(EngineRule {
         antecedent,
         conclusions,

@@ -17,29 +17,58 @@ fn arity(kind: &str) -> Option<usize> {
     })
 }
 
+/// The shape of a kind with a fixed parameter count, from exactly [`arity`]`(kind)` parameters.
 fn fixed_shape(kind: &str, p: &[f64]) -> Shape {
+    match *p {
+        [a, b] => two_parameter_shape(kind, a, b),
+        [a, b, c] => three_parameter_shape(kind, a, b, c),
+        _ => four_parameter_shape(kind, p),
+    }
+}
+
+fn two_parameter_shape(kind: &str, a: f64, b: f64) -> Shape {
     match kind {
-        "Bell" => Shape::Bell {
-            center: p[0],
-            width: p[1],
-            slope: p[2],
-        },
         "Binary" => Shape::Binary {
-            start: p[0],
-            direction: p[1],
+            start: a,
+            direction: b,
         },
         "Concave" => Shape::Concave {
-            inflection: p[0],
-            end: p[1],
+            inflection: a,
+            end: b,
         },
         "Cosine" => Shape::Cosine {
-            center: p[0],
-            width: p[1],
+            center: a,
+            width: b,
         },
-        "Gaussian" => Shape::Gaussian {
-            mean: p[0],
-            sd: p[1],
+        "Gaussian" => Shape::Gaussian { mean: a, sd: b },
+        "Ramp" => Shape::Ramp { start: a, end: b },
+        "Rectangle" => Shape::Rectangle { start: a, end: b },
+        "Sigmoid" => Shape::Sigmoid {
+            inflection: a,
+            slope: b,
         },
+        "Spike" => Shape::Spike {
+            center: a,
+            width: b,
+        },
+        "SShape" => Shape::SShape { start: a, end: b },
+        _ => Shape::ZShape { start: a, end: b },
+    }
+}
+
+fn three_parameter_shape(kind: &str, a: f64, b: f64, c: f64) -> Shape {
+    match kind {
+        "Bell" => Shape::Bell {
+            center: a,
+            width: b,
+            slope: c,
+        },
+        _ => Shape::Triangle { a, b, c },
+    }
+}
+
+fn four_parameter_shape(kind: &str, p: &[f64]) -> Shape {
+    match kind {
         "GaussianProduct" => Shape::GaussianProduct {
             mean_a: p[0],
             sd_a: p[1],
@@ -51,18 +80,6 @@ fn fixed_shape(kind: &str, p: &[f64]) -> Shape {
             top_left: p[1],
             top_right: p[2],
             bottom_right: p[3],
-        },
-        "Ramp" => Shape::Ramp {
-            start: p[0],
-            end: p[1],
-        },
-        "Rectangle" => Shape::Rectangle {
-            start: p[0],
-            end: p[1],
-        },
-        "Sigmoid" => Shape::Sigmoid {
-            inflection: p[0],
-            slope: p[1],
         },
         "SigmoidDifference" => Shape::SigmoidDifference {
             left: p[0],
@@ -76,28 +93,11 @@ fn fixed_shape(kind: &str, p: &[f64]) -> Shape {
             falling: p[2],
             right: p[3],
         },
-        "Spike" => Shape::Spike {
-            center: p[0],
-            width: p[1],
-        },
-        "SShape" => Shape::SShape {
-            start: p[0],
-            end: p[1],
-        },
-        "Trapezoid" => Shape::Trapezoid {
+        _ => Shape::Trapezoid {
             a: p[0],
             b: p[1],
             c: p[2],
             d: p[3],
-        },
-        "Triangle" => Shape::Triangle {
-            a: p[0],
-            b: p[1],
-            c: p[2],
-        },
-        _ => Shape::ZShape {
-            start: p[0],
-            end: p[1],
         },
     }
 }
