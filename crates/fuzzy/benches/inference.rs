@@ -215,7 +215,14 @@ fn bench_imported_blocker(c: &mut Criterion) {
         ("c_fll_blocker_engine_exact", IntegralMode::Exact),
         ("c_fll_blocker_engine_sampled_100", IntegralMode::Sampled),
     ] {
-        let engine = import_engine(&text, EngineImportOptions { mode }).unwrap();
+        let engine = import_engine(
+            &text,
+            EngineImportOptions {
+                mode,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let mut state = engine.new_state();
         let mut out = [None];
         let mut k = 0;

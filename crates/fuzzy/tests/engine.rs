@@ -7,7 +7,14 @@ use fuzzy::{FuzzyError, SNorm, TNorm};
 use proptest::prelude::*;
 
 fn engine(text: &str, mode: IntegralMode) -> fuzzy::engine::Engine {
-    import_engine(text, EngineImportOptions { mode }).unwrap_or_else(|e| panic!("{e}"))
+    import_engine(
+        text,
+        EngineImportOptions {
+            mode,
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// One input `a` over [0, 1] firing output `y`'s term `t` with degree `a`.

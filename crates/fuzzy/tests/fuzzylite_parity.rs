@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use fuzzy::engine::{EngineDefuzzifier, IntegralMode};
-use fuzzy::fll::{EngineImportOptions, import_engine};
+use fuzzy::fll::{BadRules, EngineImportOptions, import_engine};
 
 /// Sampled mode against fuzzylite: agreement to 1e-9 (relative beyond magnitude 1).
 const SAMPLED_TOLERANCE: f64 = 1e-9;
@@ -53,13 +53,12 @@ fn close(got: Option<f64>, want: f64, (absolute, relative): (f64, f64)) -> bool 
 /// relative difference.
 fn check(
     name: &str,
-    mode: IntegralMode,
+    options: EngineImportOptions,
     tolerance: impl Fn(&fuzzy::engine::Engine, usize) -> (f64, f64),
 ) {
     let dir = fixtures();
     let text = std::fs::read_to_string(dir.join(format!("{name}.fll"))).expect("fll");
-    let engine = import_engine(&text, EngineImportOptions { mode })
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let engine = import_engine(&text, options).unwrap_or_else(|e| panic!("{name}: {e}"));
     let (header, rows) = read_fld(&dir.join(format!("{name}.fld")));
     let n_in = engine.inputs().len();
     assert_eq!(
@@ -95,16 +94,29 @@ fn check(
     );
 }
 
+fn options(mode: IntegralMode) -> EngineImportOptions {
+    EngineImportOptions {
+        mode,
+        ..Default::default()
+    }
+}
+
 fn sampled(name: &str) {
-    check(name, IntegralMode::Sampled, |_, _| {
-        (SAMPLED_TOLERANCE, SAMPLED_TOLERANCE)
-    });
+    sampled_with(name, options(IntegralMode::Sampled));
+}
+
+fn sampled_with(name: &str, options: EngineImportOptions) {
+    check(name, options, |_, _| (SAMPLED_TOLERANCE, SAMPLED_TOLERANCE));
 }
 
 /// Exact mode: centroids and bisectors within fuzzylite's sampling step of its own value (fuzzylite's
 /// error, not ours, dominates); everything else as in sampled mode.
 fn exact(name: &str) {
-    check(name, IntegralMode::Exact, |engine, o| {
+    exact_with(name, options(IntegralMode::Exact));
+}
+
+fn exact_with(name: &str, options: EngineImportOptions) {
+    check(name, options, |engine, o| {
         let out = &engine.outputs()[o];
         match out.defuzzifier {
             EngineDefuzzifier::Centroid { resolution }
@@ -146,3 +158,38 @@ parity!(
     plateaus_and_huge,
     sugeno_tsukamoto,
 );
+
+/// Rules fuzzylite cannot read (empty or unfinished antecedents, unknown variables and terms), under
+/// `First` and `Lowest` activations: fuzzylite logs them and never fires them, which `BadRules::Skip`
+/// reproduces; by default they are a typed error at the first one.
+mod skipped_rules {
+    use super::*;
+
+    fn skipping(mode: IntegralMode) -> EngineImportOptions {
+        EngineImportOptions {
+            mode,
+            bad_rules: BadRules::Skip,
+        }
+    }
+
+    #[test]
+    fn sampled_mode() {
+        sampled_with("skipped_rules", skipping(IntegralMode::Sampled));
+    }
+
+    #[test]
+    fn exact_mode() {
+        exact_with("skipped_rules", skipping(IntegralMode::Exact));
+    }
+
+    #[test]
+    fn an_error_by_default() {
+        let text = std::fs::read_to_string(fixtures().join("skipped_rules.fll")).expect("fll");
+        match import_engine(&text, EngineImportOptions::default()) {
+            Err(fuzzy::FuzzyError::Fll { line, column, .. }) => {
+                assert_eq!((line, column), (28, 13))
+            }
+            other => panic!("expected an FLL error, got {other:?}"),
+        }
+    }
+}

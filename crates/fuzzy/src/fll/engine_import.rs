@@ -20,6 +20,22 @@ use super::shapes::{TermDecl, term_decl};
 pub struct EngineImportOptions {
     /// How centroids and bisectors are computed.
     pub mode: IntegralMode,
+    /// What to do with a `rule:` whose text cannot be read.
+    pub bad_rules: BadRules,
+}
+
+/// What [`import_engine`] does with a rule whose text it cannot read (an empty or unfinished antecedent,
+/// an unknown variable, term or hedge, a stray word).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BadRules {
+    /// [`FuzzyError::Fll`] with the line and column of the offending word.
+    #[default]
+    Error,
+    /// Leave the rule out, as fuzzylite 6 does: it logs the error and keeps the rule unloaded, and an
+    /// unloaded rule is skipped by every activation method, so it never fires and counts for none of
+    /// `First`, `Last`, `Highest`, `Lowest`, `Proportional`, `Threshold`. fuzzylite's own conversions of
+    /// MATLAB `.fis` files write such rules (`if  then y is B` for a rule whose antecedent is all "any").
+    Skip,
 }
 
 #[derive(Debug)]
@@ -178,9 +194,14 @@ impl Doc {
         for b in &self.blocks {
             let mut block = b.block.clone();
             for (text, line, col) in &b.rules {
-                block
-                    .rules
-                    .push(parse_engine_rule(text, *line, *col, &names)?);
+                match (
+                    parse_engine_rule(text, *line, *col, &names),
+                    options.bad_rules,
+                ) {
+                    (Ok(rule), _) => block.rules.push(rule),
+                    (Err(_), BadRules::Skip) => {}
+                    (Err(e), BadRules::Error) => return Err(e),
+                }
             }
             blocks.push(block);
         }

@@ -38,7 +38,7 @@ mod rule_words;
 mod rules;
 mod shapes;
 
-pub use engine_import::{EngineImportOptions, import_engine};
+pub use engine_import::{BadRules, EngineImportOptions, import_engine};
 pub use export::export;
 pub use parser::{CentroidImport, FllEngine, FllOptions, import};
 
