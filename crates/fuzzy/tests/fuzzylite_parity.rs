@@ -157,6 +157,7 @@ parity!(
     outputs_smallestofmaximum,
     plateaus_and_huge,
     sugeno_tsukamoto,
+    ties,
 );
 
 /// Rules fuzzylite cannot read (empty or unfinished antecedents, unknown variables and terms), under

@@ -66,12 +66,14 @@ pub enum Activation {
         /// Smallest degree that fires.
         threshold: f64,
     },
-    /// The `rules` rules of highest positive degree, highest first.
+    /// The `rules` rules of highest positive degree, highest first; among equal degrees, in the order
+    /// fuzzylite's heap gives them (not the block order).
     Highest {
         /// How many rules may fire.
         rules: usize,
     },
-    /// The `rules` rules of lowest positive degree, lowest first.
+    /// The `rules` rules of lowest positive degree, lowest first; among equal degrees, in the order
+    /// fuzzylite's heap gives them (not the block order).
     Lowest {
         /// How many rules may fire.
         rules: usize,
@@ -146,19 +148,90 @@ impl Activation {
     }
 }
 
-/// The `rules` rules of highest (or lowest) positive degree; ties keep the rule order.
+/// The `rules` rules of highest (or lowest) positive degree, in the order fuzzylite 6 fires them.
+///
+/// fuzzylite pushes the firing rules, in block order, into a binary max-heap (a C++ `priority_queue`,
+/// ordered by degree: `<` for Highest, `>` for Lowest) and pops `rules` of them. Which of several rules of
+/// equal degree come out first is decided by the heap's sift-up and sift-down steps, so the same heap is
+/// kept here: [`DegreeHeap`] follows the GNU C++ library's `push_heap` / `pop_heap`, the library the
+/// Debian `fuzzylite` package is built with.
 fn ranked(degrees: &[f64], rules: usize, highest: bool, out: &mut Vec<(usize, f64)>) {
-    out.extend(
-        degrees
-            .iter()
-            .copied()
-            .enumerate()
-            .filter(|&(_, d)| fires(d)),
-    );
-    if highest {
-        out.sort_by(|a, b| b.1.total_cmp(&a.1));
-    } else {
-        out.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut heap = DegreeHeap {
+        items: std::mem::take(out),
+        highest,
+    };
+    for (r, &d) in degrees.iter().enumerate() {
+        if fires(d) {
+            heap.push((r, d));
+        }
     }
-    out.truncate(rules);
+    let mut selected = Vec::with_capacity(rules.min(heap.items.len()));
+    while selected.len() < rules {
+        match heap.pop() {
+            Some(item) => selected.push(item),
+            None => break,
+        }
+    }
+    *out = selected;
+}
+
+/// A binary heap of `(rule, degree)` with the GNU C++ library's tie behaviour (see [`ranked`]).
+struct DegreeHeap {
+    items: Vec<(usize, f64)>,
+    /// `a` ranks below `b` when `a.1 < b.1` (Highest), or `a.1 > b.1` (Lowest).
+    highest: bool,
+}
+
+impl DegreeHeap {
+    /// True when `a` ranks strictly below `b` (the heap's `comp(a, b)`).
+    fn below(&self, a: (usize, f64), b: (usize, f64)) -> bool {
+        if self.highest { a.1 < b.1 } else { a.1 > b.1 }
+    }
+
+    /// Moves `value` up from `hole` towards `top` while its parent ranks below it, then stores it.
+    fn sift_up(&mut self, mut hole: usize, top: usize, value: (usize, f64)) {
+        while hole > top {
+            let parent = (hole - 1) / 2;
+            if !self.below(self.items[parent], value) {
+                break;
+            }
+            self.items[hole] = self.items[parent];
+            hole = parent;
+        }
+        self.items[hole] = value;
+    }
+
+    fn push(&mut self, value: (usize, f64)) {
+        self.items.push(value);
+        let hole = self.items.len() - 1;
+        self.sift_up(hole, 0, value);
+    }
+
+    /// Removes the top: the last item fills the root's hole, which first walks down to a leaf along the
+    /// higher-ranked child (the right one on a tie), then the item sifts up from there.
+    fn pop(&mut self) -> Option<(usize, f64)> {
+        let last = self.items.pop()?;
+        if self.items.is_empty() {
+            return Some(last);
+        }
+        let top = self.items[0];
+        let len = self.items.len();
+        let mut hole = 0;
+        let mut child = 0;
+        while child < (len - 1) / 2 {
+            child = 2 * (child + 1);
+            if self.below(self.items[child], self.items[child - 1]) {
+                child -= 1;
+            }
+            self.items[hole] = self.items[child];
+            hole = child;
+        }
+        if len.is_multiple_of(2) && child == (len - 2) / 2 {
+            child = 2 * (child + 1);
+            self.items[hole] = self.items[child - 1];
+            hole = child - 1;
+        }
+        self.sift_up(hole, 0, last);
+        Some(top)
+    }
 }
