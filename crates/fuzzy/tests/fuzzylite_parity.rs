@@ -158,6 +158,7 @@ parity!(
     plateaus_and_huge,
     sugeno_tsukamoto,
     ties,
+    weighted_automatic,
 );
 
 /// Rules fuzzylite cannot read (empty or unfinished antecedents, unknown variables and terms), under

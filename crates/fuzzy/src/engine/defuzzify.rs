@@ -82,14 +82,13 @@ impl FuzzyOutput<'_> {
     }
 
     /// `(sum w z, sum w)`: `z` is the term's value at `w` (Takagi-Sugeno) or its Tsukamoto inverse.
+    ///
+    /// `Automatic` decides term by term, as fuzzylite does: Takagi-Sugeno for `Constant`, `Linear` and
+    /// `Function`, Tsukamoto for the others. The Tsukamoto evaluation already gives the plain term value
+    /// for every kind without an inverse (those three included), so `Automatic` is evaluated as Tsukamoto.
     fn weighted(&self, kind: WeightedType) -> (f64, f64) {
         let kind = match kind {
-            WeightedType::Automatic => match self.fired.first() {
-                Some(a) if self.var.terms[a.term].shape.ignores_height() => {
-                    WeightedType::TakagiSugeno
-                }
-                _ => WeightedType::Tsukamoto,
-            },
+            WeightedType::Automatic => WeightedType::Tsukamoto,
             k => k,
         };
         let (mut sum, mut weights) = (0.0, 0.0);

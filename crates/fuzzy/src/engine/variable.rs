@@ -23,7 +23,8 @@ pub struct EngineInput {
 /// How a weighted defuzzifier reads its terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum WeightedType {
-    /// Takagi-Sugeno when the first fired term is a `Constant`, `Linear` or `Function`, else Tsukamoto.
+    /// Term by term (fuzzylite 6): Takagi-Sugeno for a `Constant`, `Linear` or `Function` term, Tsukamoto
+    /// for the others.
     #[default]
     Automatic,
     /// `z = term(w)`: the term's value (Constant, Linear, Function).
