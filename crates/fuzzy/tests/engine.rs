@@ -275,3 +275,42 @@ fn bad_files_give_typed_errors_at_the_right_place() {
     assert_eq!(line, 10, "{msg}");
     assert!(msg.contains("nowhere"), "{msg}");
 }
+
+/// fuzzylite refuses `First`/`Last`/`Threshold` with one parameter and `Highest`/`Lowest` without exactly
+/// one; so does the importer, at the method's name.
+#[test]
+fn activation_parameter_counts_are_fuzzylites() {
+    let good = one_term("Triangle 1 4 8", "Centroid", "100");
+    let line = good
+        .lines()
+        .position(|l| l.contains("activation: General"))
+        .expect("activation line")
+        + 1;
+    for (method, ok) in [
+        ("First", true),
+        ("First 2", false),
+        ("First 2 0.1", true),
+        ("Last 1", false),
+        ("Last 1 0.2", true),
+        ("Highest", false),
+        ("Highest 2", true),
+        ("Highest 2 3", false),
+        ("Lowest", false),
+        ("Threshold", true),
+        ("Threshold >", false),
+        ("Threshold > 0.3", true),
+        ("Proportional", true),
+    ] {
+        let text = good.replace("activation: General", &format!("activation: {method}"));
+        if ok {
+            assert!(
+                import_engine(&text, EngineImportOptions::default()).is_ok(),
+                "{method}"
+            );
+        } else {
+            let (l, col, msg) = error_at(&text);
+            assert_eq!((l, col), (line, 15), "{method}: {msg}");
+            assert!(msg.contains("parameters"), "{method}: {msg}");
+        }
+    }
+}

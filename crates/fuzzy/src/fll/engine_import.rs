@@ -451,6 +451,24 @@ fn activation(block: &mut RuleBlock, st: &Statement<'_>) -> Result<(), FuzzyErro
     };
     let (a1, a2) = (st.value.get(1), st.value.get(2));
     let threshold = |t: Option<&Tok<'_>>| t.map_or(Ok(0.0), |t| finite_number(line, *t));
+    // Parameter counts fuzzylite accepts (it refuses the others when it configures the block).
+    let counts: &[usize] = match kind.text {
+        "First" | "Last" | "Threshold" => &[0, 2],
+        "Highest" | "Lowest" => &[1],
+        _ => &[],
+    };
+    let given = st.value.len() - 1;
+    if !counts.is_empty() && !counts.contains(&given) {
+        let wanted = if counts.len() == 2 { "0 or 2" } else { "1" };
+        return Err(err(
+            line,
+            kind.col,
+            format!(
+                "activation `{}` takes {wanted} parameters, found {given}",
+                kind.text
+            ),
+        ));
+    }
     block.activation = match kind.text {
         "General" | "none" => Activation::General,
         "First" => Activation::First {
