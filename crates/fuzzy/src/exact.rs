@@ -171,6 +171,8 @@ pub(crate) struct PlTable {
     starts: Vec<usize>,
     /// `(term, degree just right of the interval start, degree just left of its end)`.
     entries: Vec<(usize, f64, f64)>,
+    /// The largest number of entries of one interval (2 for a Ruspini output).
+    widest: usize,
 }
 
 impl PlTable {
@@ -199,10 +201,12 @@ impl PlTable {
             }
             starts.push(entries.len());
         }
+        let widest = starts.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0);
         Self {
             breaks,
             starts,
             entries,
+            widest,
         }
     }
 
@@ -215,6 +219,9 @@ impl PlTable {
         aggregation: Aggregation,
         mut emit: impl FnMut(Piece),
     ) {
+        if aggregation == Aggregation::Max && self.widest <= 2 {
+            return self.max_pieces_of_pairs(strengths, implication, &mut emit);
+        }
         with_scratch(strengths.len(), |scratch| {
             for (i, w) in self.breaks.windows(2).enumerate() {
                 let mut count = 0;
@@ -238,6 +245,69 @@ impl PlTable {
                 }
             }
         });
+    }
+}
+
+impl PlTable {
+    /// [`PlTable::for_each_piece`] under max aggregation when no interval holds more than two terms: the
+    /// same pieces as [`interval_pieces`] (the same operations in the same order), with the lines and clip
+    /// cuts in locals instead of scratch buffers.
+    fn max_pieces_of_pairs(
+        &self,
+        strengths: &[f64],
+        implication: Implication,
+        emit: &mut impl FnMut(Piece),
+    ) {
+        for (i, w) in self.breaks.windows(2).enumerate() {
+            let mut lines = [(0.0, 0.0, 0.0); 2];
+            let mut count = 0;
+            for &(term, va, vb) in &self.entries[self.starts[i]..self.starts[i + 1]] {
+                let s = strengths[term];
+                if s > 0.0 {
+                    lines[count] = (va, vb, s);
+                    count += 1;
+                }
+            }
+            if count > 0 {
+                pair_pieces(&lines[..count], w[0], w[1], implication, emit);
+            }
+        }
+    }
+}
+
+/// The max of one or two implied lines on one breakpoint interval `[xa, xb]`, split at the clip cuts; see
+/// [`interval_pieces`], whose max-aggregation branch this reproduces for `lines.len() <= 2`.
+#[inline]
+fn pair_pieces(
+    lines: &[(f64, f64, f64)],
+    xa: f64,
+    xb: f64,
+    implication: Implication,
+    emit: &mut impl FnMut(Piece),
+) {
+    // Clip crossings in (0, 1), sorted; 0 and 1 bound them.
+    let mut cuts = [0.0, 1.0, 1.0, 1.0];
+    let mut ncuts = 1;
+    if implication == Implication::Min {
+        for &(va, vb, s) in lines {
+            if (va - s) * (vb - s) < 0.0 {
+                cuts[ncuts] = (s - va) / (vb - va);
+                ncuts += 1;
+            }
+        }
+        if ncuts == 3 && cuts[2] < cuts[1] {
+            cuts.swap(1, 2);
+        }
+    }
+    cuts[ncuts] = 1.0;
+    let width = xb - xa;
+    for c in cuts[..=ncuts].windows(2) {
+        let (t0, t1) = (c[0], c[1]);
+        if t1 <= t0 {
+            continue;
+        }
+        let (sa, sb) = (xa + width * t0, xa + width * t1);
+        max_sub_pieces(lines, (t0, t1), (sa, sb), implication, &mut [], emit);
     }
 }
 
@@ -279,8 +349,47 @@ fn interval_pieces(
     emit: &mut impl FnMut(Piece),
 ) {
     let lines = &scratch.lines[..count];
-    // Clip crossings (min implication): where a term's line meets its strength.
-    let cuts = &mut *scratch.cuts;
+    let cuts = clip_cuts(lines, implication, scratch.cuts);
+    let width = xb - xa;
+    for c in cuts.windows(2) {
+        let (t0, t1) = (c[0], c[1]);
+        if t1 <= t0 {
+            continue;
+        }
+        let (sa, sb) = (xa + width * t0, xa + width * t1);
+        match aggregation {
+            Aggregation::Max => {
+                max_sub_pieces(lines, (t0, t1), (sa, sb), implication, scratch.sub, emit)
+            }
+            Aggregation::Sum | Aggregation::BoundedSum => {
+                let (mut ua, mut ub) = (0.0, 0.0);
+                for &l in lines {
+                    ua += implied(implication, l, t0);
+                    ub += implied(implication, l, t1);
+                }
+                if aggregation == Aggregation::BoundedSum {
+                    bounded_piece(ua, ub, sa, sb, emit);
+                } else {
+                    emit(Piece {
+                        x0: sa,
+                        x1: sb,
+                        m0: ua,
+                        m1: ub,
+                    });
+                }
+            }
+        }
+    }
+}
+
+/// `0`, the clip crossings (min implication: where a term's line `(va, vb)` meets its strength `s`, as a
+/// fraction of the interval) and `1`, sorted, written into `cuts` (room for `lines.len() + 2`).
+#[inline]
+fn clip_cuts<'c>(
+    lines: &[(f64, f64, f64)],
+    implication: Implication,
+    cuts: &'c mut [f64],
+) -> &'c [f64] {
     let mut ncuts = 0;
     cuts[ncuts] = 0.0;
     ncuts += 1;
@@ -307,64 +416,45 @@ fn interval_pieces(
             cuts[j] = x;
         }
     }
+    cuts
+}
 
-    let implied = |(va, vb, s): (f64, f64, f64), t: f64| {
-        let lin = va + (vb - va) * t;
-        implication.apply(s, lin)
-    };
-    let width = xb - xa;
-    for c in cuts.windows(2) {
-        let (t0, t1) = (c[0], c[1]);
-        if t1 <= t0 {
-            continue;
+/// The implied degree of the line `(va, vb)` fired with strength `s`, at fraction `t` of its interval.
+#[inline]
+fn implied(implication: Implication, (va, vb, s): (f64, f64, f64), t: f64) -> f64 {
+    let lin = va + (vb - va) * t;
+    implication.apply(s, lin)
+}
+
+/// The max of the implied `lines` between two clip cuts `t0 < t1` (at `sa`, `sb`), where each of them is
+/// linear; `sub` is scratch for their end values.
+#[inline]
+fn max_sub_pieces(
+    lines: &[(f64, f64, f64)],
+    (t0, t1): (f64, f64),
+    (sa, sb): (f64, f64),
+    implication: Implication,
+    sub: &mut [(f64, f64)],
+    emit: &mut impl FnMut(Piece),
+) {
+    let ends = |l| (implied(implication, l, t0), implied(implication, l, t1));
+    match *lines {
+        [l] => {
+            let (m0, m1) = ends(l);
+            emit(Piece {
+                x0: sa,
+                x1: sb,
+                m0,
+                m1,
+            });
         }
-        let (sa, sb) = (xa + width * t0, xa + width * t1);
-        match aggregation {
-            Aggregation::Max => {
-                if count == 1 {
-                    let l = lines[0];
-                    emit(Piece {
-                        x0: sa,
-                        x1: sb,
-                        m0: implied(l, t0),
-                        m1: implied(l, t1),
-                    });
-                    continue;
-                }
-                if count == 2 {
-                    let (p, q) = (lines[0], lines[1]);
-                    max_of_two(
-                        (implied(p, t0), implied(p, t1)),
-                        (implied(q, t0), implied(q, t1)),
-                        sa,
-                        sb,
-                        emit,
-                    );
-                    continue;
-                }
-                let sub = &mut scratch.sub[..count];
-                for (slot, &l) in sub.iter_mut().zip(lines) {
-                    *slot = (implied(l, t0), implied(l, t1));
-                }
-                upper_envelope(sub, sa, sb, emit);
+        [p, q] => max_of_two(ends(p), ends(q), sa, sb, emit),
+        _ => {
+            let sub = &mut sub[..lines.len()];
+            for (slot, &l) in sub.iter_mut().zip(lines) {
+                *slot = ends(l);
             }
-            Aggregation::Sum | Aggregation::BoundedSum => {
-                let (mut ua, mut ub) = (0.0, 0.0);
-                for &l in lines {
-                    ua += implied(l, t0);
-                    ub += implied(l, t1);
-                }
-                if aggregation == Aggregation::BoundedSum {
-                    bounded_piece(ua, ub, sa, sb, emit);
-                } else {
-                    emit(Piece {
-                        x0: sa,
-                        x1: sb,
-                        m0: ua,
-                        m1: ub,
-                    });
-                }
-            }
+            upper_envelope(sub, sa, sb, emit);
         }
     }
 }

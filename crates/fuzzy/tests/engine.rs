@@ -7,7 +7,14 @@ use fuzzy::{FuzzyError, SNorm, TNorm};
 use proptest::prelude::*;
 
 fn engine(text: &str, mode: IntegralMode) -> fuzzy::engine::Engine {
-    import_engine(text, EngineImportOptions { mode }).unwrap_or_else(|e| panic!("{e}"))
+    import_engine(
+        text,
+        EngineImportOptions {
+            mode,
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// One input `a` over [0, 1] firing output `y`'s term `t` with degree `a`.
@@ -267,4 +274,43 @@ fn bad_files_give_typed_errors_at_the_right_place() {
         error_at(&good.replace("term: t Triangle 1 4 8", "term: t Function x + nowhere"));
     assert_eq!(line, 10, "{msg}");
     assert!(msg.contains("nowhere"), "{msg}");
+}
+
+/// fuzzylite refuses `First`/`Last`/`Threshold` with one parameter and `Highest`/`Lowest` without exactly
+/// one; so does the importer, at the method's name.
+#[test]
+fn activation_parameter_counts_are_fuzzylites() {
+    let good = one_term("Triangle 1 4 8", "Centroid", "100");
+    let line = good
+        .lines()
+        .position(|l| l.contains("activation: General"))
+        .expect("activation line")
+        + 1;
+    for (method, ok) in [
+        ("First", true),
+        ("First 2", false),
+        ("First 2 0.1", true),
+        ("Last 1", false),
+        ("Last 1 0.2", true),
+        ("Highest", false),
+        ("Highest 2", true),
+        ("Highest 2 3", false),
+        ("Lowest", false),
+        ("Threshold", true),
+        ("Threshold >", false),
+        ("Threshold > 0.3", true),
+        ("Proportional", true),
+    ] {
+        let text = good.replace("activation: General", &format!("activation: {method}"));
+        if ok {
+            assert!(
+                import_engine(&text, EngineImportOptions::default()).is_ok(),
+                "{method}"
+            );
+        } else {
+            let (l, col, msg) = error_at(&text);
+            assert_eq!((l, col), (line, 15), "{method}: {msg}");
+            assert!(msg.contains("parameters"), "{method}: {msg}");
+        }
+    }
 }

@@ -9,7 +9,8 @@ use crate::error::FuzzyError;
 use crate::norms::{SNorm, TNorm};
 
 use super::lexer::{
-    Pos, Statement, Tok, boolean, err, exactly, finite_number, identifier, number, statement,
+    Pos, Statement, Tok, boolean, err, exactly, finite_number, identifier, number,
+    resolution_number, statement,
 };
 use super::rule_tree::{Names, parse_engine_rule};
 use super::shapes::{TermDecl, term_decl};
@@ -19,6 +20,22 @@ use super::shapes::{TermDecl, term_decl};
 pub struct EngineImportOptions {
     /// How centroids and bisectors are computed.
     pub mode: IntegralMode,
+    /// What to do with a `rule:` whose text cannot be read.
+    pub bad_rules: BadRules,
+}
+
+/// What [`import_engine`] does with a rule whose text it cannot read (an empty or unfinished antecedent,
+/// an unknown variable, term or hedge, a stray word).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BadRules {
+    /// [`FuzzyError::Fll`] with the line and column of the offending word.
+    #[default]
+    Error,
+    /// Leave the rule out, as fuzzylite 6 does: it logs the error and keeps the rule unloaded, and an
+    /// unloaded rule is skipped by every activation method, so it never fires and counts for none of
+    /// `First`, `Last`, `Highest`, `Lowest`, `Proportional`, `Threshold`. fuzzylite's own conversions of
+    /// MATLAB `.fis` files write such rules (`if  then y is B` for a rule whose antecedent is all "any").
+    Skip,
 }
 
 #[derive(Debug)]
@@ -177,9 +194,14 @@ impl Doc {
         for b in &self.blocks {
             let mut block = b.block.clone();
             for (text, line, col) in &b.rules {
-                block
-                    .rules
-                    .push(parse_engine_rule(text, *line, *col, &names)?);
+                match (
+                    parse_engine_rule(text, *line, *col, &names),
+                    options.bad_rules,
+                ) {
+                    (Ok(rule), _) => block.rules.push(rule),
+                    (Err(_), BadRules::Skip) => {}
+                    (Err(e), BadRules::Error) => return Err(e),
+                }
             }
             blocks.push(block);
         }
@@ -332,19 +354,9 @@ fn tnorm(line: usize, t: Tok<'_>) -> Result<Option<TNorm>, FuzzyError> {
         .ok_or_else(|| err(line, t.col, format!("unknown T-norm `{}`", t.text)))
 }
 
+/// The resolution word `t`, fuzzylite's default 100 without one.
 fn resolution(line: usize, t: Option<&Tok<'_>>) -> Result<usize, FuzzyError> {
-    let Some(t) = t else {
-        return Ok(100);
-    };
-    let r = finite_number(line, *t)?;
-    if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
-        return Err(err(
-            line,
-            t.col,
-            format!("resolution must be a positive integer, found `{}`", t.text),
-        ));
-    }
-    Ok(r as usize)
+    t.map_or(Ok(100), |t| resolution_number(line, *t))
 }
 
 fn defuzzifier(st: &Statement<'_>) -> Result<EngineDefuzzifier, FuzzyError> {
@@ -439,6 +451,24 @@ fn activation(block: &mut RuleBlock, st: &Statement<'_>) -> Result<(), FuzzyErro
     };
     let (a1, a2) = (st.value.get(1), st.value.get(2));
     let threshold = |t: Option<&Tok<'_>>| t.map_or(Ok(0.0), |t| finite_number(line, *t));
+    // Parameter counts fuzzylite accepts (it refuses the others when it configures the block).
+    let counts: &[usize] = match kind.text {
+        "First" | "Last" | "Threshold" => &[0, 2],
+        "Highest" | "Lowest" => &[1],
+        _ => &[],
+    };
+    let given = st.value.len() - 1;
+    if !counts.is_empty() && !counts.contains(&given) {
+        let wanted = if counts.len() == 2 { "0 or 2" } else { "1" };
+        return Err(err(
+            line,
+            kind.col,
+            format!(
+                "activation `{}` takes {wanted} parameters, found {given}",
+                kind.text
+            ),
+        ));
+    }
     block.activation = match kind.text {
         "General" | "none" => Activation::General,
         "First" => Activation::First {

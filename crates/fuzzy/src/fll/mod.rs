@@ -34,10 +34,11 @@ mod export;
 mod lexer;
 mod parser;
 mod rule_tree;
+mod rule_words;
 mod rules;
 mod shapes;
 
-pub use engine_import::{EngineImportOptions, import_engine};
+pub use engine_import::{BadRules, EngineImportOptions, import_engine};
 pub use export::export;
 pub use parser::{CentroidImport, FllEngine, FllOptions, import};
 
