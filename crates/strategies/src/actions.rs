@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 use polo_sim::{FishCommand, Pose};
 use serde::{Deserialize, Serialize};
 
-use crate::error::StrategyError;
+use crate::error::{StrategyError, check_each};
 use crate::frame::{DiskFrame, Vec2, wrap_angle};
 
 /// Gains, speeds and geometry of the primitive actions.
@@ -128,22 +128,14 @@ impl ActionConfig {
             ("push_lookahead", self.push_lookahead),
             ("pat_reach", self.pat_reach),
         ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::parameter(name, v, "finite and > 0"));
-            }
-        }
+        check_each(&positive, |v| v > 0.0, "finite and > 0")?;
         let angles = [
             ("slow_turn_angle", self.slow_turn_angle),
             ("zeta", self.zeta),
             ("drive_heading_tolerance", self.drive_heading_tolerance),
             ("pat_max_angle", self.pat_max_angle),
         ];
-        for (name, v) in angles {
-            if !(v.is_finite() && v > 0.0 && v <= PI) {
-                return Err(StrategyError::parameter(name, v, "in (0, pi] rad"));
-            }
-        }
+        check_each(&angles, |v| v > 0.0 && v <= PI, "in (0, pi] rad")?;
         let levels = [
             ("cruise_speed_level", self.cruise_speed_level),
             ("min_speed_level", self.min_speed_level),

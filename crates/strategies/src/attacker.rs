@@ -12,7 +12,7 @@ use crate::actions::{
     ActionConfig, PushPhase, push_along, pushing_point, shake_head, should_shake_head, swim_to,
     tail_pat, tail_pat_helps,
 };
-use crate::error::StrategyError;
+use crate::error::{StrategyError, check_each};
 use crate::frame::{DiskFrame, Vec2};
 use crate::regions::{Region, RegionConfig};
 
@@ -84,33 +84,22 @@ impl PusherConfig {
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.actions.validate()?;
         self.regions.validate()?;
-        if !(self.push_slack.is_finite() && self.push_slack >= 1.0) {
-            return Err(StrategyError::parameter(
-                "push_slack",
-                self.push_slack,
-                "finite and >= 1",
-            ));
-        }
-        for (name, v) in [
+        check_each(
+            &[("push_slack", self.push_slack)],
+            |v| v >= 1.0,
+            "finite and >= 1",
+        )?;
+        let lengths = [
             ("orbit_radius", self.orbit_radius),
             ("orbit_step", self.orbit_step),
             ("wall_margin", self.wall_margin),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::parameter(name, v, "finite and > 0 m"));
-            }
-        }
-        if !(self.behind_angle.is_finite()
-            && self.behind_angle > FRAC_PI_2
-            && self.behind_angle <= PI)
-        {
-            return Err(StrategyError::parameter(
-                "behind_angle",
-                self.behind_angle,
-                "in (pi/2, pi] rad",
-            ));
-        }
-        Ok(())
+        ];
+        check_each(&lengths, |v| v > 0.0, "finite and > 0 m")?;
+        check_each(
+            &[("behind_angle", self.behind_angle)],
+            |v| v > FRAC_PI_2 && v <= PI,
+            "in (pi/2, pi] rad",
+        )
     }
 }
 
@@ -195,11 +184,11 @@ impl Pusher {
     /// The same pusher keeping its orbit waypoints inside a tank of `length` x `width` (m, centred
     /// on the origin), `wall_margin` off the walls.
     pub fn with_tank(mut self, length: f64, width: f64) -> Result<Self, StrategyError> {
-        for (name, v) in [("tank length", length), ("tank width", width)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::parameter(name, v, "finite and > 0 m"));
-            }
-        }
+        check_each(
+            &[("tank length", length), ("tank width", width)],
+            |v| v > 0.0,
+            "finite and > 0 m",
+        )?;
         self.bounds = Some(Bounds::tank(length, width, self.cfg.wall_margin));
         Ok(self)
     }
@@ -364,14 +353,11 @@ impl AttackerConfig {
     /// Checks the configuration.
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.pusher.validate()?;
-        if !(self.aim_depth.is_finite() && self.aim_depth >= 0.0) {
-            return Err(StrategyError::parameter(
-                "aim_depth",
-                self.aim_depth,
-                "finite and >= 0 m",
-            ));
-        }
-        Ok(())
+        check_each(
+            &[("aim_depth", self.aim_depth)],
+            |v| v >= 0.0,
+            "finite and >= 0 m",
+        )
     }
 }
 

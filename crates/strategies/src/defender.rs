@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::actions::{steer, swim_to};
 use crate::attacker::{ActionKind, Decision, Pusher, PusherConfig};
-use crate::error::StrategyError;
+use crate::error::{StrategyError, check_each};
 use crate::frame::{DiskFrame, Vec2, wrap_angle};
 use crate::regions::Region;
 
@@ -123,25 +123,17 @@ impl DefenderConfig {
             ("wall_band", self.wall_band),
             ("cover_distance", self.cover_distance),
         ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::parameter(name, v, "finite and > 0 m"));
-            }
-        }
-        if !(self.max_guard_angle.is_finite() && (0.0..=PI / 2.0).contains(&self.max_guard_angle)) {
-            return Err(StrategyError::parameter(
-                "max_guard_angle",
-                self.max_guard_angle,
-                "in [0, pi/2] rad",
-            ));
-        }
-        if !(self.threat_release.is_finite() && self.threat_release >= 1.0) {
-            return Err(StrategyError::parameter(
-                "threat_release",
-                self.threat_release,
-                "finite and >= 1",
-            ));
-        }
+        check_each(&positive, |v| v > 0.0, "finite and > 0 m")?;
+        check_each(
+            &[("max_guard_angle", self.max_guard_angle)],
+            |v| (0.0..=PI / 2.0).contains(&v),
+            "in [0, pi/2] rad",
+        )?;
+        check_each(
+            &[("threat_release", self.threat_release)],
+            |v| v >= 1.0,
+            "finite and >= 1",
+        )?;
         for (name, value) in [
             ("face_speed_level", self.face_speed_level),
             ("max_speed_level", self.max_speed_level),
@@ -154,20 +146,16 @@ impl DefenderConfig {
                 });
             }
         }
-        if !(self.avoid_radius.is_finite() && self.avoid_radius >= 0.0) {
-            return Err(StrategyError::parameter(
-                "avoid_radius",
-                self.avoid_radius,
-                "finite and >= 0 m",
-            ));
-        }
-        if !(self.avoid_half_angle.is_finite() && (0.0..=PI).contains(&self.avoid_half_angle)) {
-            return Err(StrategyError::parameter(
-                "avoid_half_angle",
-                self.avoid_half_angle,
-                "in [0, pi] rad",
-            ));
-        }
+        check_each(
+            &[("avoid_radius", self.avoid_radius)],
+            |v| v >= 0.0,
+            "finite and >= 0 m",
+        )?;
+        check_each(
+            &[("avoid_half_angle", self.avoid_half_angle)],
+            |v| (0.0..=PI).contains(&v),
+            "in [0, pi] rad",
+        )?;
         if !self.park_offset.is_finite() {
             return Err(StrategyError::non_finite("park_offset", self.park_offset));
         }

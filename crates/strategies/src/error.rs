@@ -506,6 +506,19 @@ impl StrategyError {
     }
 }
 
+/// Refuses, as [`StrategyError::InvalidParameter`] with `expected`, the first of the named `values`
+/// that is not finite or for which `ok` is false: the one range check of the configurations.
+pub(crate) fn check_each(
+    values: &[(&'static str, f64)],
+    ok: impl Fn(f64) -> bool,
+    expected: &'static str,
+) -> Result<(), StrategyError> {
+    match values.iter().find(|(_, v)| !(v.is_finite() && ok(*v))) {
+        Some(&(name, value)) => Err(StrategyError::parameter(name, value, expected)),
+        None => Ok(()),
+    }
+}
+
 /// Shorthand for results of this crate.
 pub type Result<T, E = StrategyError> = std::result::Result<T, E>;
 
@@ -528,6 +541,20 @@ mod tests {
             e.to_string(),
             "run folder runs/a: seed 7 is not a replica of this run"
         );
+    }
+
+    #[test]
+    fn check_each_names_the_first_bad_value_nan_included() {
+        let positive = |v: f64| v > 0.0;
+        assert!(check_each(&[("a", 1.0), ("b", 2.0)], positive, "> 0").is_ok());
+        for bad in [f64::NAN, f64::INFINITY, -1.0] {
+            let err =
+                check_each(&[("a", 1.0), ("b", bad), ("c", -2.0)], positive, "> 0").unwrap_err();
+            assert!(
+                matches!(err, StrategyError::InvalidParameter { name: "b", .. }),
+                "{err}"
+            );
+        }
     }
 
     #[test]

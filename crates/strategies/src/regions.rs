@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::StrategyError;
+use crate::error::{StrategyError, check_each};
 use crate::frame::{DiskFrame, Vec2};
 
 /// Where a point lies relative to the disk and the line from the disk to the target.
@@ -67,21 +67,16 @@ impl RegionConfig {
     /// Checks the radius is finite and positive, both half-angles are in `(0, pi)` and leave room
     /// for the assistant sectors (their sum is below pi).
     pub fn validate(&self) -> Result<(), StrategyError> {
-        if !(self.radius.is_finite() && self.radius > 0.0) {
-            return Err(StrategyError::parameter(
-                "region radius",
-                self.radius,
-                "finite and > 0 m",
-            ));
-        }
-        for (name, a) in [
+        check_each(
+            &[("region radius", self.radius)],
+            |v| v > 0.0,
+            "finite and > 0 m",
+        )?;
+        let half_angles = [
             ("pushing_half_angle", self.pushing_half_angle),
             ("overshot_half_angle", self.overshot_half_angle),
-        ] {
-            if !(a.is_finite() && a > 0.0 && a < PI) {
-                return Err(StrategyError::parameter(name, a, "in (0, pi) rad"));
-            }
-        }
+        ];
+        check_each(&half_angles, |a| a > 0.0 && a < PI, "in (0, pi) rad")?;
         if self.pushing_half_angle + self.overshot_half_angle >= PI {
             return Err(StrategyError::parameter(
                 "pushing_half_angle + overshot_half_angle",

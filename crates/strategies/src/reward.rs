@@ -24,7 +24,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::blocking_point::{REWARD_BLOCK_AHEAD, blocking_point};
-use crate::error::StrategyError;
+use crate::error::{StrategyError, check_each};
 use crate::frame::wrap_angle;
 
 /// Magnitudes and geometric thresholds of the blocker's reward.
@@ -136,72 +136,33 @@ impl RewardConfig {
     /// Checks that every field is finite, that the signs follow the paper (positive, positive, negative,
     /// positive; zero switches a term off) and that the thresholds are positive.
     pub fn validate(&self) -> Result<(), StrategyError> {
-        const NON_NEGATIVE: &str = "finite and >= 0";
-        const NON_POSITIVE: &str = "finite and <= 0";
-        const POSITIVE: &str = "finite and > 0";
-        let rules = [
-            (
-                "reward.cross_between",
-                self.cross_between,
-                NON_NEGATIVE,
-                self.cross_between >= 0.0,
-            ),
-            (
-                "reward.defender_turned_away",
-                self.defender_turned_away,
-                NON_NEGATIVE,
-                self.defender_turned_away >= 0.0,
-            ),
-            (
-                "reward.turn_away_angle",
-                self.turn_away_angle,
-                "in (0, pi) rad",
-                self.turn_away_angle > 0.0 && self.turn_away_angle < std::f64::consts::PI,
-            ),
-            (
-                "reward.force_radius",
-                self.force_radius,
-                POSITIVE,
-                self.force_radius > 0.0,
-            ),
-            (
-                "reward.defender_holds_disk",
-                self.defender_holds_disk,
-                NON_POSITIVE,
-                self.defender_holds_disk <= 0.0,
-            ),
-            (
-                "reward.hold_distance",
-                self.hold_distance,
-                POSITIVE,
-                self.hold_distance > 0.0,
-            ),
-            ("reward.goal", self.goal, NON_NEGATIVE, self.goal >= 0.0),
-            (
-                "reward.approach_defender",
-                self.approach_defender,
-                NON_NEGATIVE,
-                self.approach_defender >= 0.0,
-            ),
-            (
-                "reward.block_ahead",
-                self.block_ahead,
-                NON_NEGATIVE,
-                self.block_ahead >= 0.0,
-            ),
-            (
-                "reward.blocker_touches_disk",
-                self.blocker_touches_disk,
-                NON_POSITIVE,
-                self.blocker_touches_disk <= 0.0,
-            ),
+        let rewards = [
+            ("reward.cross_between", self.cross_between),
+            ("reward.defender_turned_away", self.defender_turned_away),
+            ("reward.goal", self.goal),
+            ("reward.approach_defender", self.approach_defender),
         ];
-        for (name, value, expected, ok) in rules {
-            if !(value.is_finite() && ok) {
-                return Err(StrategyError::parameter(name, value, expected));
-            }
-        }
-        Ok(())
+        check_each(&rewards, |v| v >= 0.0, "finite and >= 0")?;
+        let penalties = [
+            ("reward.defender_holds_disk", self.defender_holds_disk),
+            ("reward.blocker_touches_disk", self.blocker_touches_disk),
+        ];
+        check_each(&penalties, |v| v <= 0.0, "finite and <= 0")?;
+        let distances = [
+            ("reward.force_radius", self.force_radius),
+            ("reward.hold_distance", self.hold_distance),
+        ];
+        check_each(&distances, |v| v > 0.0, "finite and > 0 m")?;
+        check_each(
+            &[("reward.block_ahead", self.block_ahead)],
+            |v| v >= 0.0,
+            "finite and >= 0 m",
+        )?;
+        check_each(
+            &[("reward.turn_away_angle", self.turn_away_angle)],
+            |v| v > 0.0 && v < std::f64::consts::PI,
+            "in (0, pi) rad",
+        )
     }
 }
 
