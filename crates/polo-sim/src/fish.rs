@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::command::FishCommand;
+use crate::deflection::DeflectionTable;
 use crate::hydro::FishCoefficients;
 use crate::math::{Vec2, unit, wrap_angle};
 use crate::state::{FishState, Pose};
@@ -168,12 +169,24 @@ impl FishBody {
         );
     }
 
-    /// Sets the tail deflection (rad) and its cached sine and cosine, computed only on a change.
+    /// Sets the tail deflection (rad) and its cached sine, cosine and link rotations, only on a
+    /// change: from `known` when it holds the deflection (the same values), computed otherwise.
     #[inline]
-    pub fn set_deflection(&mut self, deflection: f64, tail: &TailKinematics) {
+    pub fn set_deflection(
+        &mut self,
+        deflection: f64,
+        tail: &TailKinematics,
+        known: &DeflectionTable,
+    ) {
         if deflection.to_bits() != self.deflection.to_bits() {
             self.deflection = deflection;
-            self.refresh_deflection(tail);
+            match known.get(deflection) {
+                Some(trig) => {
+                    self.deflection_sin_cos = trig.sin_cos;
+                    self.deflection_axes = trig.axes;
+                }
+                None => self.refresh_deflection(tail),
+            }
         }
     }
 

@@ -20,6 +20,7 @@ mod arena;
 mod command;
 mod config;
 mod contact;
+mod deflection;
 mod disk;
 mod disturbance;
 mod error;

@@ -6,6 +6,7 @@ use rand::{RngExt, SeedableRng};
 
 use crate::arena::Arena;
 use crate::config::{StartRegion, WorldConfig};
+use crate::deflection::DeflectionTable;
 use crate::error::SimError;
 use crate::fish::{FishBody, FishGeometry, HydroStep};
 use crate::hydro::{FishCoefficients, ThrustCurve};
@@ -34,8 +35,37 @@ pub(crate) struct Model {
     pub phase_steps: Vec<f64>,
     /// Tail deflection of each turn level (rad).
     pub deflections: Vec<f64>,
+    /// Largest change of the tail deflection in one sub-step (rad).
+    pub max_deflection_step: f64,
+    /// Trigonometry of every deflection a complete slew between turn levels passes through.
+    pub deflection_trig: DeflectionTable,
     /// Squared rejection distances of the contact detection.
     pub reject_limits: RejectLimits,
+    /// Inverse masses of the contact solver's bodies, divided once: a fish's `1 / m11`, `1 / m22`,
+    /// `1 / I33`, and the disk's `1 / (mass + added mass)`.
+    pub inverse_masses: InverseMasses,
+    /// `1 / dt` (1/s).
+    pub inv_dt: f64,
+}
+
+/// Inverse masses of the contact solver's bodies (see [`Model::inverse_masses`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct InverseMasses {
+    pub fish_m11: f64,
+    pub fish_m22: f64,
+    pub fish_i33: f64,
+    pub disk: f64,
+}
+
+impl InverseMasses {
+    fn new(c: &FishCoefficients, disk: &crate::config::DiskConfig) -> Self {
+        Self {
+            fish_m11: 1.0 / c.m11,
+            fish_m22: 1.0 / c.m22,
+            fish_i33: 1.0 / c.i33,
+            disk: 1.0 / disk.effective_mass(),
+        }
+    }
 }
 
 impl Model {
@@ -71,9 +101,11 @@ impl Model {
         let phase_steps = (0..table.speed_levels())
             .map(|l| table.frequency(l) * dt)
             .collect();
-        let deflections = (0..table.turn_levels())
+        let deflections: Vec<f64> = (0..table.turn_levels())
             .map(|l| table.deflection(l))
             .collect();
+        let max_deflection_step = config.hydro.deflection_rate * dt;
+        let deflection_trig = DeflectionTable::new(&tail, &deflections, max_deflection_step);
         let arena = Arena::new(&config);
         let reject_limits = RejectLimits::new(
             &geometry,
@@ -86,6 +118,8 @@ impl Model {
             .map(|level| ThrustCurve::of(&table, level, rho))
             .collect();
         let substeps = (config.physics.control_period / config.physics.dt).round() as u32;
+        let inverse_masses = InverseMasses::new(&coefficients, &config.disk);
+        let inv_dt = 1.0 / dt;
         let mut model = Model {
             config,
             table,
@@ -99,7 +133,11 @@ impl Model {
             hydro,
             phase_steps,
             deflections,
+            max_deflection_step,
+            deflection_trig,
             reject_limits,
+            inverse_masses,
+            inv_dt,
         };
         model.fallback_start = model.sample_start(0).ok_or(SimError::Overlap {
             a: "start regions",

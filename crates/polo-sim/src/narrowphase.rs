@@ -49,14 +49,13 @@ impl FishCollider {
     ) {
         let (fwd, left) = fish.axes();
         let x = fish.position;
-        let world = |p: Vec2| x + fwd * p.x + left * p.y;
-        let reach = g.head_half - g.head_radius;
+        let (front, back) = head_ends(fish, g);
         self.bound = x + fwd * g.bound_offset;
-        self.a[0] = x + fwd * reach;
-        self.b[0] = x - fwd * reach;
+        self.a[0] = front;
+        self.b[0] = back;
         self.radius[0] = g.head_radius;
         // Each joint ends one link and starts the next: transform it once.
-        let joints = fish.tail.map(world);
+        let joints = fish.tail.map(|p| to_world(x, fwd, left, p));
         for k in 1..4 {
             self.a[k] = joints[k - 1];
             self.b[k] = joints[k];
@@ -80,15 +79,20 @@ impl FishCollider {
         frame
     }
 
-    /// The five circles `(centre, radius)` (m) that keep the fish out of the walls after a sub-step: both
-    /// ends of the head, then the back joint of each link.
-    pub fn wall_circles(&self) -> [(Vec2, f64); 5] {
+    /// The five circles `(centre, radius)` (m) that keep `fish` out of the walls after a sub-step: both
+    /// ends of the head, then the back joint of each link. The very points of [`FishCollider::fill`]
+    /// (its `a[0]`, `b[0]`, `b[1..4]`), without the rest of the collider.
+    pub fn wall_circles(fish: &FishBody, g: &FishGeometry) -> [(Vec2, f64); 5] {
+        let (fwd, left) = fish.axes();
+        let x = fish.position;
+        let (front, back) = head_ends(fish, g);
+        let joint = |k: usize| to_world(x, fwd, left, fish.tail[k]);
         [
-            (self.a[0], self.radius[0]),
-            (self.b[0], self.radius[0]),
-            (self.b[1], self.radius[1]),
-            (self.b[2], self.radius[2]),
-            (self.b[3], self.radius[3]),
+            (front, g.head_radius),
+            (back, g.head_radius),
+            (joint(1), g.link_radii[0]),
+            (joint(2), g.link_radii[1]),
+            (joint(3), g.link_radii[2]),
         ]
     }
 
@@ -112,6 +116,22 @@ impl FishCollider {
         }
         self.joint_rate(s - 1).lerp(self.joint_rate(s), t)
     }
+}
+
+/// Body-frame point `p` (m) of a fish at `x` with axes `fwd`, `left` in the world (m).
+#[inline]
+fn to_world(x: Vec2, fwd: Vec2, left: Vec2, p: Vec2) -> Vec2 {
+    x + fwd * p.x + left * p.y
+}
+
+/// Front and back ends (m, world) of the head capsule's core segment.
+#[inline]
+fn head_ends(fish: &FishBody, g: &FishGeometry) -> (Vec2, Vec2) {
+    let reach = g.head_half - g.head_radius;
+    (
+        fish.position + fish.fwd * reach,
+        fish.position - fish.fwd * reach,
+    )
 }
 
 /// Squared distances beyond which the bounding-circle rejections drop a pair, derived once from

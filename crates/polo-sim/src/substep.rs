@@ -2,14 +2,12 @@
 //! escape, goal. [`World`](crate::World) calls them in that order; each phase reads the results of the
 //! ones before it only.
 
-use crate::config::DiskConfig;
 use crate::contact::{ContactKind, ContactSolver, DISK, STATIC, SolverBody};
 use crate::disk::DiskBody;
 use crate::event::EventFlags;
 use crate::fish::{FishBody, TAIL_POINTS, Thrust};
-use crate::hydro::FishCoefficients;
 use crate::math::Vec2;
-use crate::model::Model;
+use crate::model::{InverseMasses, Model};
 use crate::narrowphase::{FishCollider, Scene, clear_beyond_slop, wall_escape};
 
 /// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
@@ -40,8 +38,7 @@ pub(crate) fn scene(model: &Model) -> Scene<'_> {
 /// Gait and forces: each fish's tail deflection slews toward its command's, its thrust and the water's
 /// forces change its velocities, and its tail's phase and shape at the end of the sub-step follow.
 pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3]) -> TailNext {
-    let dt = model.config.physics.dt;
-    let max_deflection_step = model.config.hydro.deflection_rate * dt;
+    let max_deflection_step = model.max_deflection_step;
     let mut next = TailNext {
         phase: [0.0; 3],
         joints: [[Vec2::ZERO; TAIL_POINTS]; 3],
@@ -51,7 +48,7 @@ pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3]) -> TailNext {
         let target = model.deflections[fish.command.turn_level as usize];
         let deflection = fish.deflection
             + (target - fish.deflection).clamp(-max_deflection_step, max_deflection_step);
-        fish.set_deflection(deflection, &model.tail);
+        fish.set_deflection(deflection, &model.tail, &model.deflection_trig);
         let curve = model.thrust[speed];
         let force = Thrust {
             a: curve.a,
@@ -76,7 +73,7 @@ pub(crate) fn fill_colliders(
     colliders: &mut [FishCollider; 3],
 ) {
     let geometry = &model.geometry;
-    let inv_dt = 1.0 / model.config.physics.dt;
+    let inv_dt = model.inv_dt;
     let tail_speed = model.config.contact.tail_contact_speed;
     let bounds = fish
         .each_ref()
@@ -103,7 +100,7 @@ pub(crate) fn solve_contacts(
     flags: &mut EventFlags,
 ) -> [Vec2; 5] {
     let contact = &model.config.contact;
-    load_solver_bodies(solver, fish, disk, &model.coefficients, &model.config.disk);
+    load_solver_bodies(solver, fish, disk, &model.inverse_masses);
     solver.contacts.clear();
     for (i, collider) in colliders.iter().enumerate() {
         scene.fish_disk(solver, i, collider, disk.position);
@@ -157,7 +154,7 @@ pub(crate) fn push_fish_out_of_walls(model: &Model, fish: &mut [FishBody; 3]) {
     for fish in fish {
         let bound = fish.position + fish.fwd * geometry.bound_offset;
         if !clear_beyond_slop(arena, bound, geometry.bound_radius, slop) {
-            let circles = FishCollider::at_rest(fish, geometry).wall_circles();
+            let circles = FishCollider::wall_circles(fish, geometry);
             fish.position += wall_escape(arena, &arena.fish_walls, &circles, slop);
         }
     }
@@ -189,23 +186,20 @@ fn load_solver_bodies(
     solver: &mut ContactSolver,
     fish: &[FishBody; 3],
     disk: &DiskBody,
-    c: &FishCoefficients,
-    disk_config: &DiskConfig,
+    inverse: &InverseMasses,
 ) {
-    // The same inverses for every fish: divide once.
-    let (inv_m11, inv_m22, inv_i) = (1.0 / c.m11, 1.0 / c.m22, 1.0 / c.i33);
     for (body, fish) in solver.bodies.iter_mut().zip(fish) {
         *body = SolverBody {
             x: fish.position,
             v: fish.velocity,
             w: fish.yaw_rate,
             fwd: fish.fwd,
-            inv_m11,
-            inv_m22,
-            inv_i,
+            inv_m11: inverse.fish_m11,
+            inv_m22: inverse.fish_m22,
+            inv_i: inverse.fish_i33,
         };
     }
-    let inv_disk = 1.0 / disk_config.effective_mass();
+    let inv_disk = inverse.disk;
     solver.bodies[DISK] = SolverBody {
         x: disk.position,
         v: disk.velocity,
