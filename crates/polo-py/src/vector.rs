@@ -1,6 +1,9 @@
 //! `VectorCore`: N games stepped in one call, over threads, with the GIL released.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray1,
+    PyReadwriteArray2,
+};
 use pyo3::prelude::*;
 use strategies::env::{BLOCKER_ORDER, Control, OBSERVATION_LEN, TeamRewardConfig};
 use strategies::{Match, StrategyError};
@@ -127,75 +130,17 @@ impl VectorCore {
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyArray2<f64>>,
     )> {
-        let n = self.games.len();
         let controls = self.controls(actions)?;
-        let mut obs = vec![0.0; n * OBSERVATION_LEN];
-        let mut finals = vec![0.0; n * OBSERVATION_LEN];
-        let mut results: Vec<Result<WorldStep, StrategyError>> = Vec::with_capacity(n);
-        let threads = self.threads.min(n / MIN_WORLDS_PER_THREAD).max(1);
-        let base = self.base_seed;
-        let episodes = &mut self.episodes;
-        let games = &mut self.games;
-        py.detach(|| {
-            if threads == 1 {
-                step_worlds(
-                    games,
-                    episodes,
-                    0,
-                    n,
-                    base,
-                    &controls,
-                    &mut obs,
-                    &mut finals,
-                    &mut results,
-                );
-                return;
-            }
-            let chunk = n.div_ceil(threads);
-            let mut parts: Vec<Vec<Result<WorldStep, StrategyError>>> = Vec::new();
-            std::thread::scope(|scope| {
-                let handles: Vec<_> = games
-                    .chunks_mut(chunk)
-                    .zip(episodes.chunks_mut(chunk))
-                    .zip(obs.chunks_mut(chunk * OBSERVATION_LEN))
-                    .zip(finals.chunks_mut(chunk * OBSERVATION_LEN))
-                    .zip(controls.chunks(chunk))
-                    .enumerate()
-                    .map(|(t, ((((g, e), o), f), c))| {
-                        scope.spawn(move || {
-                            let mut r = Vec::with_capacity(g.len());
-                            step_worlds(g, e, t * chunk, n, base, c, o, f, &mut r);
-                            r
-                        })
-                    })
-                    .collect();
-                for h in handles {
-                    match h.join() {
-                        Ok(r) => parts.push(r),
-                        Err(_) => parts.push(vec![Err(StrategyError::InvalidInput(
-                            "a stepping thread failed".into(),
-                        ))]),
-                    }
-                }
-            });
-            results = parts.into_iter().flatten().collect();
-        });
-        let mut rewards = Vec::with_capacity(n);
-        let mut terminated = Vec::with_capacity(n);
-        let mut truncated = Vec::with_capacity(n);
-        for r in results {
-            let s = r.map_err(to_py)?;
-            rewards.push(s.reward);
-            terminated.push(s.terminated);
-            truncated.push(s.truncated);
-        }
-        Ok((
-            PyArray1::from_vec(py, obs).reshape([n, OBSERVATION_LEN])?,
-            PyArray1::from_vec(py, rewards),
-            PyArray1::from_vec(py, terminated),
-            PyArray1::from_vec(py, truncated),
-            PyArray1::from_vec(py, finals).reshape([n, OBSERVATION_LEN])?,
-        ))
+        let arrays = StepArrays::zeros(py, self.games.len());
+        let stepped = {
+            let mut views = arrays.views()?;
+            let rows = views.rows()?;
+            let plan = self.plan();
+            let (games, episodes) = (&mut self.games, &mut self.episodes);
+            py.detach(|| step_all(games, episodes, plan, &controls, rows))
+        };
+        stepped.map_err(to_py)?;
+        Ok(arrays.into_tuple())
     }
 
     /// Number of worlds.
@@ -280,39 +225,253 @@ impl VectorCore {
     }
 }
 
-/// Steps worlds `first..first + games.len()` of `n`, resetting those whose trial ends.
-#[allow(clippy::too_many_arguments)]
-fn step_worlds(
+/// How a step splits the worlds: `threads` contiguous chunks of `chunk` worlds (the last may be
+/// shorter) of `n`, and the seed base of the autoreset.
+#[derive(Clone, Copy)]
+struct Plan {
+    n: usize,
+    threads: usize,
+    chunk: usize,
+    base: u64,
+}
+
+impl VectorCore {
+    /// The split of the next step: at most `threads` chunks of at least [`MIN_WORLDS_PER_THREAD`].
+    fn plan(&self) -> Plan {
+        let n = self.games.len();
+        let threads = self.threads.min(n / MIN_WORLDS_PER_THREAD).max(1);
+        Plan {
+            n,
+            threads,
+            chunk: n.div_ceil(threads),
+            base: self.base_seed,
+        }
+    }
+}
+
+/// The five output arrays of a step, allocated by numpy (zeroed) and filled in place.
+struct StepArrays<'py> {
+    obs: Bound<'py, PyArray2<f64>>,
+    rewards: Bound<'py, PyArray1<f64>>,
+    terminated: Bound<'py, PyArray1<bool>>,
+    truncated: Bound<'py, PyArray1<bool>>,
+    finals: Bound<'py, PyArray2<f64>>,
+}
+
+/// Writable views of [`StepArrays`], held while the worlds step.
+struct StepViews<'py> {
+    obs: PyReadwriteArray2<'py, f64>,
+    rewards: PyReadwriteArray1<'py, f64>,
+    terminated: PyReadwriteArray1<'py, bool>,
+    truncated: PyReadwriteArray1<'py, bool>,
+    finals: PyReadwriteArray2<'py, f64>,
+}
+
+/// The output rows of a run of worlds: world k's observation is `obs[k * D..(k + 1) * D]`.
+struct Rows<'a> {
+    obs: &'a mut [f64],
+    rewards: &'a mut [f64],
+    terminated: &'a mut [bool],
+    truncated: &'a mut [bool],
+    finals: &'a mut [f64],
+}
+
+impl<'py> StepArrays<'py> {
+    fn zeros(py: Python<'py>, n: usize) -> Self {
+        Self {
+            obs: PyArray2::zeros(py, [n, OBSERVATION_LEN], false),
+            rewards: PyArray1::zeros(py, n, false),
+            terminated: PyArray1::zeros(py, n, false),
+            truncated: PyArray1::zeros(py, n, false),
+            finals: PyArray2::zeros(py, [n, OBSERVATION_LEN], false),
+        }
+    }
+
+    fn views(&self) -> PyResult<StepViews<'py>> {
+        let busy = |e: numpy::BorrowError| value_error(format!("output array busy: {e}"));
+        Ok(StepViews {
+            obs: self.obs.try_readwrite().map_err(busy)?,
+            rewards: self.rewards.try_readwrite().map_err(busy)?,
+            terminated: self.terminated.try_readwrite().map_err(busy)?,
+            truncated: self.truncated.try_readwrite().map_err(busy)?,
+            finals: self.finals.try_readwrite().map_err(busy)?,
+        })
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn into_tuple(
+        self,
+    ) -> (
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray2<f64>>,
+    ) {
+        (
+            self.obs,
+            self.rewards,
+            self.terminated,
+            self.truncated,
+            self.finals,
+        )
+    }
+}
+
+impl StepViews<'_> {
+    fn rows(&mut self) -> PyResult<Rows<'_>> {
+        let contiguous = |e: numpy::AsSliceError| value_error(e.to_string());
+        Ok(Rows {
+            obs: self.obs.as_slice_mut().map_err(contiguous)?,
+            rewards: self.rewards.as_slice_mut().map_err(contiguous)?,
+            terminated: self.terminated.as_slice_mut().map_err(contiguous)?,
+            truncated: self.truncated.as_slice_mut().map_err(contiguous)?,
+            finals: self.finals.as_slice_mut().map_err(contiguous)?,
+        })
+    }
+}
+
+impl<'a> Rows<'a> {
+    /// Splits off the rows of the first `k` worlds.
+    fn split(self, k: usize) -> (Rows<'a>, Rows<'a>) {
+        let d = OBSERVATION_LEN;
+        let k = k.min(self.rewards.len());
+        let (obs_a, obs_b) = self.obs.split_at_mut(k * d);
+        let (rew_a, rew_b) = self.rewards.split_at_mut(k);
+        let (term_a, term_b) = self.terminated.split_at_mut(k);
+        let (trunc_a, trunc_b) = self.truncated.split_at_mut(k);
+        let (fin_a, fin_b) = self.finals.split_at_mut(k * d);
+        (
+            Rows {
+                obs: obs_a,
+                rewards: rew_a,
+                terminated: term_a,
+                truncated: trunc_a,
+                finals: fin_a,
+            },
+            Rows {
+                obs: obs_b,
+                rewards: rew_b,
+                terminated: term_b,
+                truncated: trunc_b,
+                finals: fin_b,
+            },
+        )
+    }
+}
+
+/// Steps every world, the chunks of `plan` on scoped threads (the first on the calling thread), each
+/// world writing only its own rows, so the outputs do not depend on the thread count. Returns the
+/// error of the lowest-numbered world that failed (the others have stepped).
+fn step_all(
+    games: &mut [Match],
+    episodes: &mut [u64],
+    plan: Plan,
+    controls: &[Control],
+    rows: Rows<'_>,
+) -> Result<(), StrategyError> {
+    if plan.threads == 1 {
+        return step_chunk(games, episodes, 0, plan, controls, rows);
+    }
+    let mut chunks = Vec::with_capacity(plan.threads);
+    let (mut games, mut episodes, mut controls, mut rows) = (games, episodes, controls, rows);
+    let mut first = 0;
+    while !games.is_empty() {
+        let k = plan.chunk.min(games.len());
+        let (g, g_rest) = games.split_at_mut(k);
+        let (e, e_rest) = episodes.split_at_mut(k);
+        let (c, c_rest) = controls.split_at(k);
+        let (r, r_rest) = rows.split(k);
+        chunks.push((first, g, e, c, r));
+        (games, episodes, controls, rows) = (g_rest, e_rest, c_rest, r_rest);
+        first += k;
+    }
+    std::thread::scope(|scope| {
+        let mut chunks = chunks.into_iter();
+        let own = chunks.next();
+        let spawned: Vec<_> = chunks
+            .map(|(first, g, e, c, r)| scope.spawn(move || step_chunk(g, e, first, plan, c, r)))
+            .collect();
+        let mut result = own.map_or(Ok(()), |(first, g, e, c, r)| {
+            step_chunk(g, e, first, plan, c, r)
+        });
+        for handle in spawned {
+            let joined = handle.join().unwrap_or_else(|_| {
+                Err(StrategyError::InvalidInput(
+                    "a stepping thread failed".into(),
+                ))
+            });
+            // Chunks are in world order: keep the earliest error.
+            if result.is_ok() {
+                result = joined;
+            }
+        }
+        result
+    })
+}
+
+/// Steps worlds `first..first + games.len()` of `plan.n`, resetting those whose trial ends; returns
+/// the first error.
+fn step_chunk(
     games: &mut [Match],
     episodes: &mut [u64],
     first: usize,
-    n: usize,
-    base: u64,
+    plan: Plan,
     controls: &[Control],
-    obs: &mut [f64],
-    finals: &mut [f64],
-    results: &mut Vec<Result<WorldStep, StrategyError>>,
-) {
-    for (k, ((g, e), c)) in games.iter_mut().zip(episodes).zip(controls).enumerate() {
-        let o = &mut obs[k * OBSERVATION_LEN..(k + 1) * OBSERVATION_LEN];
-        let f = &mut finals[k * OBSERVATION_LEN..(k + 1) * OBSERVATION_LEN];
-        let r = (|| {
-            let s = g.step([Control::Strategy, *c, Control::Strategy])?;
-            if s.terminated || s.truncated {
-                g.observe(BLOCKER_ORDER, f)?;
-                *e += 1;
-                let seed = base
-                    .wrapping_add((first + k) as u64)
-                    .wrapping_add(e.wrapping_mul(n as u64));
-                g.reset(seed, false)?;
+    rows: Rows<'_>,
+) -> Result<(), StrategyError> {
+    let d = OBSERVATION_LEN;
+    let mut result = Ok(());
+    let worlds = games.iter_mut().zip(episodes).zip(controls);
+    for (k, ((game, episode), control)) in worlds.enumerate() {
+        let stepped = step_world(
+            game,
+            episode,
+            first + k,
+            plan,
+            *control,
+            &mut rows.obs[k * d..(k + 1) * d],
+            &mut rows.finals[k * d..(k + 1) * d],
+        );
+        match stepped {
+            Ok(s) => {
+                rows.rewards[k] = s.reward;
+                rows.terminated[k] = s.terminated;
+                rows.truncated[k] = s.truncated;
             }
-            g.observe(BLOCKER_ORDER, o)?;
-            Ok(WorldStep {
-                reward: s.rewards.blocker,
-                terminated: s.terminated,
-                truncated: s.truncated,
-            })
-        })();
-        results.push(r);
+            Err(e) if result.is_ok() => result = Err(e),
+            Err(_) => {}
+        }
     }
+    result
+}
+
+/// One world's step: the blocker's control, the hand-coded attacker and defender; at the end of a
+/// trial its last observation goes to `fin` and the world starts trial `episode + 1` (seed
+/// `base + world + episode * n`); `obs` receives the observation the agent acts on next.
+fn step_world(
+    game: &mut Match,
+    episode: &mut u64,
+    world: usize,
+    plan: Plan,
+    control: Control,
+    obs: &mut [f64],
+    fin: &mut [f64],
+) -> Result<WorldStep, StrategyError> {
+    let s = game.step([Control::Strategy, control, Control::Strategy])?;
+    if s.terminated || s.truncated {
+        game.observe(BLOCKER_ORDER, fin)?;
+        *episode += 1;
+        let seed = plan
+            .base
+            .wrapping_add(world as u64)
+            .wrapping_add(episode.wrapping_mul(plan.n as u64));
+        game.reset(seed, false)?;
+    }
+    game.observe(BLOCKER_ORDER, obs)?;
+    Ok(WorldStep {
+        reward: s.rewards.blocker,
+        terminated: s.terminated,
+        truncated: s.truncated,
+    })
 }
