@@ -4,6 +4,8 @@ use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray1,
     PyReadwriteArray2,
 };
+use std::sync::Mutex;
+
 use pyo3::prelude::*;
 use strategies::env::{BLOCKER_ORDER, Control, OBSERVATION_LEN, TeamRewardConfig};
 use strategies::{Match, StrategyError};
@@ -225,25 +227,21 @@ impl VectorCore {
     }
 }
 
-/// How a step splits the worlds: `threads` contiguous chunks of `chunk` worlds (the last may be
-/// shorter) of `n`, and the seed base of the autoreset.
+/// How a step runs: `n` worlds on `threads` threads, and the seed base of the autoreset.
 #[derive(Clone, Copy)]
 struct Plan {
     n: usize,
     threads: usize,
-    chunk: usize,
     base: u64,
 }
 
 impl VectorCore {
-    /// The split of the next step: at most `threads` chunks of at least [`MIN_WORLDS_PER_THREAD`].
+    /// The threads of the next step: at most `threads`, each with at least [`MIN_WORLDS_PER_THREAD`].
     fn plan(&self) -> Plan {
         let n = self.games.len();
-        let threads = self.threads.min(n / MIN_WORLDS_PER_THREAD).max(1);
         Plan {
             n,
-            threads,
-            chunk: n.div_ceil(threads),
+            threads: self.threads.min(n / MIN_WORLDS_PER_THREAD).max(1),
             base: self.base_seed,
         }
     }
@@ -360,9 +358,21 @@ impl<'a> Rows<'a> {
     }
 }
 
-/// Steps every world, the chunks of `plan` on scoped threads (the first on the calling thread), each
-/// world writing only its own rows, so the outputs do not depend on the thread count. Returns the
-/// error of the lowest-numbered world that failed (the others have stepped).
+/// A run of consecutive worlds, the unit of work of a thread: the index of its first world, the
+/// worlds, their episode counters, controls and output rows.
+type Block<'a> = (
+    usize,
+    &'a mut [Match],
+    &'a mut [u64],
+    &'a [Control],
+    Rows<'a>,
+);
+
+/// Steps every world. With more than one thread the worlds are cut into blocks of [`BLOCK_WORLDS`]
+/// that `plan.threads` threads (the calling one and scoped ones) take from a shared queue until none
+/// is left, so the threads finish together. Each world writes only its own rows and depends only on
+/// its own state, so the outputs do not depend on the thread count or on which thread took a block.
+/// Returns the error of the lowest-numbered world that failed (the others have stepped).
 fn step_all(
     games: &mut [Match],
     episodes: &mut [u64],
@@ -373,41 +383,64 @@ fn step_all(
     if plan.threads == 1 {
         return step_chunk(games, episodes, 0, plan, controls, rows);
     }
-    let mut chunks = Vec::with_capacity(plan.threads);
-    let (mut games, mut episodes, mut controls, mut rows) = (games, episodes, controls, rows);
+    let queue = Mutex::new(blocks(games, episodes, controls, rows).into_iter());
+    let work = || {
+        let mut failed: Option<(usize, StrategyError)> = None;
+        // A poisoned queue (another thread panicked) ends the work; that thread reports it.
+        while let Some((first, g, e, c, r)) = queue.lock().ok().and_then(|mut q| q.next()) {
+            if let Err(error) = step_chunk(g, e, first, plan, c, r) {
+                earliest(&mut failed, (first, error));
+            }
+        }
+        failed
+    };
+    let failed = std::thread::scope(|scope| {
+        let spawned: Vec<_> = (1..plan.threads).map(|_| scope.spawn(work)).collect();
+        let mut failed = work();
+        for handle in spawned {
+            let joined = handle.join().unwrap_or_else(|_| {
+                let panicked = StrategyError::InvalidInput("a stepping thread failed".into());
+                Some((0, panicked))
+            });
+            if let Some(f) = joined {
+                earliest(&mut failed, f);
+            }
+        }
+        failed
+    });
+    failed.map_or(Ok(()), |(_, error)| Err(error))
+}
+
+/// Worlds per block of a threaded step.
+const BLOCK_WORLDS: usize = 8;
+
+/// The worlds cut into [`Block`]s of [`BLOCK_WORLDS`] (the last may be shorter), in world order.
+fn blocks<'a>(
+    mut games: &'a mut [Match],
+    mut episodes: &'a mut [u64],
+    mut controls: &'a [Control],
+    mut rows: Rows<'a>,
+) -> Vec<Block<'a>> {
+    let mut out = Vec::with_capacity(games.len().div_ceil(BLOCK_WORLDS));
     let mut first = 0;
     while !games.is_empty() {
-        let k = plan.chunk.min(games.len());
+        let k = BLOCK_WORLDS.min(games.len());
         let (g, g_rest) = games.split_at_mut(k);
         let (e, e_rest) = episodes.split_at_mut(k);
-        let (c, c_rest) = controls.split_at(k);
+        let (c, c_rest) = controls.split_at(k.min(controls.len()));
         let (r, r_rest) = rows.split(k);
-        chunks.push((first, g, e, c, r));
+        out.push((first, g, e, c, r));
         (games, episodes, controls, rows) = (g_rest, e_rest, c_rest, r_rest);
         first += k;
     }
-    std::thread::scope(|scope| {
-        let mut chunks = chunks.into_iter();
-        let own = chunks.next();
-        let spawned: Vec<_> = chunks
-            .map(|(first, g, e, c, r)| scope.spawn(move || step_chunk(g, e, first, plan, c, r)))
-            .collect();
-        let mut result = own.map_or(Ok(()), |(first, g, e, c, r)| {
-            step_chunk(g, e, first, plan, c, r)
-        });
-        for handle in spawned {
-            let joined = handle.join().unwrap_or_else(|_| {
-                Err(StrategyError::InvalidInput(
-                    "a stepping thread failed".into(),
-                ))
-            });
-            // Chunks are in world order: keep the earliest error.
-            if result.is_ok() {
-                result = joined;
-            }
-        }
-        result
-    })
+    out
+}
+
+/// Keeps in `failed` the failure of the lower world index.
+fn earliest(failed: &mut Option<(usize, StrategyError)>, new: (usize, StrategyError)) {
+    if failed.as_ref().is_none_or(|(world, _)| new.0 < *world) {
+        *failed = Some(new);
+    }
 }
 
 /// Steps worlds `first..first + games.len()` of `plan.n`, resetting those whose trial ends; returns

@@ -46,6 +46,23 @@ def test_thread_count_does_not_change_results():
     assert results[0] == results[1]
 
 
+def test_blocks_of_worlds_over_threads_do_not_change_any_output():
+    # 70 worlds: blocks of 8 do not divide them, and 3 threads share them unevenly.
+    results = []
+    for threads in (1, 2, 3):
+        vec = fishpolo.VectorBlockerEnv(70, max_steps=40, threads=threads)
+        vec.reset(seed=11)
+        rng = np.random.default_rng(5)
+        parts = []
+        for _ in range(90):
+            obs, r, terminated, truncated, infos = vec.step(rng.integers(0, 5, size=70))
+            parts += [obs.ravel(), r, terminated.astype(np.float64), truncated.astype(np.float64)]
+            if "final_obs" in infos:
+                parts += [infos["final_obs"][i] for i in np.flatnonzero(infos["_final_obs"])]
+        results.append(np.concatenate(parts).tobytes())
+    assert results[0] == results[1] == results[2]
+
+
 @pytest.mark.parametrize(
     "action_type, bad",
     [
