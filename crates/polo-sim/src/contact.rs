@@ -230,7 +230,7 @@ impl ContactSolver {
     /// Adds a contact at world point `p` with surface gap `gap` (m), unit normal `n` from `a` to `b`,
     /// and kinematic relative velocity `kinematic` (m/s, b minus a).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn add(
         &mut self,
         a: usize,

@@ -7,6 +7,7 @@ use rand::{RngExt, SeedableRng};
 use crate::arena::Arena;
 use crate::config::{StartRegion, WorldConfig};
 use crate::deflection::DeflectionTable;
+use crate::disturbance::ou_coefficients;
 use crate::error::SimError;
 use crate::fish::{FishBody, FishGeometry, HydroStep};
 use crate::hydro::{FishCoefficients, ThrustCurve};
@@ -46,6 +47,10 @@ pub(crate) struct Model {
     pub inverse_masses: InverseMasses,
     /// `1 / dt` (1/s).
     pub inv_dt: f64,
+    /// Decay and innovation of the water current's and the yaw current's OU step over one control
+    /// period ([`ou_coefficients`]).
+    pub current_ou: (f64, f64),
+    pub yaw_current_ou: (f64, f64),
 }
 
 /// Inverse masses of the contact solver's bodies (see [`Model::inverse_masses`]).
@@ -120,6 +125,10 @@ impl Model {
         let substeps = (config.physics.control_period / config.physics.dt).round() as u32;
         let inverse_masses = InverseMasses::new(&coefficients, &config.disk);
         let inv_dt = 1.0 / dt;
+        let d = &config.disturbance;
+        let period = config.physics.control_period;
+        let current_ou = ou_coefficients(d.current_std, d.correlation_time, period);
+        let yaw_current_ou = ou_coefficients(d.yaw_current_std, d.correlation_time, period);
         let mut model = Model {
             config,
             table,
@@ -138,6 +147,8 @@ impl Model {
             reject_limits,
             inverse_masses,
             inv_dt,
+            current_ou,
+            yaw_current_ou,
         };
         model.fallback_start = model.sample_start(0).ok_or(SimError::Overlap {
             a: "start regions",

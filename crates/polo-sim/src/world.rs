@@ -11,7 +11,7 @@ use crate::command::FishCommand;
 use crate::config::WorldConfig;
 use crate::contact::{ContactSolver, DISK};
 use crate::disk::DiskBody;
-use crate::disturbance::{observe, ou_coefficients, ou_stationary, ou_step};
+use crate::disturbance::{observe, ou_stationary, ou_step};
 use crate::error::SimError;
 use crate::event::{Event, EventFlags};
 use crate::fish::{FishBody, FishGeometry};
@@ -392,10 +392,9 @@ impl World {
     /// Samples the water currents for the coming control period (an Ornstein-Uhlenbeck step).
     fn update_currents(&mut self) {
         let d = self.model.config.disturbance;
-        let period = self.model.config.physics.control_period;
         let rng = &mut self.state.disturbance_rng;
         if d.current_std > 0.0 {
-            let (decay, kick) = ou_coefficients(d.current_std, d.correlation_time, period);
+            let (decay, kick) = self.model.current_ou;
             for f in &mut self.state.fish {
                 f.current = Vec2::new(
                     ou_step(f.current.x, decay, kick, rng),
@@ -409,7 +408,7 @@ impl World {
             );
         }
         if d.yaw_current_std > 0.0 {
-            let (decay, kick) = ou_coefficients(d.yaw_current_std, d.correlation_time, period);
+            let (decay, kick) = self.model.yaw_current_ou;
             for f in &mut self.state.fish {
                 f.yaw_current = ou_step(f.yaw_current, decay, kick, rng);
             }

@@ -17,7 +17,12 @@ pub fn wrap_angle(angle: f64) -> f64 {
     if !angle.is_finite() {
         return angle;
     }
-    let mut a = angle % TAU;
+    // `%` (an fmod call) returns an angle already within one turn unchanged, bit for bit.
+    let mut a = if angle.abs() < TAU {
+        angle
+    } else {
+        angle % TAU
+    };
     if a <= -PI {
         a += TAU;
     } else if a > PI {
