@@ -399,7 +399,7 @@ fn step_all(
         let mut failed = work();
         for handle in spawned {
             let joined = handle.join().unwrap_or_else(|_| {
-                let panicked = StrategyError::InvalidInput("a stepping thread failed".into());
+                let panicked = StrategyError::WorkerPanicked { task: "stepping" };
                 Some((0, panicked))
             });
             if let Some(f) = joined {

@@ -353,10 +353,6 @@ pub enum StrategyError {
     /// An internal invariant does not hold (a bug, not bad input).
     #[error("internal error: {0}")]
     Internal(&'static str),
-    /// Free-form input error of the Python vector environment's worker threads; this crate builds
-    /// [`StrategyError::WorkerPanicked`] instead.
-    #[error("invalid input: {0}")]
-    InvalidInput(String),
 }
 
 /// Why a training run folder cannot be used; the `Display` text is the reason shown to the user.
