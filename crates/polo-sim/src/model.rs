@@ -73,31 +73,37 @@ impl InverseMasses {
     }
 }
 
+/// Validates `config` and builds its gait table, which must have the levels `FishCommand` addresses.
+fn checked_gait_table(config: &WorldConfig) -> Result<fishbody::GaitTable, SimError> {
+    config.validate()?;
+    config.robot.validate()?;
+    if config.robot.link_count() != 3 {
+        return Err(SimError::UnsupportedLinkCount {
+            links: config.robot.link_count(),
+        });
+    }
+    let table = fishbody::GaitTable::new(&config.robot, &config.gait)?;
+    if table.speed_levels() < 16 {
+        return Err(SimError::TooFewLevels {
+            what: "speed levels",
+            needed: 16,
+            got: table.speed_levels(),
+        });
+    }
+    if table.turn_levels() < 15 {
+        return Err(SimError::TooFewLevels {
+            what: "turn levels",
+            needed: 15,
+            got: table.turn_levels(),
+        });
+    }
+    Ok(table)
+}
+
 impl Model {
     /// Validates `config` and derives everything a world needs from it.
     pub fn build(config: WorldConfig) -> Result<Model, SimError> {
-        config.validate()?;
-        config.robot.validate()?;
-        if config.robot.link_count() != 3 {
-            return Err(SimError::UnsupportedLinkCount {
-                links: config.robot.link_count(),
-            });
-        }
-        let table = fishbody::GaitTable::new(&config.robot, &config.gait)?;
-        if table.speed_levels() < 16 {
-            return Err(SimError::TooFewLevels {
-                what: "speed levels",
-                needed: 16,
-                got: table.speed_levels(),
-            });
-        }
-        if table.turn_levels() < 15 {
-            return Err(SimError::TooFewLevels {
-                what: "turn levels",
-                needed: 15,
-                got: table.turn_levels(),
-            });
-        }
+        let table = checked_gait_table(&config)?;
         let coefficients = FishCoefficients::calibrate(&config, &table)?;
         let geometry = FishGeometry::new(&config);
         let tail = TailKinematics::new(&table, &geometry);
