@@ -189,3 +189,46 @@ fn support_mode_plays_the_attacker_when_the_defender_is_far() {
         plain.act(&near, &mut rng).unwrap()
     );
 }
+
+#[test]
+fn probe_pairs_every_member_with_the_first_on_the_same_seeds() {
+    use strategies::study::probe;
+    let game = GameConfig::default();
+    let base = InterceptorVariant::default();
+    let family = vec![
+        ("interceptor".to_string(), base),
+        (
+            "standoff 0.25 m".to_string(),
+            InterceptorVariant {
+                standoff: 0.25,
+                ..base
+            },
+        ),
+    ];
+    let seeds = 1_000_000..1_000_006;
+    let named = std::cell::RefCell::new(Vec::new());
+    let rows = probe(&game, &family, seeds.clone(), 2, &|name| {
+        named.borrow_mut().push(name.to_string())
+    })
+    .unwrap();
+    assert_eq!(*named.borrow(), ["interceptor", "standoff 0.25 m"]);
+    assert_eq!(rows.len(), 2);
+    // The reference against itself: no discordant seed.
+    assert_eq!(
+        rows[0].vs_interceptor.first_only + rows[0].vs_interceptor.second_only,
+        0
+    );
+    assert_eq!(rows[0].row.wins, rows[0].vs_interceptor.both);
+    // The second member's row and pairing agree with playing it directly.
+    let direct = play_brains(&game, seeds, 1, &|| {
+        Ok(Box::new(VariantBlocker::new(family[1].1, &game)?))
+    })
+    .unwrap();
+    let wins = direct.iter().filter(|r| r.won()).count() as u64;
+    assert_eq!(rows[1].row.wins, wins);
+    assert_eq!(
+        rows[1].vs_interceptor.both + rows[1].vs_interceptor.first_only,
+        wins
+    );
+    assert!(probe(&game, &[], 0..3, 1, &|_| {}).is_err());
+}
