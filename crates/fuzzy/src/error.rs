@@ -88,9 +88,61 @@ pub enum FuzzyError {
         /// What is wrong.
         message: String,
     },
+    /// A MATLAB Fuzzy Logic Toolbox `.fis` text could not be read ([`fis`](crate::fis)).
+    #[error("FIS line {line}, column {column}: {message}")]
+    Fis {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// An IEC 61131-7 Fuzzy Control Language `.fcl` text could not be read ([`fcl`](crate::fcl)).
+    #[error("FCL line {line}, column {column}: {message}")]
+    Fcl {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 impl FuzzyError {
+    /// An [`Fll`](Self::Fll) error (the shared parts of every importer give those) as a FIS error.
+    pub(crate) fn into_fis(self) -> Self {
+        match self {
+            Self::Fll {
+                line,
+                column,
+                message,
+            } => Self::Fis {
+                line,
+                column,
+                message,
+            },
+            other => other,
+        }
+    }
+
+    /// An [`Fll`](Self::Fll) error as an FCL error.
+    pub(crate) fn into_fcl(self) -> Self {
+        match self {
+            Self::Fll {
+                line,
+                column,
+                message,
+            } => Self::Fcl {
+                line,
+                column,
+                message,
+            },
+            other => other,
+        }
+    }
+
     pub(crate) fn invalid(what: &str, reason: impl Into<String>) -> Self {
         Self::InvalidParameters {
             what: what.to_owned(),

@@ -22,7 +22,8 @@
 //! [`engine::Engine`] uses adaptive quadrature instead).
 //!
 //! FLL: [`fll::import_engine`] reads any fuzzylite 6 engine; [`fll::import`] and [`fll::export`] read and
-//! write the Mamdani subset as a [`MamdaniSystem`].
+//! write the Mamdani subset as a [`MamdaniSystem`]. [`fis::import_engine`] and [`fcl::import_engine`] read
+//! MATLAB `.fis` and IEC 61131-7 `.fcl` files into the same [`engine::Engine`], as fuzzylite reads them.
 //!
 //! No rule fired: every evaluation returns the output's configured default, or `None`; never NaN.
 //!
@@ -75,6 +76,8 @@ mod circular;
 pub mod engine;
 mod error;
 mod exact;
+pub mod fcl;
+pub mod fis;
 pub mod fll;
 mod mamdani;
 mod membership;
@@ -85,6 +88,7 @@ mod product_rule_base;
 mod rule;
 mod ruspini;
 mod settings;
+mod span;
 pub mod tolerance;
 mod variable;
 

@@ -2,8 +2,8 @@
 //! `accumulation`, `lock-valid` and implication-valued `activation`).
 
 use crate::engine::{
-    Activation, Comparison, Engine, EngineDefuzzifier, EngineInput, EngineOutput, IntegralMode,
-    RuleBlock, Source, WeightedType,
+    Activation, Comparison, Engine, EngineDefuzzifier, EngineInput, EngineOutput, EngineRule,
+    IntegralMode, RuleBlock, Source, WeightedType,
 };
 use crate::error::FuzzyError;
 use crate::norms::{SNorm, TNorm};
@@ -38,32 +38,64 @@ pub enum BadRules {
     Skip,
 }
 
+/// A variable read but not yet built (every importer, FLL, FIS and FCL, fills these and
+/// [`Doc::build`] makes the engine).
 #[derive(Debug)]
-struct VarDecl {
-    name: String,
-    pos: Pos,
-    range: Option<(f64, f64)>,
-    enabled: bool,
-    lock_range: bool,
-    terms: Vec<TermDecl>,
-    aggregation: Option<SNorm>,
-    defuzzifier: Option<(EngineDefuzzifier, Pos)>,
-    default: Option<f64>,
-    lock_previous: bool,
+pub(crate) struct VarDecl {
+    pub name: String,
+    pub pos: Pos,
+    pub range: Option<(f64, f64)>,
+    pub enabled: bool,
+    pub lock_range: bool,
+    pub terms: Vec<TermDecl>,
+    pub aggregation: Option<SNorm>,
+    pub defuzzifier: Option<(EngineDefuzzifier, Pos)>,
+    pub default: Option<f64>,
+    pub lock_previous: bool,
 }
 
+/// A rule read but not yet built: FLL rule text (parsed once every name is known) or a rule an importer
+/// built itself (an `Err` is a rule fuzzylite would leave unloaded, handled by [`BadRules`]).
 #[derive(Debug)]
-struct BlockDecl {
-    block: RuleBlock,
-    rules: Vec<(String, usize, usize)>,
+pub(crate) enum RuleDecl {
+    Text {
+        text: String,
+        line: usize,
+        col: usize,
+    },
+    Built(Result<EngineRule, FuzzyError>),
 }
 
+/// A rule block read but not yet built.
+#[derive(Debug)]
+pub(crate) struct BlockDecl {
+    pub block: RuleBlock,
+    pub rules: Vec<RuleDecl>,
+}
+
+/// An engine read but not yet built.
 #[derive(Default)]
-struct Doc {
-    name: String,
-    inputs: Vec<VarDecl>,
-    outputs: Vec<VarDecl>,
-    blocks: Vec<BlockDecl>,
+pub(crate) struct Doc {
+    pub name: String,
+    pub inputs: Vec<VarDecl>,
+    pub outputs: Vec<VarDecl>,
+    pub blocks: Vec<BlockDecl>,
+}
+
+/// An empty, enabled rule block with no operators and the `General` activation, as fuzzylite starts one.
+pub(crate) fn block_decl(name: &str) -> BlockDecl {
+    BlockDecl {
+        block: RuleBlock {
+            name: name.to_owned(),
+            enabled: true,
+            conjunction: None,
+            disjunction: None,
+            implication: None,
+            activation: Activation::General,
+            rules: Vec::new(),
+        },
+        rules: Vec::new(),
+    }
 }
 
 enum Section {
@@ -87,7 +119,8 @@ pub fn import_engine(text: &str, options: EngineImportOptions) -> Result<Engine,
     doc.build(options)
 }
 
-fn var_decl(name: String, pos: Pos) -> VarDecl {
+/// A variable with fuzzylite's defaults (enabled, no lock, no range, terms or defuzzifier).
+pub(crate) fn var_decl(name: String, pos: Pos) -> VarDecl {
     VarDecl {
         name,
         pos,
@@ -122,18 +155,7 @@ impl Doc {
                 Section::Output
             }
             "RuleBlock" => {
-                self.blocks.push(BlockDecl {
-                    block: RuleBlock {
-                        name: st.rest.to_owned(),
-                        enabled: true,
-                        conjunction: None,
-                        disjunction: None,
-                        implication: None,
-                        activation: Activation::General,
-                        rules: Vec::new(),
-                    },
-                    rules: Vec::new(),
-                });
+                self.blocks.push(block_decl(st.rest));
                 Section::Block
             }
             _ => {
@@ -154,7 +176,8 @@ impl Doc {
         })
     }
 
-    fn build(self, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
+    /// The engine: terms, rules (by `options.bad_rules`) and the engine's own checks.
+    pub(crate) fn build(self, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
         let resolve = |name: &str| {
             if let Some(i) = self.inputs.iter().position(|v| v.name == name) {
                 return Some(Source::Input(i));
@@ -191,13 +214,16 @@ impl Doc {
                 .collect(),
         };
         let mut blocks = Vec::new();
-        for b in &self.blocks {
-            let mut block = b.block.clone();
-            for (text, line, col) in &b.rules {
-                match (
-                    parse_engine_rule(text, *line, *col, &names),
-                    options.bad_rules,
-                ) {
+        for b in self.blocks {
+            let mut block = b.block;
+            for decl in b.rules {
+                let rule = match decl {
+                    RuleDecl::Text { text, line, col } => {
+                        parse_engine_rule(&text, line, col, &names)
+                    }
+                    RuleDecl::Built(rule) => rule,
+                };
+                match (rule, options.bad_rules) {
                     (Ok(rule), _) => block.rules.push(rule),
                     (Err(_), BadRules::Skip) => {}
                     (Err(e), BadRules::Error) => return Err(e),
@@ -372,7 +398,7 @@ fn defuzzifier(st: &Statement<'_>) -> Result<EngineDefuzzifier, FuzzyError> {
         ));
     }
     let arg = st.value.get(1);
-    let weighted = || -> Result<WeightedType, FuzzyError> {
+    let weighted_type = || -> Result<WeightedType, FuzzyError> {
         Ok(match arg.map(|t| t.text) {
             None | Some("Automatic") => WeightedType::Automatic,
             Some("TakagiSugeno") => WeightedType::TakagiSugeno,
@@ -386,25 +412,34 @@ fn defuzzifier(st: &Statement<'_>) -> Result<EngineDefuzzifier, FuzzyError> {
             }
         })
     };
-    Ok(match kind.text {
-        "Centroid" => EngineDefuzzifier::Centroid {
-            resolution: resolution(line, arg)?,
-        },
-        "Bisector" => EngineDefuzzifier::Bisector {
-            resolution: resolution(line, arg)?,
-        },
-        "LargestOfMaximum" => EngineDefuzzifier::LargestOfMaximum {
-            resolution: resolution(line, arg)?,
-        },
-        "MeanOfMaximum" => EngineDefuzzifier::MeanOfMaximum {
-            resolution: resolution(line, arg)?,
-        },
-        "SmallestOfMaximum" => EngineDefuzzifier::SmallestOfMaximum {
-            resolution: resolution(line, arg)?,
-        },
-        "WeightedAverage" => EngineDefuzzifier::WeightedAverage(weighted()?),
-        "WeightedSum" => EngineDefuzzifier::WeightedSum(weighted()?),
-        s => return Err(err(line, kind.col, format!("unknown defuzzifier `{s}`"))),
+    let unknown = || {
+        err(
+            line,
+            kind.col,
+            format!("unknown defuzzifier `{}`", kind.text),
+        )
+    };
+    match defuzzifier_named(kind.text, 0).ok_or_else(unknown)? {
+        EngineDefuzzifier::WeightedAverage(_) => {
+            Ok(EngineDefuzzifier::WeightedAverage(weighted_type()?))
+        }
+        EngineDefuzzifier::WeightedSum(_) => Ok(EngineDefuzzifier::WeightedSum(weighted_type()?)),
+        _ => defuzzifier_named(kind.text, resolution(line, arg)?).ok_or_else(unknown),
+    }
+}
+
+/// The defuzzifier fuzzylite names `name` (its class name) at `resolution` samples; weighted ones are
+/// `Automatic`. Every importer maps its own names to these.
+pub(crate) fn defuzzifier_named(name: &str, resolution: usize) -> Option<EngineDefuzzifier> {
+    Some(match name {
+        "Centroid" => EngineDefuzzifier::Centroid { resolution },
+        "Bisector" => EngineDefuzzifier::Bisector { resolution },
+        "LargestOfMaximum" => EngineDefuzzifier::LargestOfMaximum { resolution },
+        "MeanOfMaximum" => EngineDefuzzifier::MeanOfMaximum { resolution },
+        "SmallestOfMaximum" => EngineDefuzzifier::SmallestOfMaximum { resolution },
+        "WeightedAverage" => EngineDefuzzifier::WeightedAverage(WeightedType::Automatic),
+        "WeightedSum" => EngineDefuzzifier::WeightedSum(WeightedType::Automatic),
+        _ => return None,
     })
 }
 
@@ -417,7 +452,11 @@ fn block_statement(decl: &mut BlockDecl, st: &Statement<'_>) -> Result<(), Fuzzy
         "disjunction" => block.disjunction = snorm(line, one(st)?)?,
         "implication" => block.implication = tnorm(line, one(st)?)?,
         "activation" => activation(block, st)?,
-        "rule" | "Rule" => decl.rules.push((st.rest.to_owned(), line, st.rest_col)),
+        "rule" | "Rule" => decl.rules.push(RuleDecl::Text {
+            text: st.rest.to_owned(),
+            line,
+            col: st.rest_col,
+        }),
         key => {
             return Err(err(
                 line,

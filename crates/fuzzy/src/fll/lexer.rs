@@ -6,12 +6,12 @@ use super::{KEYWORDS, is_identifier};
 
 /// A word of a line with its 1-based column.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Tok<'a> {
+pub(crate) struct Tok<'a> {
     pub text: &'a str,
     pub col: usize,
 }
 
-pub(super) fn err(line: usize, column: usize, message: impl Into<String>) -> FuzzyError {
+pub(crate) fn err(line: usize, column: usize, message: impl Into<String>) -> FuzzyError {
     FuzzyError::Fll {
         line,
         column,
@@ -19,7 +19,7 @@ pub(super) fn err(line: usize, column: usize, message: impl Into<String>) -> Fuz
     }
 }
 
-pub(super) fn tokens(s: &str, offset: usize) -> Vec<Tok<'_>> {
+pub(crate) fn tokens(s: &str, offset: usize) -> Vec<Tok<'_>> {
     let mut out = Vec::new();
     let mut start = None;
     for (i, c) in s.char_indices() {
@@ -43,7 +43,7 @@ pub(super) fn tokens(s: &str, offset: usize) -> Vec<Tok<'_>> {
     out
 }
 
-pub(super) fn number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> {
+pub(crate) fn number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> {
     let v = match t.text {
         "nan" | "NaN" => f64::NAN,
         "inf" | "+inf" => f64::INFINITY,
@@ -56,7 +56,7 @@ pub(super) fn number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> {
 }
 
 /// A defuzzifier's resolution: a whole number of samples in [1, 1e9].
-pub(super) fn resolution_number(line: usize, t: Tok<'_>) -> Result<usize, FuzzyError> {
+pub(crate) fn resolution_number(line: usize, t: Tok<'_>) -> Result<usize, FuzzyError> {
     let r = finite_number(line, t)?;
     if r < 1.0 || r.fract() != 0.0 || r > 1e9 {
         return Err(err(
@@ -68,7 +68,7 @@ pub(super) fn resolution_number(line: usize, t: Tok<'_>) -> Result<usize, FuzzyE
     Ok(r as usize)
 }
 
-pub(super) fn finite_number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> {
+pub(crate) fn finite_number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> {
     let v = number(line, t)?;
     if v.is_finite() {
         Ok(v)
@@ -81,7 +81,7 @@ pub(super) fn finite_number(line: usize, t: Tok<'_>) -> Result<f64, FuzzyError> 
     }
 }
 
-pub(super) fn boolean(line: usize, t: Tok<'_>) -> Result<bool, FuzzyError> {
+pub(crate) fn boolean(line: usize, t: Tok<'_>) -> Result<bool, FuzzyError> {
     match t.text {
         "true" => Ok(true),
         "false" => Ok(false),
@@ -95,12 +95,12 @@ pub(super) fn boolean(line: usize, t: Tok<'_>) -> Result<bool, FuzzyError> {
 
 /// Where a statement came from, for errors reported after parsing.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Pos {
+pub(crate) struct Pos {
     pub line: usize,
     pub col: usize,
 }
 
-pub(super) fn identifier(line: usize, value: &[Tok<'_>], what: &str) -> Result<String, FuzzyError> {
+pub(crate) fn identifier(line: usize, value: &[Tok<'_>], what: &str) -> Result<String, FuzzyError> {
     match value {
         [t] if is_identifier(t.text) && !KEYWORDS.contains(&t.text) => Ok(t.text.to_owned()),
         [t, ..] => Err(err(
@@ -112,7 +112,7 @@ pub(super) fn identifier(line: usize, value: &[Tok<'_>], what: &str) -> Result<S
     }
 }
 
-pub(super) fn exactly<'a, const N: usize>(
+pub(crate) fn exactly<'a, const N: usize>(
     line: usize,
     key: &str,
     value: &[Tok<'a>],
@@ -129,7 +129,7 @@ pub(super) fn exactly<'a, const N: usize>(
 }
 
 /// Checks an `enabled:` statement: only enabled variables and blocks are supported.
-pub(super) fn require_enabled(
+pub(crate) fn require_enabled(
     line: usize,
     key: &str,
     value: &[Tok<'_>],
@@ -146,7 +146,7 @@ pub(super) fn require_enabled(
 
 /// One `key: value` line: the key, the value's words and text, and where each starts.
 #[derive(Debug, Clone)]
-pub(super) struct Statement<'a> {
+pub(crate) struct Statement<'a> {
     /// The key, trimmed.
     pub key: &'a str,
     /// Line and column of the key.
@@ -162,7 +162,7 @@ pub(super) struct Statement<'a> {
 }
 
 /// Splits line `line` (1-based) into a statement; `None` for blank and comment-only lines.
-pub(super) fn statement(line: usize, raw: &str) -> Option<Result<Statement<'_>, FuzzyError>> {
+pub(crate) fn statement(line: usize, raw: &str) -> Option<Result<Statement<'_>, FuzzyError>> {
     let (content, comment) = match raw.find('#') {
         Some(h) => (&raw[..h], raw[h + 1..].trim()),
         None => (raw, ""),

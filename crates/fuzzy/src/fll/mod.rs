@@ -29,14 +29,14 @@
 //! `# sampled`, which fuzzylite ignores and [`import`] honours, so round trips are lossless in either mode.
 
 mod builder;
-mod engine_import;
+pub(crate) mod engine_import;
 mod export;
-mod lexer;
+pub(crate) mod lexer;
 mod parser;
 mod rule_tree;
 mod rule_words;
 mod rules;
-mod shapes;
+pub(crate) mod shapes;
 
 pub use engine_import::{BadRules, EngineImportOptions, import_engine};
 pub use export::export;

@@ -104,7 +104,7 @@ fn four_parameter_shape(kind: &str, p: &[f64]) -> Shape {
 
 /// A term statement read but not yet built: `Function` formulas need every variable's name first.
 #[derive(Debug, Clone)]
-pub(super) struct TermDecl {
+pub(crate) struct TermDecl {
     pub name: String,
     pub kind: String,
     pub kind_col: usize,
@@ -115,7 +115,7 @@ pub(super) struct TermDecl {
 }
 
 /// Reads `NAME Kind parameters...`; `rest`/`rest_col` are the whole value and its column.
-pub(super) fn term_decl(
+pub(crate) fn term_decl(
     line: usize,
     value: &[Tok<'_>],
     rest: &str,

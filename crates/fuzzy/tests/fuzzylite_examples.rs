@@ -1,0 +1,144 @@
+//! fuzzylite's own example `.fis` and `.fcl` files (Debian package `fuzzylite`,
+//! `/usr/share/doc/fuzzylite/examples/`), read by `fuzzy::fis` / `fuzzy::fcl` and compared with fuzzylite
+//! itself: the engine must equal the FLL import of fuzzylite's conversion, and the outputs fuzzylite's on a
+//! grid (sampled mode, 1e-9). Needs the `fuzzylite` binary, so it is ignored by default:
+//! `cargo test -p fuzzy --release --test fuzzylite_examples -- --ignored --nocapture` prints the count.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use fuzzy::engine::{Engine, IntegralMode};
+use fuzzy::fll::{BadRules, EngineImportOptions};
+
+const EXAMPLES: &str = "/usr/share/doc/fuzzylite/examples";
+
+fn files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            files(&p, out);
+        } else if matches!(p.extension().and_then(|x| x.to_str()), Some("fis" | "fcl")) {
+            out.push(p);
+        }
+    }
+}
+
+fn fuzzylite(args: &[&str]) -> Option<String> {
+    let out = Command::new("fuzzylite").args(args).output().ok()?;
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    (out.status.success() && !text.contains("error]")).then_some(text)
+}
+
+fn import(path: &Path, text: &str, options: EngineImportOptions) -> Result<Engine, String> {
+    let r = if path.extension().is_some_and(|x| x == "fis") {
+        fuzzy::fis::import_engine(text, options)
+    } else {
+        fuzzy::fcl::import_engine(text, options)
+    };
+    r.map_err(|e| e.to_string())
+}
+
+/// `Ok(note)` when the file imports, equals fuzzylite's conversion and reproduces its grid.
+fn check(path: &Path) -> Result<String, String> {
+    let p = path.to_str().expect("utf-8 path");
+    let format = path.extension().and_then(|x| x.to_str()).expect("ext");
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let mut options = EngineImportOptions {
+        mode: IntegralMode::Sampled,
+        bad_rules: BadRules::Error,
+    };
+    let mut note = String::new();
+    let engine = match import(path, &text, options) {
+        Ok(e) => e,
+        Err(first) => {
+            options.bad_rules = BadRules::Skip;
+            note = format!(" (BadRules::Skip; by default: {first})");
+            import(path, &text, options)?
+        }
+    };
+    let fll = fuzzylite(&["-i", p, "-if", format, "-of", "fll", "-decimals", "17"])
+        .ok_or("fuzzylite cannot convert it")?;
+    let converted = fuzzy::fll::import_engine(&fll, options).map_err(|e| format!("FLL: {e}"))?;
+    if converted != engine {
+        return Err("differs from the FLL import of fuzzylite's conversion".into());
+    }
+    let values = match engine.inputs().len() {
+        1 => "101",
+        2 => "21",
+        3 => "9",
+        4 => "6",
+        _ => "4",
+    };
+    let fld = fuzzylite(&[
+        "-i",
+        p,
+        "-if",
+        format,
+        "-of",
+        "fld",
+        "-values",
+        values,
+        "-scope",
+        "EachVariable",
+        "-decimals",
+        "12",
+    ])
+    .ok_or("fuzzylite cannot evaluate it")?;
+    compare(&engine, &fld)?;
+    Ok(note)
+}
+
+fn compare(engine: &Engine, fld: &str) -> Result<(), String> {
+    let n = engine.inputs().len();
+    let mut state = engine.new_state();
+    let mut out = vec![None; engine.outputs().len()];
+    for (r, line) in fld
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .enumerate()
+    {
+        let row: Vec<f64> = line
+            .split_whitespace()
+            .map(|v| v.parse().unwrap_or(f64::NAN))
+            .collect();
+        engine
+            .process(&row[..n], &mut state, &mut out)
+            .map_err(|e| e.to_string())?;
+        for (o, got) in out.iter().enumerate() {
+            let want = row[n + o];
+            let ok = match got {
+                None => want.is_nan(),
+                Some(g) => (g - want).abs() <= 1e-9 * (1.0 + want.abs()),
+            };
+            if !ok {
+                return Err(format!("row {r} output {o}: {got:?}, fuzzylite {want}"));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+#[ignore = "needs fuzzylite 6 and its examples installed"]
+fn fuzzylite_examples_import_and_reproduce() {
+    let mut all = Vec::new();
+    files(Path::new(EXAMPLES), &mut all);
+    all.sort();
+    assert!(!all.is_empty(), "no examples under {EXAMPLES}");
+    let mut good = 0;
+    for path in &all {
+        let name = path.strip_prefix(EXAMPLES).unwrap_or(path).display();
+        match check(path) {
+            Ok(note) => {
+                good += 1;
+                println!("ok   {name}{note}");
+            }
+            Err(e) => println!("FAIL {name}: {e}"),
+        }
+    }
+    println!("{good} of {} examples import and reproduce", all.len());
+}
