@@ -9,7 +9,7 @@
 //! - `FUNCTION_BLOCK name` ... `END_FUNCTION_BLOCK`; `VAR_INPUT` / `VAR_OUTPUT` ... `END_VAR` declare the
 //!   variables (`name : REAL`), in that order.
 //! - `FUZZIFY name` / `DEFUZZIFY name` ... `END_FUZZIFY` / `END_DEFUZZIFY`: `RANGE := (min .. max)`,
-//!   `TERM name := ...` (a points list `(x, y) (x, y) ...` is a `Discrete`, a lone number a `Constant`,
+//!   `TERM name := ...` (a points list `(x, y) (x, y) ... [height]` is a `Discrete`, a lone number a `Constant`,
 //!   otherwise a fuzzylite term kind and its parameters, e.g. `Triangle 0 0.5 1`, `Function x + 1`; a formula loses its white space, as in fuzzylite),
 //!   fuzzylite's `ENABLED : TRUE|FALSE`; outputs also `METHOD : COG|COA|MM|RM|LM|COGS|COGSS` (or a
 //!   fuzzylite defuzzifier name; 100 samples), `ACCU : MAX|ASUM|BSUM|DSUM|ESUM|HSUM|NMAX|NSUM` (or an
@@ -29,7 +29,7 @@ use crate::fll::EngineImportOptions;
 use crate::fll::engine_import::{
     BlockDecl, Doc, RuleDecl, VarDecl, block_decl, defuzzifier_named, var_decl,
 };
-use crate::fll::lexer::Pos;
+use crate::fll::lexer::{Pos, number, tokens};
 use crate::fll::shapes::TermDecl;
 use crate::norms::{SNorm, TNorm};
 use crate::span::Span;
@@ -295,27 +295,18 @@ fn term(name: Span<'_>, value: Span<'_>) -> Result<TermDecl, FuzzyError> {
     Ok(decl)
 }
 
-/// `(x, y) (x, y) ...` as `x y x y ...`.
+/// `(x, y) (x, y) ...` as `x y x y ...`: as fuzzylite, every number of the text in order, parentheses and
+/// commas aside (an odd last number is the height).
 fn points(value: Span<'_>) -> Result<Vec<f64>, FuzzyError> {
-    let mut out = Vec::new();
-    let mut rest = value;
-    while !rest.text.is_empty() {
-        let close = rest
-            .text
-            .find(')')
-            .ok_or_else(|| rest.error("expected a point `(x, y)`"))?;
-        let point = rest
-            .until(close + 1)
-            .inside('(', ')')
-            .ok_or_else(|| rest.error("expected a point `(x, y)`"))?;
-        let (x, y) = point
-            .split_once(',')
-            .ok_or_else(|| point.error("expected a point `(x, y)`"))?;
-        out.push(x.finite()?);
-        out.push(y.finite()?);
-        rest = rest.from(close + 1).trim();
-    }
-    Ok(out)
+    let cleaned: String = value
+        .text
+        .chars()
+        .map(|c| if matches!(c, '(' | ')' | ',') { ' ' } else { c })
+        .collect();
+    tokens(&cleaned, value.col - 1)
+        .into_iter()
+        .map(|t| number(value.line, t))
+        .collect()
 }
 
 fn method(value: Span<'_>) -> Result<crate::engine::EngineDefuzzifier, FuzzyError> {

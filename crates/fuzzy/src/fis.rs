@@ -23,7 +23,10 @@
 //!   `0` (no proposition), fuzzylite's hedge fractions (`.01` seldom, `.05` somewhat, `.2` very,
 //!   `.3` extremely, `.4` very very, `.99` any) and connective `1` (and) or `2` (or).
 //!
-//! A rule with no proposition left (every input code 0) or no conclusion is one fuzzylite keeps unloaded:
+//! Comments: `#` to the end of any line, `%` to the end of a rule line or a whole line, as fuzzylite.
+//!
+//! A rule with no proposition left (every input code 0), no conclusion, or a code that fuzzylite writes as
+//! no proposition (a hedge without a term, a term after `any`) is one fuzzylite keeps unloaded:
 //! [`BadRules`](crate::fll::BadRules) decides. Everything else that is malformed is a
 //! [`FuzzyError::Fis`] with the line and column.
 
@@ -70,8 +73,15 @@ fn read(text: &str) -> Result<Doc, FuzzyError> {
     let mut fis = Fis::default();
     let mut section = Section::None;
     for (i, raw) in text.lines().enumerate() {
-        let s = Span::line(raw, i + 1).trim();
-        if s.text.is_empty() || s.text.starts_with('%') || s.text.starts_with('#') {
+        // As fuzzylite: `#` starts a comment anywhere, `%` at the start of a line or in a rule.
+        let mut s = Span::line(raw, i + 1);
+        for (mark, applies) in [('#', true), ('%', section == Section::Rules)] {
+            if let (Some((before, _)), true) = (s.split_once(mark), applies) {
+                s = before;
+            }
+        }
+        let s = s.trim();
+        if s.text.is_empty() || s.text.starts_with('%') {
             continue;
         }
         if s.text.starts_with('[') {
@@ -422,8 +432,13 @@ const HEDGES: &[(f64, &[Hedge])] = &[
     (0.99, &[Hedge::Any]),
 ];
 
-/// `None` for code 0; otherwise the hedges and the term (none for `any`).
+/// `None` for code 0; otherwise what fuzzylite writes for the code: `not` when negative, the fraction's
+/// hedges, and the term when the integer part is not 0 (whether that reads as a proposition is
+/// [`build_rule`]'s question).
 fn code(value: f64, terms: usize, at: Span<'_>) -> Result<Option<Coded>, FuzzyError> {
+    if value == 0.0 {
+        return Ok(None);
+    }
     let a = value.abs();
     let index = a.floor();
     let fraction = a - index;
@@ -438,12 +453,6 @@ fn code(value: f64, terms: usize, at: Span<'_>) -> Result<Option<Coded>, FuzzyEr
             .find(|(f, _)| is_eq(*f, fraction))
             .ok_or_else(|| at.error(format!("no hedge is coded by the fraction {fraction:.3}")))?;
         hedges.extend_from_slice(h);
-        if h[0] == Hedge::Any {
-            return Ok(Some((hedges, None)));
-        }
-    }
-    if index == 0.0 {
-        return Ok(None);
     }
     if index > terms as f64 {
         return Err(at.error(format!(
@@ -451,7 +460,23 @@ fn code(value: f64, terms: usize, at: Span<'_>) -> Result<Option<Coded>, FuzzyEr
             at.text
         )));
     }
-    Ok(Some((hedges, Some(index as usize - 1))))
+    Ok(Some((hedges, (index >= 1.0).then(|| index as usize - 1))))
+}
+
+/// Input `v`'s proposition as FLL reads what fuzzylite writes: `any` ends it, otherwise it needs a term.
+fn proposition(s: Span<'_>, (v, hedges, term): Code) -> Result<Antecedent, FuzzyError> {
+    let readable = match hedges.iter().position(|h| *h == Hedge::Any) {
+        Some(i) => i + 1 == hedges.len() && term.is_none(),
+        None => term.is_some(),
+    };
+    if !readable {
+        return Err(s.error(format!("input {} is coded as no proposition", v + 1)));
+    }
+    Ok(Antecedent::Proposition(Proposition {
+        variable: VariableRef::Input(v),
+        hedges,
+        term,
+    }))
 }
 
 fn build_rule(
@@ -465,12 +490,8 @@ fn build_rule(
         return Err(s.error("the weight must be finite"));
     }
     let mut antecedent: Option<Antecedent> = None;
-    for (v, hedges, term) in ins {
-        let p = Antecedent::Proposition(Proposition {
-            variable: VariableRef::Input(v),
-            hedges,
-            term,
-        });
+    for c in ins {
+        let p = proposition(s, c)?;
         antecedent = Some(match antecedent {
             None => p,
             Some(a) if or => Antecedent::Or(Box::new(a), Box::new(p)),
@@ -481,7 +502,8 @@ fn build_rule(
         antecedent.ok_or_else(|| s.error("the rule tests no input (every code is 0)"))?;
     let mut conclusions = Vec::new();
     for (output, hedges, term) in outs {
-        let term = term.ok_or_else(|| s.error("a conclusion cannot be `any`"))?;
+        let term =
+            term.ok_or_else(|| s.error(format!("output {} is coded without a term", output + 1)))?;
         conclusions.push(Conclusion {
             output,
             hedges,

@@ -358,7 +358,7 @@ fn bad_fcl_files_give_typed_errors_at_the_right_place() {
             (9, 17),
             "number",
         ),
-        ("(0.5, 1)", "(0.5 1)", (14, 21), "point"),
+        ("(0.5, 1)", "(0.5, high)", (14, 26), "number"),
         ("METHOD : COG", "METHOD : MIDDLE", (15, 12), "defuzzifier"),
         ("ACCU : MAX", "ACCU : MOST", (16, 10), "S-norm"),
         ("AND : MIN", "AND : LEAST", (19, 9), "T-norm"),

@@ -2,12 +2,14 @@
 //! `/usr/share/doc/fuzzylite/examples/`), read by `fuzzy::fis` / `fuzzy::fcl` and compared with fuzzylite
 //! itself: the engine must equal the FLL import of fuzzylite's conversion, and the outputs fuzzylite's on a
 //! grid (sampled mode, 1e-9). Needs the `fuzzylite` binary, so it is ignored by default:
-//! `cargo test -p fuzzy --release --test fuzzylite_examples -- --ignored --nocapture` prints the count.
+//! `cargo test -p fuzzy --release --test fuzzylite_examples -- --ignored --nocapture` prints the count
+//! (`FUZZYLITE_EXAMPLES=DIR` reads the files under DIR instead). Sampled mode must agree within 1e-9,
+//! exact mode within one sampling step for centroids and bisectors.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use fuzzy::engine::{Engine, IntegralMode};
+use fuzzy::engine::{Engine, EngineDefuzzifier, IntegralMode};
 use fuzzy::fll::{BadRules, EngineImportOptions};
 
 const EXAMPLES: &str = "/usr/share/doc/fuzzylite/examples";
@@ -88,6 +90,15 @@ fn check(path: &Path) -> Result<String, String> {
     ])
     .ok_or("fuzzylite cannot evaluate it")?;
     compare(&engine, &fld)?;
+    let exact = import(
+        path,
+        &text,
+        EngineImportOptions {
+            mode: IntegralMode::Exact,
+            ..options
+        },
+    )?;
+    compare(&exact, &fld).map_err(|e| format!("exact mode: {e}"))?;
     Ok(note)
 }
 
@@ -110,9 +121,18 @@ fn compare(engine: &Engine, fld: &str) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         for (o, got) in out.iter().enumerate() {
             let want = row[n + o];
+            let var = &engine.outputs()[o];
+            let step = match (engine.mode(), var.defuzzifier) {
+                (
+                    IntegralMode::Exact,
+                    EngineDefuzzifier::Centroid { resolution }
+                    | EngineDefuzzifier::Bisector { resolution },
+                ) => (var.range.1 - var.range.0) / resolution as f64,
+                _ => 0.0,
+            };
             let ok = match got {
                 None => want.is_nan(),
-                Some(g) => (g - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                Some(g) => (g - want).abs() <= step + 1e-9 * (1.0 + want.abs()),
             };
             if !ok {
                 return Err(format!("row {r} output {o}: {got:?}, fuzzylite {want}"));
@@ -125,13 +145,14 @@ fn compare(engine: &Engine, fld: &str) -> Result<(), String> {
 #[test]
 #[ignore = "needs fuzzylite 6 and its examples installed"]
 fn fuzzylite_examples_import_and_reproduce() {
+    let root = std::env::var("FUZZYLITE_EXAMPLES").unwrap_or_else(|_| EXAMPLES.to_owned());
     let mut all = Vec::new();
-    files(Path::new(EXAMPLES), &mut all);
+    files(Path::new(&root), &mut all);
     all.sort();
-    assert!(!all.is_empty(), "no examples under {EXAMPLES}");
+    assert!(!all.is_empty(), "no examples under {root}");
     let mut good = 0;
     for path in &all {
-        let name = path.strip_prefix(EXAMPLES).unwrap_or(path).display();
+        let name = path.strip_prefix(&root).unwrap_or(path).display();
         match check(path) {
             Ok(note) => {
                 good += 1;
