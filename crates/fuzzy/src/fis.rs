@@ -66,7 +66,8 @@ struct Fis<'a> {
     implication: Option<TNorm>,
     aggregation: Option<SNorm>,
     defuzzifier: Option<(EngineDefuzzifier, Pos)>,
-    rules: Vec<Span<'a>>,
+    /// The `[Rules]` lines, `None` without such a section (fuzzylite then makes no rule block).
+    rules: Option<Vec<Span<'a>>>,
 }
 
 fn read(text: &str) -> Result<Doc, FuzzyError> {
@@ -92,7 +93,7 @@ fn read(text: &str) -> Result<Doc, FuzzyError> {
             Section::None => {
                 return Err(s.error(format!("`{}` belongs to no section", s.text)));
             }
-            Section::Rules => fis.rules.push(s),
+            Section::Rules => fis.rules.get_or_insert_default().push(s),
             _ => fis.property(section, s)?,
         }
     }
@@ -109,6 +110,7 @@ impl<'a> Fis<'a> {
         Ok(if name == "[System]" {
             Section::System
         } else if name == "[Rules]" {
+            self.rules.get_or_insert_default();
             Section::Rules
         } else if name.starts_with("[Input") {
             self.doc.inputs.push(var_decl(String::new(), pos));
@@ -160,12 +162,15 @@ impl<'a> Fis<'a> {
             o.aggregation = self.aggregation;
             o.defuzzifier = self.defuzzifier;
         }
+        let Some(rules) = self.rules else {
+            return Ok(self.doc);
+        };
         let mut block = block_decl("");
         block.block.conjunction = self.conjunction;
         block.block.disjunction = self.disjunction;
         block.block.implication = self.implication;
-        for s in &self.rules {
-            block.rules.push(rule(&self.doc, *s)?);
+        for s in rules {
+            block.rules.push(rule(&self.doc, s)?);
         }
         self.doc.blocks.push(block);
         Ok(self.doc)
@@ -381,7 +386,9 @@ fn rule(doc: &Doc, s: Span<'_>) -> Result<RuleDecl, FuzzyError> {
     let parts = rule_parts(s)?;
     let ins = codes(parts.inputs, &doc.inputs, "input")?;
     let outs = codes(parts.outputs, &doc.outputs, "output")?;
+    // fuzzylite writes no weight within 1e-6 of 1, so such a rule has weight 1.
     let weight = parts.weight.number()?;
+    let weight = if is_eq(weight, 1.0) { 1.0 } else { weight };
     let connective = parts.connective.finite()?;
     let or = match connective {
         1.0 => false,

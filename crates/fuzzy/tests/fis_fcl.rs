@@ -418,3 +418,24 @@ proptest! {
         }
     }
 }
+
+/// What fuzzylite writes for a code decides: `1.99` is `x is any a` (a term after `any`: unloaded),
+/// `0.2` is `x is very` (no term: unloaded), `-0` is no proposition, `0.99` is `x is any`; a weight within
+/// 1e-6 of 1 is written as none, so it is 1.
+#[test]
+fn fis_codes_read_as_fuzzylite_writes_them() {
+    let rules = |line: &str| {
+        let text = FIS.replace("1, 1 (1) : 1", &format!("{line}\n1, 1 (0.9999995) : 1"));
+        let skip = options(IntegralMode::Exact, BadRules::Skip);
+        fuzzy::fis::import_engine(&text, skip).unwrap().blocks()[0]
+            .rules
+            .clone()
+    };
+    assert_eq!(rules("1.99, 1 (1) : 1").len(), 1);
+    assert_eq!(rules("0.2, 1 (1) : 1").len(), 1);
+    assert_eq!(rules("-0, 1 (1) : 1").len(), 1);
+    let any = rules("0.99, 1 (0.5) : 1");
+    assert_eq!(any.len(), 2);
+    assert_eq!(any[0].weight, 0.5);
+    assert_eq!(any[1].weight, 1.0);
+}

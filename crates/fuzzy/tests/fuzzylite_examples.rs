@@ -64,9 +64,7 @@ fn check(path: &Path) -> Result<String, String> {
     let fll = fuzzylite(&["-i", p, "-if", format, "-of", "fll", "-decimals", "17"])
         .ok_or("fuzzylite cannot convert it")?;
     let converted = fuzzy::fll::import_engine(&fll, options).map_err(|e| format!("FLL: {e}"))?;
-    if converted != engine {
-        return Err("differs from the FLL import of fuzzylite's conversion".into());
-    }
+    let differs = (converted != engine).then(|| first_difference(&engine, &converted));
     let values = match engine.inputs().len() {
         1 => "101",
         2 => "21",
@@ -99,7 +97,30 @@ fn check(path: &Path) -> Result<String, String> {
         },
     )?;
     compare(&exact, &fld).map_err(|e| format!("exact mode: {e}"))?;
-    Ok(note)
+    match differs {
+        Some(d) => Err(format!(
+            "reproduces fuzzylite, but differs from the FLL import of its conversion: {d}"
+        )),
+        None => Ok(note),
+    }
+}
+
+fn first_difference(a: &Engine, b: &Engine) -> String {
+    let pairs = [
+        (format!("{:?}", a.name()), format!("{:?}", b.name())),
+        (format!("{:?}", a.inputs()), format!("{:?}", b.inputs())),
+        (format!("{:?}", a.outputs()), format!("{:?}", b.outputs())),
+        (format!("{:?}", a.blocks()), format!("{:?}", b.blocks())),
+    ];
+    for (x, y) in pairs {
+        if x != y {
+            let at = x.chars().zip(y.chars()).take_while(|(p, q)| p == q).count();
+            let from = at.saturating_sub(80);
+            let show = |s: &str| s.chars().skip(from).take(200).collect::<String>();
+            return format!("\n  direct:    {}\n  converted: {}", show(&x), show(&y));
+        }
+    }
+    "in derived tables".into()
 }
 
 fn compare(engine: &Engine, fld: &str) -> Result<(), String> {
