@@ -22,6 +22,40 @@
 //!
 //! Keywords are matched without regard to case (fuzzylite wants them in capitals). Everything malformed
 //! is a [`FuzzyError::Fcl`] with the line and column.
+//!
+//! ```
+//! let fcl = "FUNCTION_BLOCK tip
+//! VAR_INPUT
+//!   service : REAL;
+//! END_VAR
+//! VAR_OUTPUT
+//!   tip : REAL;
+//! END_VAR
+//! FUZZIFY service
+//!   RANGE := (0 .. 10);
+//!   TERM poor := (0, 1) (5, 0);
+//!   TERM good := (5, 0) (10, 1);
+//! END_FUZZIFY
+//! DEFUZZIFY tip
+//!   RANGE := (0 .. 30);
+//!   TERM low := Triangle 0 5 10;
+//!   TERM high := Triangle 20 25 30;
+//!   METHOD : COG;
+//!   ACCU : MAX;
+//! END_DEFUZZIFY
+//! RULEBLOCK rules
+//!   AND : MIN;
+//!   ACT : MIN;
+//!   RULE 1 : if service is poor then tip is low;
+//!   RULE 2 : if service is good then tip is high;
+//! END_RULEBLOCK
+//! END_FUNCTION_BLOCK
+//! ";
+//! let engine = fuzzy::fcl::import_engine(fcl, Default::default())?;
+//! let tip = engine.evaluate(&[9.0])?[0].unwrap();
+//! assert!(tip > 20.0);
+//! # Ok::<(), fuzzy::FuzzyError>(())
+//! ```
 
 use crate::engine::Engine;
 use crate::error::FuzzyError;

@@ -29,6 +29,37 @@
 //! no proposition (a hedge without a term, a term after `any`) is one fuzzylite keeps unloaded:
 //! [`BadRules`](crate::fll::BadRules) decides. Everything else that is malformed is a
 //! [`FuzzyError::Fis`] with the line and column.
+//!
+//! ```
+//! let fis = "[System]
+//! Name='tip'
+//! AndMethod='min'
+//! OrMethod='max'
+//! ImpMethod='min'
+//! AggMethod='max'
+//! DefuzzMethod='centroid'
+//!
+//! [Input1]
+//! Name='service'
+//! Range=[0 10]
+//! MF1='poor':'trimf',[0 0 5]
+//! MF2='good':'trimf',[5 10 10]
+//!
+//! [Output1]
+//! Name='tip'
+//! Range=[0 30]
+//! MF1='low':'trimf',[0 5 10]
+//! MF2='high':'trimf',[20 25 30]
+//!
+//! [Rules]
+//! 1, 1 (1) : 1
+//! 2, 2 (1) : 1
+//! ";
+//! let engine = fuzzy::fis::import_engine(fis, Default::default())?;
+//! let tip = engine.evaluate(&[9.0])?[0].unwrap();
+//! assert!(tip > 20.0);
+//! # Ok::<(), fuzzy::FuzzyError>(())
+//! ```
 
 use crate::engine::{
     Antecedent, Conclusion, Engine, EngineDefuzzifier, EngineRule, Hedge, Proposition, VariableRef,

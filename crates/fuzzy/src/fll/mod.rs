@@ -12,6 +12,9 @@
 //!   except two equivalent forms FLL cannot tell apart: a one-atom `or` rule comes back as `and`, and a
 //!   `WeightedAverage` output's fallback resolution (unused by that defuzzifier) comes back as the default.
 //!
+//! [`fis`](crate::fis) and [`fcl`](crate::fcl) read MATLAB and IEC 61131-7 files into the same declarations
+//! [`import_engine`] builds, so every format shares its terms, norms, defuzzifiers and checks.
+//!
 //! Older files (fuzzylite 5) are read too: `Term:` / `Rule:` keys, `accumulation:`, `lock-valid:` and
 //! `activation: Minimum` meaning the implication.
 //!
