@@ -173,6 +173,17 @@ pub(crate) struct PlTable {
     entries: Vec<(usize, f64, f64)>,
     /// The largest number of entries of one interval (2 for a Ruspini output).
     widest: usize,
+    /// When `widest <= 2`: every interval as `(xa, xb, entry count, its entries)`, in one record.
+    pairs: Vec<PairInterval>,
+}
+
+/// One breakpoint interval `[xa, xb]` of a table with at most two entries per interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PairInterval {
+    xa: f64,
+    xb: f64,
+    count: usize,
+    entries: [(usize, f64, f64); 2],
 }
 
 impl PlTable {
@@ -202,11 +213,26 @@ impl PlTable {
             starts.push(entries.len());
         }
         let widest = starts.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0);
+        let mut pairs = Vec::new();
+        if widest <= 2 {
+            for (i, w) in breaks.windows(2).enumerate() {
+                let own = &entries[starts[i]..starts[i + 1]];
+                let mut iv = PairInterval {
+                    xa: w[0],
+                    xb: w[1],
+                    count: own.len(),
+                    entries: [(0, 0.0, 0.0); 2],
+                };
+                iv.entries[..own.len()].copy_from_slice(own);
+                pairs.push(iv);
+            }
+        }
         Self {
             breaks,
             starts,
             entries,
             widest,
+            pairs,
         }
     }
 
@@ -258,10 +284,10 @@ impl PlTable {
         implication: Implication,
         emit: &mut impl FnMut(Piece),
     ) {
-        for (i, w) in self.breaks.windows(2).enumerate() {
+        for iv in &self.pairs {
             let mut lines = [(0.0, 0.0, 0.0); 2];
             let mut count = 0;
-            for &(term, va, vb) in &self.entries[self.starts[i]..self.starts[i + 1]] {
+            for &(term, va, vb) in &iv.entries[..iv.count] {
                 let s = strengths[term];
                 if s > 0.0 {
                     lines[count] = (va, vb, s);
@@ -269,7 +295,7 @@ impl PlTable {
                 }
             }
             if count > 0 {
-                pair_pieces(&lines[..count], w[0], w[1], implication, emit);
+                pair_pieces(&lines[..count], iv.xa, iv.xb, implication, emit);
             }
         }
     }

@@ -34,6 +34,9 @@ pub struct MamdaniSystem {
     atoms: Vec<(usize, bool)>,
     #[serde(skip)]
     atom_starts: Vec<usize>,
+    /// Output `o`'s terms are `out_offsets[o]..out_offsets[o + 1]` in the flat per-term strength buffer.
+    #[serde(skip)]
+    out_offsets: Vec<usize>,
     /// Rules grouped by the degree slot of their first atom, where skipping them when that degree is 0 is
     /// exact (see [`FirstAtomIndex`]); `None` when the operators do not allow it.
     #[serde(skip)]
@@ -49,11 +52,24 @@ pub struct MamdaniSystem {
 /// the rules that cannot be indexed) need a visit.
 #[derive(Debug, Clone, PartialEq)]
 struct FirstAtomIndex {
-    /// `rules[starts[slot]..starts[slot + 1]]` are the indexed rules whose first atom reads `slot`.
+    /// `rules[starts[slot]..starts[slot + 1]]` are the indexed rules whose first atom reads `slot` (up to
+    /// the last slot that has some).
     starts: Vec<usize>,
-    rules: Vec<usize>,
+    rules: Vec<FlatRule>,
     /// Rules visited whatever the degrees (disjunctions, a negated first atom).
-    always: Vec<usize>,
+    always: Vec<FlatRule>,
+    /// Every consequent as its slot in the flat per-term strength buffer (outputs one after another).
+    slots: Vec<usize>,
+}
+
+/// What firing one rule reads, in one record: its atoms (a range of the system's atoms), connective,
+/// weight, and its consequents (a range of [`FirstAtomIndex::slots`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FlatRule {
+    atoms: (u32, u32),
+    consequents: (u32, u32),
+    connective: Connective,
+    weight: f64,
 }
 
 impl FirstAtomIndex {
@@ -62,19 +78,33 @@ impl FirstAtomIndex {
         rules: &[Rule],
         atoms: &[(usize, bool)],
         atom_starts: &[usize],
-        slots: usize,
+        degree_slots: usize,
+        out_offsets: &[usize],
         settings: InferenceSettings,
     ) -> Option<Self> {
         let conjunction_absorbs = matches!(settings.and, crate::TNorm::Min | crate::TNorm::Product);
         if settings.aggregation != crate::Aggregation::Max || !conjunction_absorbs {
             return None;
         }
-        let mut per_slot: Vec<Vec<usize>> = vec![Vec::new(); slots];
+        let mut per_slot: Vec<Vec<FlatRule>> = vec![Vec::new(); degree_slots];
         let mut always = Vec::new();
+        let mut slots = Vec::new();
         for (r, rule) in rules.iter().enumerate() {
+            let first = slots.len() as u32;
+            slots.extend(
+                rule.consequents
+                    .iter()
+                    .map(|c| out_offsets[c.output] + c.term),
+            );
+            let flat = FlatRule {
+                atoms: (atom_starts[r] as u32, atom_starts[r + 1] as u32),
+                consequents: (first, slots.len() as u32),
+                connective: rule.connective,
+                weight: rule.weight,
+            };
             match atoms[atom_starts[r]] {
-                (slot, false) if rule.connective == Connective::And => per_slot[slot].push(r),
-                _ => always.push(r),
+                (slot, false) if rule.connective == Connective::And => per_slot[slot].push(flat),
+                _ => always.push(flat),
             }
         }
         let mut starts = vec![0];
@@ -83,10 +113,15 @@ impl FirstAtomIndex {
             flat.extend(list);
             starts.push(flat.len());
         }
+        // Slots after the last one with rules need no visit.
+        while starts.len() > 1 && starts[starts.len() - 2] == flat.len() {
+            starts.pop();
+        }
         Some(Self {
             starts,
             rules: flat,
             always,
+            slots,
         })
     }
 }
@@ -138,7 +173,12 @@ impl MamdaniSystem {
             );
             atom_starts.push(atoms.len());
         }
-        let first_atom = FirstAtomIndex::new(&rules, &atoms, &atom_starts, acc, settings);
+        let mut out_offsets = vec![0];
+        for o in &outputs {
+            out_offsets.push(out_offsets[out_offsets.len() - 1] + o.terms().len());
+        }
+        let first_atom =
+            FirstAtomIndex::new(&rules, &atoms, &atom_starts, acc, &out_offsets, settings);
         Ok(Self {
             inputs,
             outputs,
@@ -147,6 +187,7 @@ impl MamdaniSystem {
             offsets,
             atoms,
             atom_starts,
+            out_offsets,
             first_atom,
         })
     }
@@ -208,44 +249,52 @@ impl MamdaniSystem {
             && self.outputs.iter().all(|o| o.terms().len() <= STACK_TERMS)
     }
 
-    /// [`evaluate_into`](Self::evaluate_into) without heap allocation, for systems that [fit](Self::fits_stack).
+    /// [`evaluate_into`](Self::evaluate_into) without heap allocation, for systems that [fit](Self::fits_stack):
+    /// buffers of 16 degrees and 16 strengths when that is enough, of the stack limits otherwise.
     fn evaluate_on_stack(&self, inputs: &[f64], out: &mut [Option<f64>]) -> Result<(), FuzzyError> {
+        const SMALL: usize = 16;
+        let degrees = self.offsets[self.inputs.len()];
+        let terms = self.out_offsets[self.outputs.len()];
+        if degrees <= SMALL && terms <= SMALL {
+            self.evaluate_in::<SMALL, SMALL>(inputs, out)
+        } else {
+            self.evaluate_in::<STACK_DEGREES, { STACK_OUTPUTS * STACK_TERMS }>(inputs, out)
+        }
+    }
+
+    /// [`evaluate_on_stack`](Self::evaluate_on_stack) with `D` degrees and `S` per-term strengths (all
+    /// outputs' terms one after another) on the stack.
+    #[inline]
+    fn evaluate_in<const D: usize, const S: usize>(
+        &self,
+        inputs: &[f64],
+        out: &mut [Option<f64>],
+    ) -> Result<(), FuzzyError> {
         self.check_inputs(inputs)?;
-        let mut degrees = [0.0; STACK_DEGREES];
+        let mut degrees = [0.0; D];
         for (k, v) in self.inputs.iter().enumerate() {
             v.fuzzify_into(
                 inputs[k],
                 &mut degrees[self.offsets[k]..self.offsets[k + 1]],
             );
         }
-        let mut strengths = [[0.0; STACK_TERMS]; STACK_OUTPUTS];
-        let mut fire = |rule: &Rule, strength: f64| {
-            for c in &rule.consequents {
-                let slot = &mut strengths[c.output][c.term];
-                *slot = self.settings.merge(*slot, strength);
-            }
-        };
+        let degrees = &degrees[..self.offsets[self.inputs.len()]];
+        let mut strengths = [0.0; S];
         match &self.first_atom {
-            Some(index) => {
-                for (slot, &mu) in degrees[..self.offsets[self.inputs.len()]]
-                    .iter()
-                    .enumerate()
-                {
-                    if mu > 0.0 {
-                        for &r in &index.rules[index.starts[slot]..index.starts[slot + 1]] {
-                            self.fire_rule(r, &degrees, &mut fire);
-                        }
-                    }
+            Some(index) => index.fire_max(&self.atoms, self.settings, degrees, &mut strengths),
+            None => self.for_each_fired(degrees, |rule, strength| {
+                for c in &rule.consequents {
+                    let slot = &mut strengths[self.out_offsets[c.output] + c.term];
+                    *slot = self.settings.merge(*slot, strength);
                 }
-                for &r in &index.always {
-                    self.fire_rule(r, &degrees, &mut fire);
-                }
-            }
-            None => self.for_each_fired(&degrees, fire),
+            }),
         }
-        for ((o, var), per_term) in out.iter_mut().zip(&self.outputs).zip(&strengths) {
+        for (o, (var, w)) in out
+            .iter_mut()
+            .zip(self.outputs.iter().zip(self.out_offsets.windows(2)))
+        {
             *o = var.defuzzify_merged(
-                &per_term[..var.terms().len()],
+                &strengths[w[0]..w[1]],
                 self.settings.implication,
                 self.settings.aggregation,
             );
@@ -321,54 +370,152 @@ impl MamdaniSystem {
         }
     }
 
-    /// Calls `f(rule, strength)` if rule `r` fires (strength, weight included, > 0).
-    ///
-    /// A conjunction by `Min` or `Product` stops at the first atom of degree 0: the strength is then 0
-    /// whatever follows (degrees lie in [0, 1]), so the rule would not fire anyway.
+    /// Calls `f(rule, strength)` if rule `r` fires (strength, weight included, > 0); see [`rule_degree`].
     #[inline]
     fn fire_rule(&self, r: usize, degrees: &[f64], f: &mut impl FnMut(&Rule, f64)) {
         let rule = &self.rules[r];
-        let atom = |&(i, negated): &(usize, bool)| {
-            let mu = degrees[i];
-            if negated { 1.0 - mu } else { mu }
-        };
         let atoms = &self.atoms[self.atom_starts[r]..self.atom_starts[r + 1]];
-        let degree = match (rule.connective, self.settings.and) {
-            (Connective::And, crate::TNorm::Min) => {
-                let mut acc = 1.0;
-                for a in atoms {
-                    let mu = atom(a);
-                    if mu < acc {
-                        acc = mu;
-                    }
-                    if acc <= 0.0 {
-                        break;
-                    }
-                }
-                acc
-            }
-            (Connective::And, crate::TNorm::Product) => {
-                let mut acc = 1.0;
-                for a in atoms {
-                    acc *= atom(a);
-                    if acc <= 0.0 {
-                        break;
-                    }
-                }
-                acc
-            }
-            (Connective::And, t) => atoms
-                .iter()
-                .fold(crate::TNorm::IDENTITY, |acc, a| t.apply(acc, atom(a))),
-            (Connective::Or, _) => atoms.iter().fold(crate::SNorm::IDENTITY, |acc, a| {
-                self.settings.or.apply(acc, atom(a))
-            }),
-        };
-        let strength = degree * rule.weight;
+        let strength = rule_degree(rule.connective, self.settings, atoms, degrees) * rule.weight;
         if strength > 0.0 {
             f(rule, strength);
         }
     }
+}
+
+impl FirstAtomIndex {
+    /// Fires the rules that can fire into `strengths` (max-merged, one slot per output term), visiting only
+    /// the indexed rules of positive first-atom degrees, then the others.
+    #[inline]
+    fn fire_max(
+        &self,
+        atoms: &[(usize, bool)],
+        settings: InferenceSettings,
+        degrees: &[f64],
+        strengths: &mut [f64],
+    ) {
+        // Indexed rules are conjunctions, and `new` only builds an index for `Min` or `Product`.
+        // The first atom's degree `mu` is known (positive, not negated): it is folded into the seed, the
+        // rest of the atoms follow, as in `and_min` and `and_product`.
+        if settings.and == crate::TNorm::Min {
+            self.fire_indexed(atoms, degrees, strengths, |mu, rest| {
+                and_min_from(if mu < 1.0 { mu } else { 1.0 }, rest, degrees)
+            });
+        } else {
+            self.fire_indexed(atoms, degrees, strengths, |mu, rest| {
+                and_product_from(1.0 * mu, rest, degrees)
+            });
+        }
+        for rule in &self.always {
+            let atoms = &atoms[rule.atoms.0 as usize..rule.atoms.1 as usize];
+            let degree = rule_degree(rule.connective, settings, atoms, degrees);
+            self.merge_fired(rule, degree, strengths);
+        }
+    }
+
+    /// The indexed rules of positive first-atom degrees, their antecedents combined by `and(first atom's
+    /// degree, the other atoms)`.
+    #[inline(always)]
+    fn fire_indexed(
+        &self,
+        atoms: &[(usize, bool)],
+        degrees: &[f64],
+        strengths: &mut [f64],
+        and: impl Fn(f64, &[(usize, bool)]) -> f64,
+    ) {
+        for (&mu, w) in degrees.iter().zip(self.starts.windows(2)) {
+            if mu > 0.0 {
+                for rule in &self.rules[w[0]..w[1]] {
+                    let degree = and(mu, &atoms[rule.atoms.0 as usize + 1..rule.atoms.1 as usize]);
+                    self.merge_fired(rule, degree, strengths);
+                }
+            }
+        }
+    }
+
+    /// Max-merges the strength of `rule` (antecedent `degree` times weight) into its consequents' slots
+    /// when it fires (> 0).
+    #[inline(always)]
+    fn merge_fired(&self, rule: &FlatRule, degree: f64, strengths: &mut [f64]) {
+        let strength = degree * rule.weight;
+        if strength > 0.0 {
+            for &slot in &self.slots[rule.consequents.0 as usize..rule.consequents.1 as usize] {
+                let acc = &mut strengths[slot];
+                if strength > *acc {
+                    *acc = strength;
+                }
+            }
+        }
+    }
+}
+
+/// The degree of a rule's antecedent (`atoms` as (degree slot, negated)), before its weight.
+///
+/// A conjunction by `Min` or `Product` stops at the first atom of degree 0: the strength is then 0
+/// whatever follows (degrees lie in [0, 1]), so the rule would not fire anyway.
+#[inline]
+fn rule_degree(
+    connective: Connective,
+    settings: InferenceSettings,
+    atoms: &[(usize, bool)],
+    degrees: &[f64],
+) -> f64 {
+    let atom = |&a: &(usize, bool)| atom_degree(degrees, a);
+    match (connective, settings.and) {
+        (Connective::And, crate::TNorm::Min) => and_min(atoms, degrees),
+        (Connective::And, crate::TNorm::Product) => and_product(atoms, degrees),
+        (Connective::And, t) => atoms
+            .iter()
+            .fold(crate::TNorm::IDENTITY, |acc, a| t.apply(acc, atom(a))),
+        (Connective::Or, _) => atoms.iter().fold(crate::SNorm::IDENTITY, |acc, a| {
+            settings.or.apply(acc, atom(a))
+        }),
+    }
+}
+
+/// The degree of atom `(slot, negated)`.
+#[inline(always)]
+fn atom_degree(degrees: &[f64], (i, negated): (usize, bool)) -> f64 {
+    let mu = degrees[i];
+    if negated { 1.0 - mu } else { mu }
+}
+
+/// A `Min` conjunction of `atoms`, stopping at a degree of 0.
+#[inline(always)]
+fn and_min(atoms: &[(usize, bool)], degrees: &[f64]) -> f64 {
+    and_min_from(1.0, atoms, degrees)
+}
+
+/// [`and_min`] continued from the partial result `acc` (positive).
+#[inline(always)]
+fn and_min_from(mut acc: f64, atoms: &[(usize, bool)], degrees: &[f64]) -> f64 {
+    for &a in atoms {
+        let mu = atom_degree(degrees, a);
+        if mu < acc {
+            acc = mu;
+        }
+        if acc <= 0.0 {
+            break;
+        }
+    }
+    acc
+}
+
+/// A `Product` conjunction of `atoms`, stopping at a degree of 0.
+#[inline(always)]
+fn and_product(atoms: &[(usize, bool)], degrees: &[f64]) -> f64 {
+    and_product_from(1.0, atoms, degrees)
+}
+
+/// [`and_product`] continued from the partial result `acc` (positive).
+#[inline(always)]
+fn and_product_from(mut acc: f64, atoms: &[(usize, bool)], degrees: &[f64]) -> f64 {
+    for &a in atoms {
+        acc *= atom_degree(degrees, a);
+        if acc <= 0.0 {
+            break;
+        }
+    }
+    acc
 }
 
 /// Rule `r` has atoms and consequents naming existing variables and terms, and a weight in [0, 1].

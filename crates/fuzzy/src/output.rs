@@ -231,7 +231,11 @@ impl OutputVariable {
     ) -> Option<f64> {
         if let (Some(table), Defuzzifier::Centroid) = (&self.table, self.defuzzifier) {
             let mut m = Moments::new(self.range());
-            table.for_each_piece(strengths, implication, aggregation, |p| m.add(p));
+            if m.is_raw() {
+                table.for_each_piece(strengths, implication, aggregation, |p| m.add_raw(p));
+            } else {
+                table.for_each_piece(strengths, implication, aggregation, |p| m.add(p));
+            }
             if let Some(c) = m.centroid() {
                 return self.finish(Some(c.clamp(self.min, self.max)));
             }
@@ -630,9 +634,22 @@ impl Moments {
         }
     }
 
+    /// True when pieces are integrated in `x` itself (no change of coordinate).
+    #[inline]
+    fn is_raw(&self) -> bool {
+        self.width == 1.0 && self.origin == 0.0
+    }
+
+    /// [`add`](Self::add) when [`is_raw`](Self::is_raw).
+    #[inline]
+    fn add_raw(&mut self, p: Piece) {
+        self.area += p.area();
+        self.moment += p.moment();
+    }
+
     #[inline]
     fn add(&mut self, p: Piece) {
-        let p = if self.width == 1.0 && self.origin == 0.0 {
+        let p = if self.is_raw() {
             p
         } else {
             Piece {
