@@ -3,11 +3,13 @@
 //! conversion (`fuzzylite -i F -of fll`) and `F.fld` its outputs on a grid; `regenerate.sh` recomputes
 //! both. No fuzzylite is needed here.
 
+mod support;
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use fuzzy::FuzzyError;
-use fuzzy::engine::{Engine, EngineDefuzzifier, IntegralMode};
+use fuzzy::engine::{Engine, IntegralMode};
 use fuzzy::fll::{BadRules, EngineImportOptions};
 use proptest::prelude::*;
 
@@ -61,18 +63,8 @@ fn reproduce(name: &str, mode: IntegralMode) {
         for (o, got) in out.iter().enumerate() {
             let want = row[n + o];
             let var = &engine.outputs()[o];
-            let step = match (mode, var.defuzzifier) {
-                (
-                    IntegralMode::Exact,
-                    EngineDefuzzifier::Centroid { resolution }
-                    | EngineDefuzzifier::Bisector { resolution },
-                ) => (var.range.1 - var.range.0) / resolution as f64,
-                _ => 0.0,
-            };
-            let ok = match got {
-                None => want.is_nan(),
-                Some(g) => (g - want).abs() <= step + 1e-9 * (1.0 + want.abs()),
-            };
+            let step = support::sampling_step(mode, var);
+            let ok = support::reproduces(*got, want, step);
             assert!(
                 ok,
                 "{name} {mode:?} {:?} {}: got {got:?}, fuzzylite {want}",

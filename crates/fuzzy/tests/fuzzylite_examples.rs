@@ -6,10 +6,12 @@
 //! (`FUZZYLITE_EXAMPLES=DIR` reads the files under DIR instead). Sampled mode must agree within 1e-9,
 //! exact mode within one sampling step for centroids and bisectors.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use fuzzy::engine::{Engine, EngineDefuzzifier, IntegralMode};
+use fuzzy::engine::{Engine, IntegralMode};
 use fuzzy::fll::{BadRules, EngineImportOptions};
 
 const EXAMPLES: &str = "/usr/share/doc/fuzzylite/examples";
@@ -143,18 +145,8 @@ fn compare(engine: &Engine, fld: &str) -> Result<(), String> {
         for (o, got) in out.iter().enumerate() {
             let want = row[n + o];
             let var = &engine.outputs()[o];
-            let step = match (engine.mode(), var.defuzzifier) {
-                (
-                    IntegralMode::Exact,
-                    EngineDefuzzifier::Centroid { resolution }
-                    | EngineDefuzzifier::Bisector { resolution },
-                ) => (var.range.1 - var.range.0) / resolution as f64,
-                _ => 0.0,
-            };
-            let ok = match got {
-                None => want.is_nan(),
-                Some(g) => (g - want).abs() <= step + 1e-9 * (1.0 + want.abs()),
-            };
+            let step = support::sampling_step(engine.mode(), var);
+            let ok = support::reproduces(*got, want, step);
             if !ok {
                 return Err(format!("row {r} output {o}: {got:?}, fuzzylite {want}"));
             }
