@@ -54,12 +54,8 @@ pub fn run(args: &ProbeArgs) -> TaskResult {
     )?;
     let evals: Vec<_> = rows.iter().map(|r| r.row.clone()).collect();
     let pairs: Vec<_> = rows.iter().map(|r| r.vs_interceptor.clone()).collect();
-    let text = format!(
-        "{}\n{}",
-        eval_table(&evals)?.to_text(),
-        paired_table(&pairs[1..])?.to_text()
-    );
-    println!("\n{text}");
+    let (rows_table, pairs_table) = (eval_table(&evals)?, paired_table(&pairs[1..])?);
+    println!("\n{}\n{}", rows_table.to_text(), pairs_table.to_text());
     if let Some(out) = &args.out {
         let markdown = format!(
             "Interceptor family, {} trials per blocker on the {:?} seed range ({}..{}).\n\n{}\n{}",
@@ -67,8 +63,8 @@ pub fn run(args: &ProbeArgs) -> TaskResult {
             args.range,
             seeds.start,
             seeds.end,
-            eval_table(&evals)?.to_markdown(),
-            paired_table(&pairs[1..])?.to_markdown()
+            rows_table.to_markdown(),
+            pairs_table.to_markdown()
         );
         write_atomic(out, markdown.as_bytes())?;
         println!("wrote {}", out.display());
