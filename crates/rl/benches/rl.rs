@@ -164,6 +164,21 @@ fn n_step_push(c: &mut Criterion) {
     });
 }
 
+fn paired_selection(c: &mut Criterion) {
+    // Five candidate policies scored on 300 shared scenarios, as the blocker's support search does.
+    let scores: Vec<Vec<f64>> = (0..6)
+        .map(|p| {
+            (0..300)
+                .map(|k| f64::from(((k * 7 + p * 13) % 10 < 7) as u8))
+                .collect()
+        })
+        .collect();
+    let candidates: Vec<&[f64]> = scores[1..].iter().map(Vec::as_slice).collect();
+    c.bench_function("select_paired (5 candidates x 300 scenarios)", |b| {
+        b.iter(|| rl::select_paired(black_box(&scores[0]), black_box(&candidates), 1.0).unwrap())
+    });
+}
+
 criterion_group!(
     benches,
     q_update,
@@ -171,6 +186,7 @@ criterion_group!(
     fuzzy_update,
     learner_step,
     q_lambda_step,
-    n_step_push
+    n_step_push,
+    paired_selection
 );
 criterion_main!(benches);

@@ -9,6 +9,8 @@
 //! - Longer credit assignment: semi-Markov decisions held for several steps ([`HoldReturn`],
 //!   [`Transition::with_duration`], bootstrap with `gamma^k`), n-step returns ([`NStepBuffer`]) and
 //!   Watkins's Q(lambda) with replacing eligibility traces ([`Traces::Watkins`]).
+//! - Direct policy search on shared scenarios: [`select_paired`] picks among candidate policies by
+//!   their paired gain over a reference, with a significance margin (PEGASUS-style common seeds).
 //! - Potential-based shaping `F = gamma Phi(s') - Phi(s)` ([`potential_shaping`]).
 //! - Action selection: greedy (ties to the lowest index), epsilon-greedy, Boltzmann (eq. 7, computed
 //!   stably), all drawing from a caller-supplied `&mut R where R: Rng + ?Sized`.
@@ -101,6 +103,7 @@ mod learner;
 mod learner_config;
 mod n_step;
 pub mod persist;
+pub mod policy_search;
 mod q_learning;
 mod q_table;
 mod sarsa;
@@ -123,6 +126,7 @@ pub use fuzzy_q::{fuzzy_q_td_error, fuzzy_q_update, fuzzy_q_value, fuzzy_state_v
 pub use learner::Learner;
 pub use learner_config::{Algorithm, LearnerConfig, Traces};
 pub use n_step::NStepBuffer;
+pub use policy_search::{PairedGain, PairedSelection, select_paired};
 pub use q_learning::{q_learning_td_error, q_learning_update};
 pub use q_table::{MAX_TABLE_ENTRIES, QTable};
 pub use sarsa::{expected_sarsa_td_error, expected_sarsa_update, sarsa_td_error, sarsa_update};
