@@ -9,7 +9,7 @@ use polo_report::{
     TRIALS_CSV_FILE, parse_trials_csv, study_summary_markdown, study_table, write_atomic,
 };
 use strategies::blocker::Policy;
-use strategies::evaluation::{REPORTING_SEEDS, TUNING_SEEDS};
+use strategies::evaluation::{CONFIRMATION_SEEDS, REPORTING_SEEDS, TUNING_SEEDS};
 use strategies::run_folder::{POLICY_FILE, RunManifest, replica_dir_name};
 use strategies::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
 
@@ -22,6 +22,8 @@ pub enum SeedRange {
     Tuning,
     /// The reporting range: the tables in the docs, never used to choose a setting.
     Reporting,
+    /// The confirmation range: seeds no table or comparison looked at before the final one.
+    Confirmation,
 }
 
 /// The first `trials` seeds of `range`; errors unless `trials` is in 1..=the range's length.
@@ -29,6 +31,7 @@ pub fn seeds_of(range: SeedRange, trials: u64) -> TaskResult<std::ops::Range<u64
     let range = match range {
         SeedRange::Tuning => TUNING_SEEDS,
         SeedRange::Reporting => REPORTING_SEEDS,
+        SeedRange::Confirmation => CONFIRMATION_SEEDS,
     };
     let available = range.end - range.start;
     if trials == 0 || trials > available {
@@ -79,14 +82,18 @@ pub fn run(args: &StudyArgs) -> TaskResult {
         args.range
     );
     let started = Instant::now();
-    let baseline = StudyBaseline::new(config.game.clone(), seeds, threads)?;
+    let mut baseline = StudyBaseline::new(config.game.clone(), seeds, threads)?;
     let mut studies: Vec<ReplicaStudy> = Vec::new();
     for (seed, dir) in &replicas {
         let policy = Policy::load_for(&dir.join(POLICY_FILE), &config.game)?;
         let curve = read_curve(dir, config.game.max_steps)?;
         let study = baseline.study(*seed, &policy, &curve)?;
+        let pushes = policy.support.map_or_else(
+            || "never pushes".to_owned(),
+            |s| format!("pushes beyond {} m", s.beyond),
+        );
         println!(
-            "  seed {seed}: learned {:.3}, vs handcoded {:+.3} (p {:.4}), vs forward {:+.3}, vs shuffled \
+            "  seed {seed} ({pushes}): learned {:.3}, vs handcoded {:+.3} (p {:.4}), vs forward {:+.3}, vs shuffled \
              {:+.3}",
             study.learned.win_rate,
             study.vs_handcoded.difference,

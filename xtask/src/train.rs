@@ -15,7 +15,7 @@ use polo_report::{TrialPoint, write_learning_curves};
 use rl::Traces;
 use strategies::StrategyError;
 use strategies::TrendLine;
-use strategies::blocker::{ActionReference, BlockerFrame, Credit, RuleBuilding};
+use strategies::blocker::{ActionReference, BlockerFrame, Credit, PolicySearch, RuleBuilding};
 use strategies::replicas::{ReplicaOptions, run_replicas};
 use strategies::reward::RewardConfig;
 use strategies::run_folder::{RunFolder, RunManifest, check_seeds};
@@ -69,6 +69,15 @@ pub struct TrainArgs {
     /// preset's].
     #[arg(long)]
     pub rules: Option<RuleBuilding>,
+    /// The policy selection at the end of training: `on` plays the interceptor, the learned rules and
+    /// FORWARD or the rules with each support distance on shared training scenarios and adopts the
+    /// best one that beats the interceptor by a standard error; `off` keeps the learned rules, never
+    /// pushing [default: the preset's; on for `default`].
+    #[arg(long, value_enum)]
+    pub selection: Option<SelectionArg>,
+    /// Scenarios every policy of the selection plays [default: 400].
+    #[arg(long)]
+    pub selection_scenarios: Option<usize>,
     /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
     /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
     #[arg(long)]
@@ -147,6 +156,15 @@ pub enum RewardArg {
     Goal,
 }
 
+/// `--selection` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SelectionArg {
+    /// Run the policy selection (the default preset's choice).
+    On,
+    /// Keep the learned rules, never pushing.
+    Off,
+}
+
 /// `--blocker-frame` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FrameArg {
@@ -198,6 +216,16 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
     }
     if let Some(rules) = args.rules {
         cfg.learner.rules = rules;
+    }
+    match args.selection {
+        Some(SelectionArg::Off) => cfg.search = None,
+        Some(SelectionArg::On) => {
+            cfg.search.get_or_insert_with(PolicySearch::default);
+        }
+        None => {}
+    }
+    if let (Some(scenarios), Some(search)) = (args.selection_scenarios, &mut cfg.search) {
+        search.scenarios = scenarios;
     }
     if let Some(reward) = args.reward {
         cfg.game.reward = match reward {
@@ -253,7 +281,7 @@ pub fn run(args: &TrainArgs) -> TaskResult {
         None => fresh_run(args)?,
     };
     let manifest = folder.manifest().clone();
-    let threads = threads.min(trainers.len());
+    // Replicas take one thread each; threads left over go to each replica's policy selection.
     let total: u64 = trainers.iter().map(|t| t.config().trials as u64).sum();
     let done: u64 = trainers.iter().map(|t| t.history().len() as u64).sum();
     println!(
@@ -404,6 +432,9 @@ fn write_outputs(folder: &mut RunFolder, trainers: &[Trainer]) -> TaskResult {
             write_learning_curves(&dir, &pts, max_steps)?;
         }
         print_summary(seed, &pts, max_steps, trainer.policy()?.rules());
+        if let Some(selection) = trainer.selection() {
+            println!("seed {seed}: {selection}");
+        }
     }
     folder.finish(trainers)?;
     println!("wrote {}", folder.dir().display());

@@ -116,8 +116,9 @@ fn format_p(p: f64) -> String {
 }
 
 /// Column titles of [`study_table`].
-pub const STUDY_COLUMNS: [&str; 10] = [
+pub const STUDY_COLUMNS: [&str; 11] = [
     "seed",
+    "pushes beyond (m)",
     "learned win rate",
     "vs handcoded",
     "McNemar p",
@@ -153,6 +154,8 @@ pub fn study_table(replicas: &[ReplicaStudy]) -> Result<Table, ReportError> {
         }
         table.push_row([
             r.seed.to_string(),
+            r.support
+                .map_or_else(|| "never".to_owned(), |d| format!("{d}")),
             format!("{:.3}", r.learned.win_rate),
             format!("{:+.3}", r.vs_handcoded.difference),
             format_p(r.vs_handcoded.mcnemar_p),

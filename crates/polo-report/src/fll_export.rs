@@ -24,7 +24,9 @@ pub const BLOCKER_FLL_INPUTS: [&str; 6] = [
 /// aggregation, centroid) as FLL text via `fuzzy::fll::export`.
 ///
 /// The rule base is built exactly as [`BlockerController`](strategies::blocker::BlockerController) builds
-/// it (the tests compare the two), then converted to a general Mamdani system.
+/// it (the tests compare the two), then converted to a general Mamdani system. A policy's support mode
+/// (pushing the disk while the defender is far) is a switch around the controller, not a fuzzy rule,
+/// and is not part of the FLL text.
 pub fn policy_fll(policy: &Policy) -> Result<String, StrategyError> {
     policy.validate()?;
     let encoder = StateEncoder::new(policy.state.clone())?;
@@ -72,6 +74,7 @@ mod tests {
             state: StateConfig::default(),
             heading: HeadingActionConfig::default(),
             gate: Vec2::new(1.5, 0.0),
+            support: None,
         }
     }
 

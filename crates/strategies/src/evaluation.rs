@@ -10,6 +10,9 @@
 //! Two seed ranges keep tuning honest: settings are compared on [`TUNING_SEEDS`] (with training seeds
 //! [`TUNING_TRAINING_SEEDS`]); the tables in the docs are measured once on [`REPORTING_SEEDS`] (with
 //! training seeds [`REPORTING_TRAINING_SEEDS`]), which no comparison during development looks at.
+//! [`CONFIRMATION_SEEDS`] is a third range, kept for confirming a result after the reporting range has
+//! been looked at (`cargo xtask probe --range reporting` shows the reporting range's numbers for the
+//! interceptor's family, so a design built on that family is confirmed on seeds nothing has seen).
 
 use std::ops::{Range, RangeInclusive};
 
@@ -29,6 +32,9 @@ pub const HELD_OUT_SEED_BASE: u64 = 1_000_000;
 pub const TUNING_SEEDS: Range<u64> = 1_000_000..1_001_000;
 /// Evaluation seeds of the reported tables (1000 trials), never used to choose a setting.
 pub const REPORTING_SEEDS: Range<u64> = 2_000_000..2_001_000;
+/// Evaluation seeds for confirming a result on starts no comparison or table has looked at (1000
+/// trials).
+pub const CONFIRMATION_SEEDS: Range<u64> = 3_000_000..3_001_000;
 /// Training-run seeds of the tuning comparisons.
 pub const TUNING_TRAINING_SEEDS: RangeInclusive<u64> = 101..=105;
 /// Training-run seeds of the reported study (ten replicas).

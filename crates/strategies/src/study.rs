@@ -60,6 +60,8 @@ pub struct ReplicaStudy {
     pub fig14_paper: TrendLine,
     /// Fig. 15 trend of steps to win (per trial).
     pub fig15: TrendLine,
+    /// The distance (m) beyond which the learned blocker pushes the disk, `None` if it never does.
+    pub support: Option<f64>,
     /// The learned blocker on the evaluation seeds.
     pub learned: EvalRow,
     /// Learned minus the hand-coded interceptor.
@@ -88,6 +90,9 @@ pub struct StudyBaseline {
     pub handcoded: Vec<TrialResult>,
     /// Worker threads of the evaluations.
     pub threads: usize,
+    /// FORWARD controls already played: replicas of one configuration share the same FORWARD
+    /// policy (nothing learned is left in it), so it is played once.
+    forward_played: Vec<(Policy, Vec<TrialResult>)>,
 }
 
 impl StudyBaseline {
@@ -102,6 +107,7 @@ impl StudyBaseline {
             seeds,
             handcoded,
             threads,
+            forward_played: Vec::new(),
         })
     }
 
@@ -110,7 +116,7 @@ impl StudyBaseline {
     /// # Errors
     /// Curves of fewer than two trials, or any evaluation error.
     pub fn study(
-        &self,
+        &mut self,
         seed: u64,
         policy: &Policy,
         curve: &LearningCurve,
@@ -125,8 +131,21 @@ impl StudyBaseline {
             )
         };
         let learned = run(BlockerKind::Learned)?;
-        let forward = run(BlockerKind::Forward)?;
         let shuffled = run(BlockerKind::Shuffled)?;
+        let forward_policy = policy.forward_everywhere();
+        let known = self
+            .forward_played
+            .iter()
+            .find(|(p, _)| *p == forward_policy)
+            .map(|(_, trials)| trials.clone());
+        let forward = match known {
+            Some(trials) => trials,
+            None => {
+                let trials = run(BlockerKind::Forward)?;
+                self.forward_played.push((forward_policy, trials.clone()));
+                trials
+            }
+        };
         let paired = |other: &[TrialResult], name: &str| {
             PairedComparison::new("learned", &learned, name, other)
         };
@@ -135,6 +154,7 @@ impl StudyBaseline {
             fig14: trend(curve.total_reward.iter().copied())?,
             fig14_paper: trend(curve.paper_reward.iter().copied())?,
             fig15: trend(curve.steps_to_win.iter().map(|&s| f64::from(s)))?,
+            support: policy.support.map(|s| s.beyond),
             learned: EvalRow::from_results("learned", &learned)?,
             vs_handcoded: paired(&self.handcoded, "handcoded")?,
             vs_forward: paired(&forward, "forward")?,

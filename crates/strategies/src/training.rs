@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::blocker::{
     BLOCKER_ACTIONS, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker, LearningSetup,
-    Policy, RuleBuilding, StateConfig, StateEncoder,
+    Policy, PolicySearch, PolicySelection, RuleBuilding, StateConfig, StateEncoder, select_policy,
 };
 use crate::error::StrategyError;
 use crate::evaluation::HELD_OUT_SEED_BASE;
@@ -28,7 +28,7 @@ pub use crate::replicas::train_replicas;
 /// The kind of a trainer checkpoint file (version 2: the run id, the configuration as one value).
 pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKTRN",
-    version: 2,
+    version: 3,
     max_len: 1 << 30,
     what: "trainer checkpoint",
 };
@@ -115,6 +115,10 @@ pub struct TrainConfig {
     pub state: StateConfig,
     /// Action to gait mapping (Fig. 9).
     pub heading: HeadingActionConfig,
+    /// The policy selection run once the last trial is learned (`None`: the policy is the learned
+    /// rules, never pushing). Its scenarios are the trial seeds that follow the run's last trial.
+    #[serde(default)]
+    pub search: Option<PolicySearch>,
 }
 
 /// Named training configurations (see `docs/blocker.md` for what each is and how it was chosen).
@@ -196,9 +200,11 @@ impl TrainConfig {
             learner: LearnerSettings::for_trials(trials),
             state: StateConfig::default(),
             heading: HeadingActionConfig::default(),
+            search: None,
         };
         match preset {
             Preset::Default => {
+                config.search = Some(PolicySearch::default());
                 config.learner.credit = Credit::SemiMarkov;
                 config.learner.gamma = Schedule::constant(DEFAULT_STEP_GAMMA);
                 config.learner.traces = Traces::Watkins {
@@ -226,7 +232,20 @@ impl TrainConfig {
         self.learner_config().validate()?;
         self.heading.validate()?;
         StateEncoder::new(self.state.clone())?;
+        if let Some(search) = &self.search {
+            search.validate()?;
+        }
         Ok(())
+    }
+
+    /// The seeds of the policy selection's scenarios: the trial seeds that follow the run's last
+    /// trial, so no scenario was learned from; like every training seed they are below
+    /// [`HELD_OUT_SEED_BASE`], outside the evaluation ranges.
+    pub fn search_scenarios(&self) -> Vec<u64> {
+        let count = self.search.as_ref().map_or(0, |s| s.scenarios);
+        (self.trials..self.trials + count)
+            .map(|trial| training_trial_seed(self.seed, trial))
+            .collect()
     }
 
     /// The `rl` learner configuration of this run.
@@ -307,6 +326,10 @@ pub struct Trainer {
     encoder: StateEncoder,
     learner: Learner,
     history: Vec<TrialSummary>,
+    /// The policy selection's result, once the last trial is learned.
+    selection: Option<PolicySelection>,
+    /// Threads the policy selection plays on (results do not depend on it).
+    search_threads: usize,
 }
 
 /// The serialised form of a trainer checkpoint (the learner through `rl`'s own checked format).
@@ -346,7 +369,38 @@ impl Trainer {
             encoder,
             learner,
             history: Vec::new(),
+            selection: None,
+            search_threads: 1,
         })
+    }
+
+    /// Lets the policy selection play on `threads` threads (at least 1; the result is the same).
+    pub fn set_search_threads(&mut self, threads: usize) {
+        self.search_threads = threads.max(1);
+    }
+
+    /// What the policy selection measured and adopted, once the run is finished (`None` before, or
+    /// when the run has no selection).
+    pub fn selection(&self) -> Option<&PolicySelection> {
+        self.selection.as_ref()
+    }
+
+    /// Runs the configured policy selection on the rules learned so far.
+    fn select(&mut self) -> Result<(), StrategyError> {
+        let Some(search) = &self.config.search else {
+            return Ok(());
+        };
+        let rules = self.rules()?;
+        let scenarios = self.config.search_scenarios();
+        let selection = select_policy(
+            search,
+            &self.config.game,
+            &rules,
+            &scenarios,
+            self.search_threads,
+        )?;
+        self.selection = Some(selection);
+        Ok(())
     }
 
     /// The run's configuration.
@@ -387,6 +441,9 @@ impl Trainer {
             outcome: report.outcome,
         };
         self.history.push(summary.clone());
+        if self.history.len() == self.config.trials {
+            self.select()?;
+        }
         Ok(summary)
     }
 
@@ -415,8 +472,18 @@ impl Trainer {
     }
 
     /// The learned policy: one rule per state visited at least once, built by the run's
-    /// [`RuleBuilding`].
+    /// [`RuleBuilding`], then, when the run has a policy selection and is finished, the candidate
+    /// the selection adopted (FORWARD everywhere, the interceptor, when it adopted none).
     pub fn policy(&self) -> Result<Policy, StrategyError> {
+        let rules = self.rules()?;
+        match &self.selection {
+            Some(selection) => selection.adopted().apply(&rules, &self.config.game),
+            None => Ok(rules),
+        }
+    }
+
+    /// The learned rules without a support mode.
+    fn rules(&self) -> Result<Policy, StrategyError> {
         Policy::from_table(
             self.learner.q_table(),
             self.config.learner.rules,
@@ -463,6 +530,9 @@ impl Trainer {
         }
         trainer.learner = learner;
         trainer.history = file.history;
+        if trainer.finished() {
+            trainer.select()?;
+        }
         Ok(Checkpoint {
             run_id: file.run_id,
             trainer,

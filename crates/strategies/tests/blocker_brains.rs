@@ -113,6 +113,7 @@ fn the_learned_brain_needs_a_policy_and_follows_it() {
                 ..HeadingActionConfig::default()
             },
             gate: DVec2::new(1.5, 0.0),
+            support: None,
         };
         let mut brain = make_brain(BlockerKind::Learned, Some(&policy)).unwrap();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(0);
@@ -128,6 +129,7 @@ fn forward_policy() -> Policy {
         state: StateConfig::default(),
         heading: HeadingActionConfig::default(),
         gate: DVec2::new(1.5, 0.0),
+        support: None,
     }
 }
 

@@ -214,6 +214,7 @@ fn sample_policy() -> Policy {
         state: StateConfig::default(),
         heading: HeadingActionConfig::default(),
         gate: DVec2::new(1.5, 0.0),
+        support: None,
     }
 }
 

@@ -8,13 +8,18 @@ use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::GameConfig;
 use strategies::training::{TrainConfig, Trainer, train_replicas, training_trial_seed};
 
-/// Short trials keep these tests quick; determinism does not depend on the trial length.
+/// Short trials and a policy selection on few scenarios keep these tests quick; determinism does not
+/// depend on the trial length or the scenario count.
 fn short_config(variant: Variant, seed: u64) -> TrainConfig {
     let game = GameConfig {
         max_steps: 400,
         ..GameConfig::default()
     };
-    TrainConfig::new(game, 6, seed, variant)
+    let mut config = TrainConfig::new(game, 6, seed, variant);
+    if let Some(search) = &mut config.search {
+        search.scenarios = 4;
+    }
+    config
 }
 
 fn run(cfg: &TrainConfig) -> Trainer {

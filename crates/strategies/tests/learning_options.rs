@@ -73,6 +73,7 @@ fn default_policy(greedy: Vec<Option<u8>>) -> Policy {
         state: StateConfig::default(),
         heading: HeadingActionConfig::default(),
         gate: glam::DVec2::new(1.5, 0.0),
+        support: None,
     }
 }
 
@@ -249,7 +250,7 @@ fn a_small_study_counts_its_replicas_consistently() {
         max_steps: 150,
         ..GameConfig::default()
     };
-    let baseline = StudyBaseline::new(game.clone(), 1_000_000..1_000_012, 2).unwrap();
+    let mut baseline = StudyBaseline::new(game.clone(), 1_000_000..1_000_012, 2).unwrap();
     let mut studies = Vec::new();
     for seed in [1, 2] {
         let mut trainer =

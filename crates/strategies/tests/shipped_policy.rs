@@ -26,11 +26,13 @@ fn the_shipped_policy_loads_and_fits_the_default_game() {
     );
 }
 
-/// The full check: 1000 trials of the default configuration (about 15 s on an idle core with the
-/// optimised test profile) give exactly the shipped file.
+/// The full check: 1000 trials of the default configuration and its policy selection (2400 trials on
+/// two threads; about 45 s on this 2-core machine with the optimised test profile) give exactly the
+/// shipped file.
 #[test]
 fn retraining_reproduces_the_shipped_policy_bit_for_bit() {
     let mut trainer = Trainer::new(shipped_train_config()).unwrap();
+    trainer.set_search_threads(2);
     trainer.run_to_end(&mut |_| {}).unwrap();
     let bytes = trainer.policy().unwrap().to_bytes().unwrap();
     assert_eq!(bytes.len(), SHIPPED_POLICY_BYTES.len());

@@ -17,6 +17,7 @@ use crate::blocker::heading::{
 };
 use crate::blocker::policy::Policy;
 use crate::blocker::state::{STATE_INPUTS, StateEncoder};
+use crate::blocker::support::Supporter;
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
 use crate::player::{BLOCKER, BlockerBrain, DEFENDER, StepFeedback};
@@ -363,7 +364,8 @@ pub fn command_toward(
     }
 }
 
-/// The learned blocker after learning: the Mamdani controller of a policy, greedy and deterministic.
+/// The learned blocker after learning: the Mamdani controller of a policy, greedy and deterministic,
+/// and the policy's support mode when it has one (checked every control step, before the controller).
 #[derive(Clone, Debug)]
 pub struct ControllerBlocker {
     controller: BlockerController,
@@ -371,6 +373,7 @@ pub struct ControllerBlocker {
     heading: HeadingActionConfig,
     gate: Vec2,
     held: Hold<f64>,
+    support: Option<Supporter>,
 }
 
 impl ControllerBlocker {
@@ -379,12 +382,18 @@ impl ControllerBlocker {
         policy.validate()?;
         let encoder = StateEncoder::new(policy.state.clone())?;
         let controller = BlockerController::new(&encoder, &policy.greedy)?;
+        let support = policy
+            .support
+            .as_ref()
+            .map(|mode| Supporter::new(mode, policy.gate))
+            .transpose()?;
         Ok(Self {
             controller,
             encoder,
             heading: policy.heading.clone(),
             gate: policy.gate,
             held: Hold::default(),
+            support,
         })
     }
 
@@ -401,12 +410,24 @@ impl BlockerBrain for ControllerBlocker {
         obs: &Observation,
         _rng: &mut Xoshiro256PlusPlus,
     ) -> Result<FishCommand, StrategyError> {
+        if let Some(push) = self
+            .support
+            .as_mut()
+            .map(|s| s.command(obs))
+            .transpose()?
+            .flatten()
+        {
+            // A decision held from before the push would be stale when blocking resumes.
+            self.held = Hold::default();
+            return Ok(push);
+        }
         let Self {
             controller,
             encoder,
             heading,
             gate,
             held,
+            ..
         } = self;
         let change = held.next_copy(heading.hold_steps, || {
             controller.heading_change(&observation_inputs(encoder, obs, *gate)?)
@@ -416,6 +437,9 @@ impl BlockerBrain for ControllerBlocker {
 
     fn end_trial(&mut self) {
         self.held = Hold::default();
+        if let Some(support) = &mut self.support {
+            support.reset();
+        }
     }
 }
 

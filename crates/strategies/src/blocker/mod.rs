@@ -10,6 +10,9 @@
 //! - [`policy`]: the learned greedy table and its settings, saved and loaded as a checked file.
 //! - [`variants`]: a parametric family of hand-written blockers around the interceptor (`cargo xtask
 //!   probe`).
+//! - [`support`]: the support mode (push the disk while the defender is far from it).
+//! - [`selection`]: the end of training: the learned rules, FORWARD and the support distances played
+//!   on shared training scenarios, adopted only with evidence against the interceptor.
 //! - [`brains`]: the learning blocker, the controller blocker and the baselines (none, random, hand-coded).
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
@@ -20,8 +23,10 @@ pub mod controller;
 pub mod heading;
 pub mod learning;
 pub mod policy;
+pub mod selection;
 pub mod shipped;
 pub mod state;
+pub mod support;
 pub mod variants;
 
 pub use crate::reward::{
@@ -37,7 +42,8 @@ pub use brains::{
 pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 pub use learning::{Credit, LearningBlocker, LearningSetup, TrialRewards, Variant};
-pub use policy::{Policy, RuleBuilding};
+pub use policy::{POLICY_FILE_KIND, Policy, RuleBuilding};
+pub use selection::{Candidate, PolicySearch, PolicySelection, select_policy};
 pub use shipped::{
     SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy, shipped_train_config,
 };
@@ -45,4 +51,5 @@ pub use state::{
     BlockerFrame, JOINT_STATES, ORIENTATION_STATES, POSITION_STATES, ROBOT_STATES, StateConfig,
     StateEncoder,
 };
+pub use support::SupportMode;
 pub use variants::{InterceptorVariant, VariantBlocker};

@@ -11,6 +11,7 @@ use rl::checked::{self, FileKind};
 
 use crate::blocker::heading::{BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 use crate::blocker::state::{JOINT_STATES, StateConfig, StateEncoder};
+use crate::blocker::support::SupportMode;
 use crate::error::StrategyError;
 use crate::frame::Vec2;
 use crate::game::GameConfig;
@@ -18,10 +19,47 @@ use crate::game::GameConfig;
 /// The kind of a saved policy file (a policy is about 10 kB; 64 MiB bounds what is read).
 pub const POLICY_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKPOL",
-    version: 1,
+    version: 2,
     max_len: 64 << 20,
     what: "blocker policy",
 };
+
+/// Policy files of version 1 (before the support mode), still read: they never push.
+const POLICY_FILE_KIND_V1: FileKind = FileKind {
+    version: 1,
+    ..POLICY_FILE_KIND
+};
+
+/// The payload of a version-1 policy file.
+#[derive(Deserialize)]
+struct PolicyV1 {
+    greedy: Vec<Option<u8>>,
+    state: StateConfig,
+    heading: HeadingActionConfig,
+    gate: Vec2,
+}
+
+impl From<PolicyV1> for Policy {
+    fn from(old: PolicyV1) -> Self {
+        Self {
+            greedy: old.greedy,
+            state: old.state,
+            heading: old.heading,
+            gate: old.gate,
+            support: None,
+        }
+    }
+}
+
+/// Decodes a policy payload of the current version, or of version 1.
+fn decode_any_version(bytes: &[u8]) -> Result<Policy, StrategyError> {
+    match checked::decode::<Policy>(&POLICY_FILE_KIND, bytes) {
+        Err(rl::RlError::WrongVersion { found: 1, .. }) => {
+            Ok(checked::decode::<PolicyV1>(&POLICY_FILE_KIND_V1, bytes)?.into())
+        }
+        other => Ok(other?),
+    }
+}
 
 /// How far (m) a policy's gate may lie from the game's before the policy is refused.
 const GATE_TOLERANCE: f64 = 1e-9;
@@ -131,6 +169,9 @@ pub struct Policy {
     pub heading: HeadingActionConfig,
     /// Centre of the gate the offence attacks (m, world frame): the disk frame's x axis points at it.
     pub gate: Vec2,
+    /// The learned support mode (push the disk while the defender is far from it), or `None`: the
+    /// blocker always blocks.
+    pub support: Option<SupportMode>,
 }
 
 impl Policy {
@@ -159,6 +200,9 @@ impl Policy {
             return Err(StrategyError::non_finite("policy gate", self.gate));
         }
         StateEncoder::new(self.state.clone())?;
+        if let Some(support) = &self.support {
+            support.validate()?;
+        }
         self.heading.validate()
     }
 
@@ -176,6 +220,9 @@ impl Policy {
                 policy: self.gate,
                 game: gate,
             });
+        }
+        if let Some(support) = &self.support {
+            support.validate_for(game)?;
         }
         Ok(())
     }
@@ -210,6 +257,7 @@ impl Policy {
             state,
             heading,
             gate,
+            support: None,
         })
     }
 
@@ -223,16 +271,18 @@ impl Policy {
             .count()
     }
 
-    /// Control: the same settings with FORWARD in every one of the 5184 states.
+    /// Control: the same settings with FORWARD in every one of the 5184 states and no support mode:
+    /// nothing learned is left, so this is the hand-coded interceptor through the same controller.
     pub fn forward_everywhere(&self) -> Self {
         Self {
             greedy: vec![Some(HeadingAction::Forward.index() as u8); JOINT_STATES],
+            support: None,
             ..self.clone()
         }
     }
 
     /// Control: the same rules with their actions permuted among them (Fisher-Yates, seeded), so the
-    /// action frequencies are the learned ones but their placement is random.
+    /// action frequencies are the learned ones but their placement is random; no support mode.
     pub fn shuffled(&self, seed: u64) -> Self {
         let mut actions: Vec<u8> = self.greedy.iter().flatten().copied().collect();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
@@ -247,6 +297,7 @@ impl Policy {
             .collect();
         Self {
             greedy,
+            support: None,
             ..self.clone()
         }
     }
@@ -258,7 +309,7 @@ impl Policy {
 
     /// A policy from the bytes of a policy file, checked as [`Policy::load`] checks a file.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, StrategyError> {
-        let policy: Self = checked::decode(&POLICY_FILE_KIND, bytes)?;
+        let policy = decode_any_version(bytes)?;
         policy.validate()?;
         Ok(policy)
     }
@@ -272,7 +323,8 @@ impl Policy {
     /// for missing, too large, truncated, corrupt or wrong-version files and for invalid contents,
     /// each naming the file.
     pub fn load(path: &Path) -> Result<Self, StrategyError> {
-        let policy: Self = checked::read(path, &POLICY_FILE_KIND)?;
+        let bytes = checked::read_bounded(path, POLICY_FILE_KIND.max_len, POLICY_FILE_KIND.what)?;
+        let policy = decode_any_version(&bytes).map_err(|e| e.in_file(path))?;
         policy.validate().map_err(|e| e.in_file(path))?;
         Ok(policy)
     }

@@ -1,0 +1,238 @@
+//! The end of training: which policy the run adopts, chosen by paired play on training scenarios.
+//!
+//! Q-learning gives a rule set; whether that rule set, and the support mode
+//! ([`crate::blocker::support`]), make a better blocker than the interceptor is measured rather than
+//! assumed. The reference is FORWARD everywhere without support, which is the hand-coded interceptor
+//! through the same controller. The candidates are the learned rules, and FORWARD or the learned rules
+//! with each support distance. Every policy plays the same scenarios (trial seeds after the run's last
+//! one, never learned from), and [`rl::select_paired`] adopts the candidate with the best paired gain
+//! among those above `z` standard errors, or none: the blocker then stays the interceptor. This is
+//! conservative rule building at the level of the whole policy, and a direct policy search (PEGASUS,
+//! Ng and Jordan 2000) over the one choice value learning could not make. Temporal-difference learning
+//! of the support choice with the win as reward did not find it: a trial holds hundreds of decisions
+//! and one binary outcome, and pushing changes the win rate by a few points.
+
+use rl::{PairedGain, select_paired};
+use serde::{Deserialize, Serialize};
+
+use crate::blocker::brains::ControllerBlocker;
+use crate::blocker::policy::Policy;
+use crate::blocker::support::SupportMode;
+use crate::error::{StrategyError, check_each};
+use crate::game::{GameConfig, run_trial};
+use crate::parallel::map_in_order;
+
+/// One policy the selection can adopt.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Candidate {
+    /// True: the learned rules; false: FORWARD in every state (the interceptor's steering).
+    pub learned_rules: bool,
+    /// The support distance (m), or `None`: never push.
+    pub push_beyond: Option<f64>,
+}
+
+impl Candidate {
+    /// The reference: FORWARD everywhere, never pushing (the hand-coded interceptor).
+    pub const INTERCEPTOR: Self = Self {
+        learned_rules: false,
+        push_beyond: None,
+    };
+
+    /// The policy this candidate makes of `learned` in `game`.
+    pub fn apply(&self, learned: &Policy, game: &GameConfig) -> Result<Policy, StrategyError> {
+        let mut policy = if self.learned_rules {
+            learned.clone()
+        } else {
+            learned.forward_everywhere()
+        };
+        policy.support = self
+            .push_beyond
+            .map(|r| SupportMode::for_game(r, game))
+            .transpose()?;
+        Ok(policy)
+    }
+}
+
+impl std::fmt::Display for Candidate {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.learned_rules {
+            "learned rules"
+        } else {
+            "FORWARD"
+        })?;
+        match self.push_beyond {
+            Some(r) => write!(f, ", push beyond {r} m"),
+            None => f.write_str(", never push"),
+        }
+    }
+}
+
+/// Settings of the selection run at the end of training.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolicySearch {
+    /// Support distances (m) tried, each with FORWARD and with the learned rules. Default 1.2 and
+    /// 0.8 m: 0.8 m was the best support distance of the interceptor's family on the tuning seeds
+    /// (docs/blocker.md), 1.2 m a farther one; nearer than about 0.5 m the defender charges the disk
+    /// and the blocker must block.
+    pub radii: Vec<f64>,
+    /// Training scenarios every policy plays, >= 1. Default 400: the paired difference of two
+    /// policies then has a standard error of about 0.03 of win rate.
+    pub scenarios: usize,
+    /// A candidate is adopted only if its paired gain over the interceptor exceeds `z` standard errors,
+    /// >= 0. Default 1.0: the gain must be above its own noise (one-sided, about 84 % confidence).
+    pub z: f64,
+}
+
+impl Default for PolicySearch {
+    fn default() -> Self {
+        Self {
+            radii: vec![1.2, 0.8],
+            scenarios: 400,
+            z: 1.0,
+        }
+    }
+}
+
+impl PolicySearch {
+    /// Checks the distances (each finite and > 0 m), the scenario count and `z`.
+    pub fn validate(&self) -> Result<(), StrategyError> {
+        let named: Vec<(&'static str, f64)> =
+            self.radii.iter().map(|&r| ("search radius", r)).collect();
+        check_each(&named, |r| r > 0.0, "finite and > 0 m")?;
+        if self.scenarios == 0 {
+            return Err(StrategyError::ZeroCount {
+                name: "search scenarios",
+            });
+        }
+        if !(self.z.is_finite() && self.z >= 0.0) {
+            return Err(StrategyError::parameter(
+                "search z",
+                self.z,
+                "finite and >= 0",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The candidates in order: the learned rules, then FORWARD and the learned rules with each
+    /// distance.
+    pub fn candidates(&self) -> Vec<Candidate> {
+        let mut all = vec![Candidate {
+            learned_rules: true,
+            push_beyond: None,
+        }];
+        for &r in &self.radii {
+            for learned_rules in [false, true] {
+                all.push(Candidate {
+                    learned_rules,
+                    push_beyond: Some(r),
+                });
+            }
+        }
+        all
+    }
+}
+
+/// What the selection measured and adopted.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolicySelection {
+    /// The candidates, in search order.
+    pub candidates: Vec<Candidate>,
+    /// Scenarios every policy played.
+    pub scenarios: usize,
+    /// Wins of the reference (the interceptor) on the scenarios.
+    pub reference_wins: usize,
+    /// Wins of each candidate on the same scenarios.
+    pub wins: Vec<usize>,
+    /// Paired gain in win rate of each candidate over the reference.
+    pub gains: Vec<PairedGain>,
+    /// Index of the adopted candidate; `None` keeps the reference.
+    pub chosen: Option<usize>,
+}
+
+impl PolicySelection {
+    /// The adopted candidate ([`Candidate::INTERCEPTOR`] when none was).
+    pub fn adopted(&self) -> Candidate {
+        self.chosen
+            .and_then(|i| self.candidates.get(i).copied())
+            .unwrap_or(Candidate::INTERCEPTOR)
+    }
+}
+
+impl std::fmt::Display for PolicySelection {
+    /// One line: the reference's win rate, each candidate's paired gain with its standard error, and
+    /// the choice.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.scenarios.max(1) as f64;
+        write!(
+            f,
+            "policy selection on {} scenarios: interceptor {:.3}",
+            self.scenarios,
+            self.reference_wins as f64 / n
+        )?;
+        for (c, gain) in self.candidates.iter().zip(&self.gains) {
+            write!(f, "; {c} {:+.3} (se {:.3})", gain.mean, gain.standard_error)?;
+        }
+        write!(f, "; adopted: {}", self.adopted())
+    }
+}
+
+/// Plays the interceptor and every candidate of `search` made of `learned` on `scenario_seeds`, on
+/// `threads` threads (the result does not depend on the count), and adopts the candidate
+/// [`rl::select_paired`] chooses.
+///
+/// # Errors
+/// Invalid settings or policy, no scenarios, or any error of the game.
+pub fn select_policy(
+    search: &PolicySearch,
+    game: &GameConfig,
+    learned: &Policy,
+    scenario_seeds: &[u64],
+    threads: usize,
+) -> Result<PolicySelection, StrategyError> {
+    search.validate()?;
+    if scenario_seeds.is_empty() {
+        return Err(StrategyError::ZeroCount {
+            name: "search scenarios",
+        });
+    }
+    let candidates = search.candidates();
+    let policies = std::iter::once(&Candidate::INTERCEPTOR)
+        .chain(&candidates)
+        .map(|c| c.apply(learned, game))
+        .collect::<Result<Vec<Policy>, _>>()?;
+    // Candidates that make the same policy (the learned rules are often FORWARD everywhere) play once.
+    let mut distinct: Vec<&Policy> = Vec::new();
+    let slots: Vec<usize> = policies
+        .iter()
+        .map(|p| match distinct.iter().position(|d| *d == p) {
+            Some(i) => i,
+            None => {
+                distinct.push(p);
+                distinct.len() - 1
+            }
+        })
+        .collect();
+    let jobs: Vec<(usize, u64)> = (0..distinct.len())
+        .flat_map(|p| scenario_seeds.iter().map(move |&s| (p, s)))
+        .collect();
+    let wins = map_in_order(jobs, threads, "policy selection", |_, (p, seed)| {
+        let mut brain = ControllerBlocker::new(distinct[p])?;
+        let won = run_trial(game, &mut brain, seed, false)?.outcome.is_goal();
+        Ok::<_, StrategyError>(f64::from(u8::from(won)))
+    })?
+    .into_iter()
+    .collect::<Result<Vec<f64>, _>>()?;
+    let per_distinct: Vec<&[f64]> = wins.chunks(scenario_seeds.len()).collect();
+    let per_policy: Vec<&[f64]> = slots.iter().map(|&i| per_distinct[i]).collect();
+    let picked = select_paired(per_policy[0], &per_policy[1..], search.z)?;
+    let count = |scores: &[f64]| scores.iter().filter(|&&w| w > 0.5).count();
+    Ok(PolicySelection {
+        candidates,
+        scenarios: scenario_seeds.len(),
+        reference_wins: count(per_policy[0]),
+        wins: per_policy[1..].iter().map(|s| count(s)).collect(),
+        gains: picked.gains,
+        chosen: picked.chosen,
+    })
+}

@@ -1,0 +1,290 @@
+//! The support mode (the blocker pushes the disk while the defender is far from it) and the policy
+//! selection at the end of training.
+
+use rl::checked::{self, FileKind};
+use serde::Serialize;
+use strategies::blocker::{
+    Candidate, ControllerBlocker, HeadingAction, HeadingActionConfig, InterceptorVariant,
+    JOINT_STATES, POLICY_FILE_KIND, Policy, PolicySearch, StateConfig, SupportMode, VariantBlocker,
+    select_policy,
+};
+use strategies::evaluation::play_brains;
+use strategies::game::GameConfig;
+use strategies::training::{Preset, TrainConfig, Trainer, gate_centre};
+use strategies::{StrategyError, Vec2};
+
+fn forward_policy(game: &GameConfig) -> Policy {
+    Policy {
+        greedy: vec![Some(HeadingAction::Forward.index() as u8); JOINT_STATES],
+        state: StateConfig::default(),
+        heading: HeadingActionConfig::default(),
+        gate: gate_centre(game),
+        support: None,
+    }
+}
+
+fn with_support(policy: &Policy, beyond: f64, game: &GameConfig) -> Policy {
+    Policy {
+        support: Some(SupportMode::for_game(beyond, game).unwrap()),
+        ..policy.clone()
+    }
+}
+
+/// FORWARD everywhere is the interceptor, so FORWARD plus a support mode must be the hand-written
+/// variant that pushes beyond the same distance, trial for trial.
+#[test]
+fn forward_with_support_is_the_pushing_variant_of_the_interceptor() {
+    let game = GameConfig::default();
+    let policy = with_support(&forward_policy(&game), 0.8, &game);
+    let controller = play_brains(&game, 500..540, 2, &|| {
+        Ok(Box::new(ControllerBlocker::new(&policy)?))
+    })
+    .unwrap();
+    let variant = InterceptorVariant {
+        support_beyond: Some(0.8),
+        ..InterceptorVariant::default()
+    };
+    let hand_written = play_brains(&game, 500..540, 2, &|| {
+        Ok(Box::new(VariantBlocker::new(variant, &game)?))
+    })
+    .unwrap();
+    assert_eq!(controller, hand_written);
+    // And the support mode changes play: without it some trial ends differently.
+    let plain = forward_policy(&game);
+    let blocking = play_brains(&game, 500..540, 2, &|| {
+        Ok(Box::new(ControllerBlocker::new(&plain)?))
+    })
+    .unwrap();
+    assert_ne!(controller, blocking);
+}
+
+#[test]
+fn the_controls_drop_the_support_mode() {
+    let game = GameConfig::default();
+    let policy = with_support(&forward_policy(&game), 1.0, &game);
+    assert!(policy.forward_everywhere().support.is_none());
+    assert!(policy.shuffled(3).support.is_none());
+}
+
+#[test]
+fn a_policy_with_support_round_trips_and_version_1_files_still_load() {
+    let game = GameConfig::default();
+    let policy = with_support(&forward_policy(&game), 0.6, &game);
+    let bytes = policy.to_bytes().unwrap();
+    assert_eq!(Policy::from_bytes(&bytes).unwrap(), policy);
+
+    #[derive(Serialize)]
+    struct PolicyV1 {
+        greedy: Vec<Option<u8>>,
+        state: StateConfig,
+        heading: HeadingActionConfig,
+        gate: Vec2,
+    }
+    let plain = forward_policy(&game);
+    let v1 = PolicyV1 {
+        greedy: plain.greedy.clone(),
+        state: plain.state.clone(),
+        heading: plain.heading.clone(),
+        gate: plain.gate,
+    };
+    let kind = FileKind {
+        version: 1,
+        ..POLICY_FILE_KIND
+    };
+    let old = checked::encode(&kind, &v1).unwrap();
+    assert_eq!(Policy::from_bytes(&old).unwrap(), plain);
+    // A version this build does not know is still refused.
+    let future = checked::encode(
+        &FileKind {
+            version: 9,
+            ..POLICY_FILE_KIND
+        },
+        &v1,
+    )
+    .unwrap();
+    assert!(Policy::from_bytes(&future).is_err());
+}
+
+#[test]
+fn bad_support_settings_are_typed_errors() {
+    let game = GameConfig::default();
+    for beyond in [f64::NAN, -0.5, 0.0, f64::INFINITY] {
+        let err = SupportMode::for_game(beyond, &game).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                StrategyError::InvalidParameter {
+                    name: "support beyond",
+                    ..
+                }
+            ),
+            "{beyond}: {err}"
+        );
+    }
+    let mut policy = with_support(&forward_policy(&game), 0.8, &game);
+    policy.support.as_mut().unwrap().tank[1] = f64::NAN;
+    assert!(policy.validate().is_err());
+    assert!(ControllerBlocker::new(&policy).is_err());
+    // Learned in a longer tank: refused for this game.
+    let mut longer = with_support(&forward_policy(&game), 0.8, &game);
+    longer.support.as_mut().unwrap().tank[0] += 1.0;
+    assert!(longer.validate().is_ok());
+    assert!(longer.validate_for(&game).is_err());
+    for search in [
+        PolicySearch {
+            radii: vec![0.8, f64::NAN],
+            ..PolicySearch::default()
+        },
+        PolicySearch {
+            radii: vec![-1.0],
+            ..PolicySearch::default()
+        },
+        PolicySearch {
+            scenarios: 0,
+            ..PolicySearch::default()
+        },
+        PolicySearch {
+            z: -1.0,
+            ..PolicySearch::default()
+        },
+    ] {
+        assert!(search.validate().is_err(), "{search:?}");
+    }
+    let search = PolicySearch::default();
+    assert!(select_policy(&search, &game, &forward_policy(&game), &[], 1).is_err());
+}
+
+/// A learned-looking rule set: SHARP-LEFT in every third state, FORWARD elsewhere.
+fn departing_policy(game: &GameConfig) -> Policy {
+    let mut policy = forward_policy(game);
+    for (s, rule) in policy.greedy.iter_mut().enumerate() {
+        if s % 3 == 0 {
+            *rule = Some(HeadingAction::SharpLeft.index() as u8);
+        }
+    }
+    policy
+}
+
+#[test]
+fn candidates_make_the_policies_they_name() {
+    let game = GameConfig::default();
+    let learned = departing_policy(&game);
+    let search = PolicySearch {
+        radii: vec![1.0, 0.6],
+        ..PolicySearch::default()
+    };
+    let candidates = search.candidates();
+    assert_eq!(candidates.len(), 5);
+    assert_eq!(
+        Candidate::INTERCEPTOR.apply(&learned, &game).unwrap(),
+        learned.forward_everywhere()
+    );
+    for c in candidates {
+        let policy = c.apply(&learned, &game).unwrap();
+        assert_eq!(policy.departures() > 0, c.learned_rules, "{c}");
+        assert_eq!(policy.support.map(|s| s.beyond), c.push_beyond, "{c}");
+    }
+}
+
+#[test]
+fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
+    let game = GameConfig::default();
+    let learned = departing_policy(&game);
+    let seeds: Vec<u64> = (7_000..7_060).collect();
+    let search = PolicySearch {
+        radii: vec![0.8],
+        scenarios: seeds.len(),
+        z: 0.0,
+    };
+    let one = select_policy(&search, &game, &learned, &seeds, 1).unwrap();
+    let two = select_policy(&search, &game, &learned, &seeds, 2).unwrap();
+    assert_eq!(one, two, "the thread count changed the selection");
+    // The wins it reports are those of playing each policy on the scenarios.
+    let wins = |p: &Policy| {
+        seeds
+            .iter()
+            .filter(|&&s| {
+                let mut brain = ControllerBlocker::new(p).unwrap();
+                strategies::game::run_trial(&game, &mut brain, s, false)
+                    .unwrap()
+                    .outcome
+                    .is_goal()
+            })
+            .count()
+    };
+    assert_eq!(one.reference_wins, wins(&learned.forward_everywhere()));
+    for (c, w) in one.candidates.iter().zip(&one.wins) {
+        assert_eq!(*w, wins(&c.apply(&learned, &game).unwrap()), "{c}");
+    }
+    let n = seeds.len() as f64;
+    for (gain, w) in one.gains.iter().zip(&one.wins) {
+        let expected = (*w as f64 - one.reference_wins as f64) / n;
+        assert!((gain.mean - expected).abs() < 1e-12);
+    }
+    // With z = 0 the best positive candidate is taken; with an impossible margin none is, and the
+    // adopted policy is the interceptor.
+    let best = one
+        .gains
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| g.mean > 0.0)
+        .fold(None, |best: Option<(usize, f64)>, (i, g)| match best {
+            Some((_, m)) if m >= g.mean => best,
+            _ => Some((i, g.mean)),
+        })
+        .map(|(i, _)| i);
+    assert_eq!(one.chosen, best);
+    let strict = PolicySearch {
+        z: 1e6,
+        ..search.clone()
+    };
+    let none = select_policy(&strict, &game, &learned, &seeds, 2).unwrap();
+    assert_eq!(none.chosen, None);
+    assert_eq!(none.adopted(), Candidate::INTERCEPTOR);
+}
+
+#[test]
+fn a_finished_run_carries_its_search_into_the_policy() {
+    let game = GameConfig {
+        max_steps: 300,
+        ..GameConfig::default()
+    };
+    let mut config = TrainConfig::preset(Preset::Default, game, 6, 21);
+    config.search = Some(PolicySearch {
+        radii: vec![1.0, 0.6],
+        scenarios: 20,
+        z: 0.0,
+    });
+    let mut trainer = Trainer::new(config.clone()).unwrap();
+    while !trainer.finished() {
+        assert!(trainer.selection().is_none());
+        trainer.run_trial().unwrap();
+    }
+    let selection = trainer.selection().unwrap().clone();
+    assert_eq!(selection.scenarios, 20);
+    let policy = trainer.policy().unwrap();
+    let adopted = selection.adopted();
+    assert_eq!(policy.support.map(|s| s.beyond), adopted.push_beyond);
+    if !adopted.learned_rules {
+        assert_eq!(policy.departures(), 0);
+    }
+    // Resuming the finished run from a checkpoint gives the same selection and policy.
+    let path = std::env::temp_dir().join(format!("fishpolo-selection-{}.ckpt", std::process::id()));
+    trainer.save_checkpoint(&path, "run").unwrap();
+    let resumed = Trainer::load_checkpoint(&path).unwrap().trainer;
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!(resumed.selection(), Some(&selection));
+    assert_eq!(resumed.policy().unwrap(), policy);
+    // The scenarios follow the run's trials and none was learned from.
+    let scenarios = config.search_scenarios();
+    assert_eq!(scenarios.len(), 20);
+    assert!(
+        trainer
+            .history()
+            .iter()
+            .all(|t| !scenarios.contains(&t.seed))
+    );
+    // The faithful preset has no selection and never pushes.
+    let faithful = TrainConfig::preset(Preset::Faithful, GameConfig::default(), 6, 21);
+    assert!(faithful.search.is_none());
+}
