@@ -165,16 +165,16 @@ fn n_step_push(c: &mut Criterion) {
 }
 
 fn paired_selection(c: &mut Criterion) {
-    // Five candidate policies scored on 300 shared scenarios, as the blocker's support search does.
+    // Five candidate policies scored on 400 shared scenarios, as the blocker's policy selection does.
     let scores: Vec<Vec<f64>> = (0..6)
         .map(|p| {
-            (0..300)
+            (0..400)
                 .map(|k| f64::from(((k * 7 + p * 13) % 10 < 7) as u8))
                 .collect()
         })
         .collect();
     let candidates: Vec<&[f64]> = scores[1..].iter().map(Vec::as_slice).collect();
-    c.bench_function("select_paired (5 candidates x 300 scenarios)", |b| {
+    c.bench_function("select_paired (5 candidates x 400 scenarios)", |b| {
         b.iter(|| rl::select_paired(black_box(&scores[0]), black_box(&candidates), 1.0).unwrap())
     });
 }

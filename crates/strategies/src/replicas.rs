@@ -39,7 +39,7 @@ pub fn run_replicas(
     if options.threads == 0 {
         return Err(StrategyError::ZeroCount { name: "threads" });
     }
-    // Threads the replicas leave idle go to each replica's support search.
+    // Threads the replicas leave idle go to each replica's policy selection.
     let spare = (options.threads / trainers.len().max(1)).max(1);
     for trainer in trainers.iter_mut() {
         trainer.set_search_threads(spare);
