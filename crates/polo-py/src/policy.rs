@@ -75,6 +75,13 @@ impl LearnedPolicy {
         self.policy.heading.hold_steps
     }
 
+    /// Distance (m) from the defender to the disk beyond which the blocker pushes the disk, or `None`
+    /// when the policy never does (its policy selection kept blocking).
+    #[getter]
+    fn push_beyond(&self) -> Option<f64> {
+        self.policy.support.map(|s| s.beyond)
+    }
+
     /// The file the policy was read from.
     #[getter]
     fn path(&self) -> PathBuf {
@@ -83,10 +90,11 @@ impl LearnedPolicy {
 
     fn __repr__(&self) -> String {
         format!(
-            "LearnedPolicy({:?}, rules={}, hold_steps={})",
+            "LearnedPolicy({:?}, rules={}, hold_steps={}, push_beyond={:?})",
             self.path,
             self.policy.rules(),
-            self.policy.heading.hold_steps
+            self.policy.heading.hold_steps,
+            self.push_beyond()
         )
     }
 }

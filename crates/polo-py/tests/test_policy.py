@@ -1,9 +1,13 @@
 """The learned fuzzy blocker from Python, and the Rust evaluation."""
 
+import pathlib
+
 import numpy as np
 import pytest
 
 import fishpolo
+
+SHIPPED_POLICY = pathlib.Path(__file__).resolve().parents[2] / "strategies" / "policies" / "default-blocker.bin"
 
 
 @pytest.fixture(scope="module")
@@ -17,9 +21,28 @@ def policy_file(tmp_path_factory):
 def test_learned_policy_in_blocker_env_is_the_rust_learned_trial(policy_file):
     policy = fishpolo.load_policy(policy_file)
     assert policy.rules > 0 and policy.hold_steps >= 1
+    assert policy.push_beyond is None or policy.push_beyond > 0
     env = fishpolo.BlockerEnv(action_type="command", max_steps=300)
     for seed in (1_000_000, 1_000_001):
         rust = fishpolo.run_trial(seed, blocker="learned", policy=policy, max_steps=300)
+        env.reset(seed=seed)
+        rewards = []
+        while True:
+            _, r, terminated, truncated, _ = env.step(policy.act(env))
+            rewards.append(r)
+            if terminated or truncated:
+                break
+        assert np.array(rewards).tobytes() == rust["rewards"].tobytes()
+
+
+def test_a_pushing_policy_is_the_rust_learned_trial_too():
+    # The shipped policy pushes the disk while the defender is far from it (its policy selection adopted
+    # that); stepped from Python it must still be the Rust game's learned trial, pushes included.
+    policy = fishpolo.load_policy(SHIPPED_POLICY)
+    assert policy.push_beyond is not None and policy.push_beyond > 0
+    env = fishpolo.BlockerEnv(action_type="command", max_steps=600)
+    for seed in (2_000_000, 2_000_001):
+        rust = fishpolo.run_trial(seed, blocker="learned", policy=policy, max_steps=600)
         env.reset(seed=seed)
         rewards = []
         while True:

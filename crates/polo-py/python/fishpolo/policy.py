@@ -34,6 +34,11 @@ class LearnedBlocker:
         """Control steps each decision is held."""
         return self._native.hold_steps
 
+    @property
+    def push_beyond(self):
+        """Defender-to-disk distance (m) beyond which the blocker pushes the disk, or ``None`` if it never does."""
+        return self._native.push_beyond
+
     def __repr__(self):
         return repr(self._native)
 
