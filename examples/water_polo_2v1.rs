@@ -154,9 +154,9 @@ fn choose_blocker(
         let policy =
             Policy::load_for(path, game).map_err(|e| format!("cannot load the policy: {e}"))?;
         println!(
-            "learned blocker: policy {} ({} rules)",
+            "learned blocker: policy {} ({})",
             path.display(),
-            policy.rules()
+            policy.summary()
         );
         Ok(policy)
     };
@@ -170,8 +170,8 @@ fn choose_blocker(
             let policy = shipped_policy()?;
             policy.validate_for(game)?;
             println!(
-                "learned blocker: the shipped default policy ({} rules; no trained run at {DEFAULT_POLICY})",
-                policy.rules()
+                "learned blocker: the shipped default policy ({}; no trained run at {DEFAULT_POLICY})",
+                policy.summary()
             );
             Ok((BlockerKind::Learned, Some(policy)))
         }

@@ -62,6 +62,16 @@ fn forward_with_support_is_the_pushing_variant_of_the_interceptor() {
 fn the_controls_drop_the_support_mode() {
     let game = GameConfig::default();
     let policy = with_support(&forward_policy(&game), 1.0, &game);
+    assert_eq!(
+        policy.summary(),
+        "5184 rules, 0 departing from FORWARD, pushes beyond 1 m"
+    );
+    assert!(
+        policy
+            .forward_everywhere()
+            .summary()
+            .ends_with("never pushes")
+    );
     assert!(policy.forward_everywhere().support.is_none());
     assert!(policy.shuffled(3).support.is_none());
 }

@@ -261,6 +261,20 @@ impl Policy {
         })
     }
 
+    /// One line for people: the rule count, the rules departing from FORWARD and the support mode, for
+    /// example "5184 rules, 0 departing from FORWARD, pushes beyond 0.8 m".
+    pub fn summary(&self) -> String {
+        let support = self.support.map_or_else(
+            || "never pushes".to_owned(),
+            |s| format!("pushes beyond {} m", s.beyond),
+        );
+        format!(
+            "{} rules, {} departing from FORWARD, {support}",
+            self.rules(),
+            self.departures()
+        )
+    }
+
     /// Number of rules whose action is not FORWARD.
     pub fn departures(&self) -> usize {
         let forward = HeadingAction::Forward.index() as u8;
