@@ -69,6 +69,10 @@ pub struct TrainArgs {
     /// preset's].
     #[arg(long)]
     pub rules: Option<RuleBuilding>,
+    /// What an exploiting decision plays while learning: `greedy`, the table's greedy action (the
+    /// paper's), or `rules`, the action rule building would give the state [default: the preset's].
+    #[arg(long, value_enum)]
+    pub act_through: Option<ActThroughArg>,
     /// The policy selection at the end of training: `on` plays the interceptor, the learned rules and
     /// FORWARD or the rules with each support distance on shared training scenarios and adopts the
     /// best one that beats the interceptor by a standard error; `off` keeps the learned rules, never
@@ -156,6 +160,15 @@ pub enum RewardArg {
     Goal,
 }
 
+/// `--act-through` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ActThroughArg {
+    /// The table's greedy action (the paper's).
+    Greedy,
+    /// The action of the rules the run builds.
+    Rules,
+}
+
 /// `--selection` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SelectionArg {
@@ -216,6 +229,9 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
     }
     if let Some(rules) = args.rules {
         cfg.learner.rules = rules;
+    }
+    if let Some(act) = args.act_through {
+        cfg.learner.act_through_rules = act == ActThroughArg::Rules;
     }
     match args.selection {
         Some(SelectionArg::Off) => cfg.search = None,

@@ -62,6 +62,11 @@ pub struct LearnerSettings {
     /// paper's).
     #[serde(default)]
     pub rules: RuleBuilding,
+    /// True: while learning, a decision that exploits (the learner picked its greedy action) in a
+    /// visited state plays the action `rules` would give the state instead, so training plays the
+    /// controller it builds. Default false (the paper's: the table's greedy action).
+    #[serde(default)]
+    pub act_through_rules: bool,
 }
 
 fn one() -> usize {
@@ -94,6 +99,7 @@ impl LearnerSettings {
             n_step: 1,
             traces: Traces::None,
             rules: RuleBuilding::Greedy,
+            act_through_rules: false,
         }
     }
 }
@@ -126,7 +132,8 @@ pub struct TrainConfig {
 pub enum Preset {
     /// The project's default, chosen by measurement on the tuning seeds: heading offsets from the
     /// defender's blocking point, semi-Markov credit with gamma per control step, Watkins's Q(lambda),
-    /// conservative rules, the paper's reward with potential-based approach shaping.
+    /// conservative rules that training also acts through, the paper's reward with potential-based
+    /// approach shaping, and the policy selection at the end.
     #[default]
     Default,
     /// The paper as written: offsets from the blocker's own heading, the paper's four reward terms
@@ -211,6 +218,7 @@ impl TrainConfig {
                     lambda: DEFAULT_LAMBDA,
                 };
                 config.learner.rules = DEFAULT_RULES;
+                config.learner.act_through_rules = true;
             }
             Preset::Faithful => {
                 config.heading.reference = crate::blocker::ActionReference::OwnHeading;
@@ -456,6 +464,11 @@ impl Trainer {
             credit: self.config.learner.credit,
             n_step: self.config.learner.n_step,
             reward: self.config.game.reward.clone(),
+            act_through: self
+                .config
+                .learner
+                .act_through_rules
+                .then_some(self.config.learner.rules),
         }
     }
 

@@ -187,6 +187,7 @@ fn the_shaping_the_learner_receives_telescopes_over_a_trial() {
         credit: Credit::SemiMarkov,
         n_step: 2,
         reward: reward.clone(),
+        act_through: None,
     };
     let mut brain = LearningBlocker::new(&mut learner, &encoder, &setup).unwrap();
     let mut recorder = Recorder {
@@ -280,4 +281,50 @@ fn a_small_study_counts_its_replicas_consistently() {
 
 fn studies_policy() -> Policy {
     default_policy(vec![Some(FORWARD as u8); JOINT_STATES])
+}
+
+/// Acting through the rules: with greedy exploration, a FORWARD prior (so a state not yet visited, which
+/// has no rule and plays as drawn, draws FORWARD) and rules that never depart from FORWARD (no state can
+/// gather a million visits), every training decision plays FORWARD, so every training trial is the
+/// interceptor's trial on the same seed. Without the prior and the rules, training plays otherwise.
+#[test]
+fn training_through_the_rules_plays_the_controller_it_builds() {
+    let game = GameConfig {
+        max_steps: 400,
+        ..GameConfig::default()
+    };
+    let mut config = TrainConfig::preset(Preset::Default, game.clone(), 8, 11);
+    assert!(
+        config.learner.act_through_rules,
+        "the default preset acts through its rules"
+    );
+    config.search = None;
+    config.learner.exploration = rl::Exploration::Greedy;
+    config.learner.forward_prior = 1.0;
+    config.learner.rules = RuleBuilding::Conservative {
+        min_visits: 1_000_000,
+        margin: 0.5,
+    };
+    let interceptor = |seed| {
+        let mut brain = strategies::blocker::InterceptorBlocker::new(Default::default()).unwrap();
+        let report = run_trial(&game, &mut brain, seed, false).unwrap();
+        (report.outcome, report.steps)
+    };
+    let mut through = Trainer::new(config.clone()).unwrap();
+    through.run_to_end(&mut |_| {}).unwrap();
+    for trial in through.history() {
+        assert_eq!((trial.outcome, trial.steps), interceptor(trial.seed));
+    }
+    config.learner.act_through_rules = false;
+    config.learner.forward_prior = 0.0;
+    let mut greedy = Trainer::new(config).unwrap();
+    greedy.run_to_end(&mut |_| {}).unwrap();
+    let differs = greedy
+        .history()
+        .iter()
+        .any(|t| (t.outcome, t.steps) != interceptor(t.seed));
+    assert!(
+        differs,
+        "the table's greedy actions played exactly the interceptor"
+    );
 }

@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::blocker::brains::{Hold, command_toward, observation_inputs};
 use crate::blocker::heading::{BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
+use crate::blocker::policy::RuleBuilding;
 use crate::blocker::state::StateEncoder;
 use crate::error::StrategyError;
 use crate::frame::Vec2;
@@ -115,6 +116,11 @@ pub struct LearningSetup {
     pub n_step: usize,
     /// The reward.
     pub reward: RewardConfig,
+    /// When set, an exploiting decision (the learner chose its greedy action) plays the action these
+    /// rules give the state instead (crisp variant only), so training plays the controller that rule
+    /// building will make. Exploratory decisions, and decisions in a state not visited yet (which has
+    /// no rule), play as drawn. `None`: the paper's behaviour.
+    pub act_through: Option<RuleBuilding>,
 }
 
 /// The rewards one trial gave the learner.
@@ -198,7 +204,8 @@ impl<'a> LearningBlocker<'a> {
         rng: &mut Xoshiro256PlusPlus,
     ) -> Result<Decision, StrategyError> {
         let state = self.activation(obs)?;
-        let action = self.learner.act(&state, rng)?;
+        let chosen = self.learner.act(&state, rng)?;
+        let action = self.through_rules(&state, chosen)?;
         let weights = action.action_weights(&state, BLOCKER_ACTIONS)?;
         let change = HeadingAction::ALL
             .iter()
@@ -212,6 +219,21 @@ impl<'a> LearningBlocker<'a> {
             reward: HoldReturn::new(),
             start_potential: 0.0,
         })
+    }
+
+    /// The action played for `chosen`: itself, or with [`LearningSetup::act_through`] and a greedy
+    /// choice, the rule of the state.
+    fn through_rules(&self, state: &Activation, chosen: Action) -> Result<Action, StrategyError> {
+        let (Some(rules), Action::Crisp(a)) = (self.setup.act_through, &chosen) else {
+            return Ok(chosen);
+        };
+        let s = state.most_activated();
+        let table = self.learner.q_table();
+        if *a != table.greedy(s)? {
+            return Ok(chosen);
+        }
+        let rule = rules.rule(table, s)?;
+        Ok(Action::Crisp(rule.map_or(*a, usize::from)))
     }
 
     /// The discount of one control step inside a hold: gamma itself when credit is semi-Markov, 1 when
