@@ -1,11 +1,12 @@
-//! `cargo xtask figures`: re-draw Figs. 14 and 15 of a run folder from its `trials.csv`.
+//! `cargo xtask figures`: re-draw Figs. 14 (as trained and, when `trials.csv` has the column, with the
+//! paper's reward terms only) and 15 of a run folder from its `trials.csv`.
 
 use std::path::PathBuf;
 
 use clap::Args;
 use polo_report::{
-    FIG14_FILE, FIG15_FILE, TRIALS_CSV_FILE, fig14_chart, fig15_chart, parse_trials_csv,
-    write_atomic,
+    FIG14_FILE, FIG14_PAPER_FILE, FIG15_FILE, TRIALS_CSV_FILE, fig14_chart, fig14_paper_chart,
+    fig15_chart, parse_trials_csv, write_atomic,
 };
 
 use strategies::run_folder::{RunManifest, ensure_writable_dir};
@@ -18,7 +19,7 @@ pub struct FiguresArgs {
     /// Run folder holding trials.csv and config.json [default: runs/latest].
     #[arg(long)]
     pub run: Option<PathBuf>,
-    /// Folder for fig14.svg and fig15.svg [default: the run folder].
+    /// Folder for fig14.svg, fig14-paper.svg and fig15.svg [default: the run folder].
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -50,5 +51,16 @@ pub fn run(args: &FiguresArgs) -> TaskResult {
         out.join(FIG15_FILE).display(),
         points.len()
     );
+    match fig14_paper_chart(&points) {
+        Some(chart) => {
+            let path = out.join(FIG14_PAPER_FILE);
+            write_atomic(&path, chart.to_svg()?.as_bytes())?;
+            println!("wrote {}", path.display());
+        }
+        None => println!(
+            "no paper-terms column in {}: fig14-paper.svg not drawn",
+            csv_path.display()
+        ),
+    }
     Ok(())
 }

@@ -92,6 +92,11 @@ pub fn run(args: &StudyArgs) -> TaskResult {
             || "never pushes".to_owned(),
             |s| format!("pushes beyond {} m", s.beyond),
         );
+        let pushes = if policy.block_lateral == 0.0 {
+            pushes
+        } else {
+            format!("{pushes}, lateral {:+} m", policy.block_lateral)
+        };
         println!(
             "  seed {seed} ({pushes}): learned {:.3}, vs handcoded {:+.3} (p {:.4}), vs forward {:+.3}, vs shuffled \
              {:+.3}",

@@ -74,14 +74,21 @@ pub struct TrainArgs {
     #[arg(long, value_enum)]
     pub act_through: Option<ActThroughArg>,
     /// The policy selection at the end of training: `on` plays the interceptor, the learned rules and
-    /// FORWARD or the rules with each support distance on shared training scenarios and adopts the
-    /// best one that beats the interceptor by a standard error; `off` keeps the learned rules, never
-    /// pushing [default: the preset's; on for `default`].
+    /// FORWARD or the rules with each support distance and lateral shift on shared training scenarios
+    /// and adopts the best one that beats the interceptor by a standard error; `off` keeps the learned
+    /// rules, never pushing [default: the preset's; on for `default`].
     #[arg(long, value_enum)]
     pub selection: Option<SelectionArg>,
     /// Scenarios every policy of the selection plays [default: 400].
     #[arg(long)]
     pub selection_scenarios: Option<usize>,
+    /// Support distances (m) the selection tries, comma-separated [default: 0.8,0.6].
+    #[arg(long, value_delimiter = ',')]
+    pub selection_radii: Option<Vec<f64>>,
+    /// Lateral shifts (m) of the blocking point toward the disk's side the selection tries with each
+    /// support distance, comma-separated (0 = the interceptor's point) [default: 0.1].
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub selection_laterals: Option<Vec<f64>>,
     /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
     /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
     #[arg(long)]
@@ -242,6 +249,12 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
     }
     if let (Some(scenarios), Some(search)) = (args.selection_scenarios, &mut cfg.search) {
         search.scenarios = scenarios;
+    }
+    if let (Some(radii), Some(search)) = (&args.selection_radii, &mut cfg.search) {
+        search.radii.clone_from(radii);
+    }
+    if let (Some(laterals), Some(search)) = (&args.selection_laterals, &mut cfg.search) {
+        search.laterals.clone_from(laterals);
     }
     if let Some(reward) = args.reward {
         cfg.game.reward = match reward {

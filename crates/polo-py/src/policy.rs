@@ -82,6 +82,13 @@ impl LearnedPolicy {
         self.policy.support.map(|s| s.beyond)
     }
 
+    /// Shift (m) of the blocking point toward the side of the defender's heading line the disk is on
+    /// (0: the hand-coded interceptor's point).
+    #[getter]
+    fn block_lateral(&self) -> f64 {
+        self.policy.block_lateral
+    }
+
     /// The file the policy was read from.
     #[getter]
     fn path(&self) -> PathBuf {
@@ -90,11 +97,12 @@ impl LearnedPolicy {
 
     fn __repr__(&self) -> String {
         format!(
-            "LearnedPolicy({:?}, rules={}, hold_steps={}, push_beyond={:?})",
+            "LearnedPolicy({:?}, rules={}, hold_steps={}, push_beyond={:?}, block_lateral={})",
             self.path,
             self.policy.rules(),
             self.policy.heading.hold_steps,
-            self.push_beyond()
+            self.push_beyond(),
+            self.policy.block_lateral
         )
     }
 }

@@ -36,10 +36,12 @@ def test_learned_policy_in_blocker_env_is_the_rust_learned_trial(policy_file):
 
 
 def test_a_pushing_policy_is_the_rust_learned_trial_too():
-    # The shipped policy pushes the disk while the defender is far from it (its policy selection adopted
-    # that); stepped from Python it must still be the Rust game's learned trial, pushes included.
+    # The shipped policy pushes the disk while the defender is far from it and blocks beside the
+    # interceptor's point (its policy selection adopted both); stepped from Python it must still be the
+    # Rust game's learned trial, pushes and shifted point included.
     policy = fishpolo.load_policy(SHIPPED_POLICY)
     assert policy.push_beyond is not None and policy.push_beyond > 0
+    assert policy.block_lateral != 0.0
     env = fishpolo.BlockerEnv(action_type="command", max_steps=600)
     for seed in (2_000_000, 2_000_001):
         rust = fishpolo.run_trial(seed, blocker="learned", policy=policy, max_steps=600)

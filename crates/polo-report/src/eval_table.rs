@@ -116,9 +116,10 @@ fn format_p(p: f64) -> String {
 }
 
 /// Column titles of [`study_table`].
-pub const STUDY_COLUMNS: [&str; 11] = [
+pub const STUDY_COLUMNS: [&str; 12] = [
     "seed",
     "pushes beyond (m)",
+    "lateral (m)",
     "learned win rate",
     "vs handcoded",
     "McNemar p",
@@ -156,6 +157,7 @@ pub fn study_table(replicas: &[ReplicaStudy]) -> Result<Table, ReportError> {
             r.seed.to_string(),
             r.support
                 .map_or_else(|| "never".to_owned(), |d| format!("{d}")),
+            format!("{}", r.block_lateral),
             format!("{:.3}", r.learned.win_rate),
             format!("{:+.3}", r.vs_handcoded.difference),
             format_p(r.vs_handcoded.mcnemar_p),

@@ -25,8 +25,9 @@ pub const BLOCKER_FLL_INPUTS: [&str; 6] = [
 ///
 /// The rule base is built exactly as [`BlockerController`](strategies::blocker::BlockerController) builds
 /// it (the tests compare the two), then converted to a general Mamdani system. A policy's support mode
-/// (pushing the disk while the defender is far) is a switch around the controller, not a fuzzy rule,
-/// and is not part of the FLL text.
+/// (pushing the disk while the defender is far) is a switch around the controller, and its blocking
+/// point's lateral shift moves the point the heading change turns from: neither is a fuzzy rule, and
+/// neither is part of the FLL text.
 pub fn policy_fll(policy: &Policy) -> Result<String, StrategyError> {
     policy.validate()?;
     let encoder = StateEncoder::new(policy.state.clone())?;
@@ -75,6 +76,7 @@ mod tests {
             heading: HeadingActionConfig::default(),
             gate: Vec2::new(1.5, 0.0),
             support: None,
+            block_lateral: 0.0,
         }
     }
 

@@ -10,7 +10,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::{BlockerKind, InterceptorVariant, Policy, VariantBlocker};
+use crate::blocker::{BlockerKind, InterceptorVariant, Policy, SHUFFLE_SEED, VariantBlocker};
 use crate::error::StrategyError;
 use crate::evaluation::{EvalRow, PairedComparison, TrialResult, play, play_brains};
 use crate::game::GameConfig;
@@ -62,6 +62,9 @@ pub struct ReplicaStudy {
     pub fig15: TrendLine,
     /// The distance (m) beyond which the learned blocker pushes the disk, `None` if it never does.
     pub support: Option<f64>,
+    /// The learned blocker's shift of the blocking point toward the disk's side, m (0: the
+    /// interceptor's point).
+    pub block_lateral: f64,
     /// The learned blocker on the evaluation seeds.
     pub learned: EvalRow,
     /// Learned minus the hand-coded interceptor.
@@ -90,9 +93,11 @@ pub struct StudyBaseline {
     pub handcoded: Vec<TrialResult>,
     /// Worker threads of the evaluations.
     pub threads: usize,
-    /// FORWARD controls already played: replicas of one configuration share the same FORWARD
-    /// policy (nothing learned is left in it), so it is played once.
-    forward_played: Vec<(Policy, Vec<TrialResult>)>,
+    /// Policies already played on the seeds, with their trials. A trial is a pure function of the
+    /// policy and the seed, so a policy met again (the FORWARD control of every replica, the shuffled
+    /// control of rules that never depart from FORWARD, replicas that adopted the same policy) is not
+    /// played twice.
+    played: Vec<(Policy, Vec<TrialResult>)>,
 }
 
 impl StudyBaseline {
@@ -107,8 +112,24 @@ impl StudyBaseline {
             seeds,
             handcoded,
             threads,
-            forward_played: Vec::new(),
+            played: Vec::new(),
         })
+    }
+
+    /// The trials of `policy`'s controller on the seeds, played once per distinct policy.
+    fn play_policy(&mut self, policy: Policy) -> Result<Vec<TrialResult>, StrategyError> {
+        if let Some((_, trials)) = self.played.iter().find(|(p, _)| *p == policy) {
+            return Ok(trials.clone());
+        }
+        let trials = play(
+            &self.game,
+            BlockerKind::Learned,
+            Some(&policy),
+            self.seeds.clone(),
+            self.threads,
+        )?;
+        self.played.push((policy, trials.clone()));
+        Ok(trials)
     }
 
     /// Evaluates one replica: its policy and controls on the shared seeds, and its learning trends.
@@ -121,31 +142,9 @@ impl StudyBaseline {
         policy: &Policy,
         curve: &LearningCurve,
     ) -> Result<ReplicaStudy, StrategyError> {
-        let run = |kind| {
-            play(
-                &self.game,
-                kind,
-                Some(policy),
-                self.seeds.clone(),
-                self.threads,
-            )
-        };
-        let learned = run(BlockerKind::Learned)?;
-        let shuffled = run(BlockerKind::Shuffled)?;
-        let forward_policy = policy.forward_everywhere();
-        let known = self
-            .forward_played
-            .iter()
-            .find(|(p, _)| *p == forward_policy)
-            .map(|(_, trials)| trials.clone());
-        let forward = match known {
-            Some(trials) => trials,
-            None => {
-                let trials = run(BlockerKind::Forward)?;
-                self.forward_played.push((forward_policy, trials.clone()));
-                trials
-            }
-        };
+        let learned = self.play_policy(policy.clone())?;
+        let shuffled = self.play_policy(policy.shuffled(SHUFFLE_SEED))?;
+        let forward = self.play_policy(policy.forward_everywhere())?;
         let paired = |other: &[TrialResult], name: &str| {
             PairedComparison::new("learned", &learned, name, other)
         };
@@ -155,6 +154,7 @@ impl StudyBaseline {
             fig14_paper: trend(curve.paper_reward.iter().copied())?,
             fig15: trend(curve.steps_to_win.iter().map(|&s| f64::from(s)))?,
             support: policy.support.map(|s| s.beyond),
+            block_lateral: policy.block_lateral,
             learned: EvalRow::from_results("learned", &learned)?,
             vs_handcoded: paired(&self.handcoded, "handcoded")?,
             vs_forward: paired(&forward, "forward")?,

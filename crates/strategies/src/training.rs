@@ -25,10 +25,12 @@ use crate::game::{GameConfig, Outcome, run_trial};
 pub use crate::blocker::Variant;
 pub use crate::replicas::train_replicas;
 
-/// The kind of a trainer checkpoint file (version 2: the run id, the configuration as one value).
+/// The kind of a trainer checkpoint file: the run id, the configuration as one value, the learner,
+/// the schedules' clocks and the history. Version 4 (the policy search's lateral shifts); checkpoints
+/// of other versions are refused with a typed error.
 pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKTRN",
-    version: 3,
+    version: 4,
     max_len: 1 << 30,
     what: "trainer checkpoint",
 };

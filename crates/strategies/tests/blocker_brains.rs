@@ -114,6 +114,7 @@ fn the_learned_brain_needs_a_policy_and_follows_it() {
             },
             gate: DVec2::new(1.5, 0.0),
             support: None,
+            block_lateral: 0.0,
         };
         let mut brain = make_brain(BlockerKind::Learned, Some(&policy)).unwrap();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(0);
@@ -130,6 +131,7 @@ fn forward_policy() -> Policy {
         heading: HeadingActionConfig::default(),
         gate: DVec2::new(1.5, 0.0),
         support: None,
+        block_lateral: 0.0,
     }
 }
 

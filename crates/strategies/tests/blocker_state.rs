@@ -215,6 +215,7 @@ fn sample_policy() -> Policy {
         heading: HeadingActionConfig::default(),
         gate: DVec2::new(1.5, 0.0),
         support: None,
+        block_lateral: 0.0,
     }
 }
 

@@ -20,6 +20,7 @@ fn forward_policy(game: &GameConfig) -> Policy {
         heading: HeadingActionConfig::default(),
         gate: gate_centre(game),
         support: None,
+        block_lateral: 0.0,
     }
 }
 
@@ -58,6 +59,65 @@ fn forward_with_support_is_the_pushing_variant_of_the_interceptor() {
     assert_ne!(controller, blocking);
 }
 
+/// The blocking point's lateral shift is the hand-written variant's, with and without support.
+#[test]
+fn a_lateral_shift_is_the_shifted_variant_of_the_interceptor() {
+    let game = GameConfig::default();
+    for (lateral, support) in [(0.1, None), (-0.15, None), (0.1, Some(0.6))] {
+        let mut policy = forward_policy(&game);
+        if let Some(beyond) = support {
+            policy = with_support(&policy, beyond, &game);
+        }
+        policy.block_lateral = lateral;
+        let controller = play_brains(&game, 600..630, 2, &|| {
+            Ok(Box::new(ControllerBlocker::new(&policy)?))
+        })
+        .unwrap();
+        let variant = InterceptorVariant {
+            lateral,
+            support_beyond: support,
+            ..InterceptorVariant::default()
+        };
+        let hand_written = play_brains(&game, 600..630, 2, &|| {
+            Ok(Box::new(VariantBlocker::new(variant, &game)?))
+        })
+        .unwrap();
+        assert_eq!(
+            controller, hand_written,
+            "lateral {lateral}, support {support:?}"
+        );
+        let unshifted = Policy {
+            block_lateral: 0.0,
+            ..policy.clone()
+        };
+        let plain = play_brains(&game, 600..630, 2, &|| {
+            Ok(Box::new(ControllerBlocker::new(&unshifted)?))
+        })
+        .unwrap();
+        assert_ne!(controller, plain, "lateral {lateral} changed nothing");
+    }
+}
+
+#[test]
+fn toward_disk_side_points_to_the_disk_side_of_the_heading_line() {
+    use strategies::blocker::toward_disk_side;
+    let defender = polo_sim::Pose {
+        position: Vec2::new(1.0, 2.0),
+        heading: 0.0,
+    };
+    // Disk to the defender's left (+y): shift to +y; to its right: -y; negative lateral: opposite.
+    let left = toward_disk_side(&defender, Vec2::new(3.0, 2.5), 0.1);
+    assert!((left - Vec2::new(0.0, 0.1)).length() < 1e-15, "{left:?}");
+    let right = toward_disk_side(&defender, Vec2::new(3.0, 1.5), 0.1);
+    assert!((right - Vec2::new(0.0, -0.1)).length() < 1e-15, "{right:?}");
+    let away = toward_disk_side(&defender, Vec2::new(3.0, 2.5), -0.2);
+    assert!((away - Vec2::new(0.0, -0.2)).length() < 1e-15, "{away:?}");
+    assert_eq!(
+        toward_disk_side(&defender, Vec2::new(3.0, 2.5), 0.0).length(),
+        0.0
+    );
+}
+
 #[test]
 fn the_controls_drop_the_support_mode() {
     let game = GameConfig::default();
@@ -74,14 +134,52 @@ fn the_controls_drop_the_support_mode() {
     );
     assert!(policy.forward_everywhere().support.is_none());
     assert!(policy.shuffled(3).support.is_none());
+    let shifted = Policy {
+        block_lateral: 0.1,
+        ..policy
+    };
+    assert_eq!(
+        shifted.summary(),
+        "5184 rules, 0 departing from FORWARD, pushes beyond 1 m, blocks 0.1 m toward the disk's side"
+    );
+    assert_eq!(shifted.forward_everywhere().block_lateral, 0.0);
+    assert_eq!(shifted.shuffled(3).block_lateral, 0.0);
 }
 
 #[test]
-fn a_policy_with_support_round_trips_and_version_1_files_still_load() {
+fn a_policy_with_support_round_trips_and_version_1_and_2_files_still_load() {
     let game = GameConfig::default();
-    let policy = with_support(&forward_policy(&game), 0.6, &game);
+    let mut policy = with_support(&forward_policy(&game), 0.6, &game);
+    policy.block_lateral = -0.05;
     let bytes = policy.to_bytes().unwrap();
     assert_eq!(Policy::from_bytes(&bytes).unwrap(), policy);
+
+    #[derive(Serialize)]
+    struct PolicyV2 {
+        greedy: Vec<Option<u8>>,
+        state: StateConfig,
+        heading: HeadingActionConfig,
+        gate: Vec2,
+        support: Option<SupportMode>,
+    }
+    let v2 = PolicyV2 {
+        greedy: policy.greedy.clone(),
+        state: policy.state.clone(),
+        heading: policy.heading.clone(),
+        gate: policy.gate,
+        support: policy.support,
+    };
+    let kind = FileKind {
+        version: 2,
+        ..POLICY_FILE_KIND
+    };
+    let old = checked::encode(&kind, &v2).unwrap();
+    let read = Policy::from_bytes(&old).unwrap();
+    assert_eq!(read.support, policy.support);
+    assert_eq!(
+        read.block_lateral, 0.0,
+        "a version-2 file blocks at the interceptor's point"
+    );
 
     #[derive(Serialize)]
     struct PolicyV1 {
@@ -140,6 +238,24 @@ fn bad_support_settings_are_typed_errors() {
     longer.support.as_mut().unwrap().tank[0] += 1.0;
     assert!(longer.validate().is_ok());
     assert!(longer.validate_for(&game).is_err());
+    for lateral in [f64::NAN, 1.5, -2.0, f64::INFINITY] {
+        let shifted = Policy {
+            block_lateral: lateral,
+            ..forward_policy(&game)
+        };
+        let err = shifted.validate().unwrap_err();
+        assert!(
+            matches!(
+                err,
+                StrategyError::InvalidParameter {
+                    name: "policy block_lateral",
+                    ..
+                }
+            ),
+            "{lateral}: {err}"
+        );
+        assert!(ControllerBlocker::new(&shifted).is_err());
+    }
     for search in [
         PolicySearch {
             radii: vec![0.8, f64::NAN],
@@ -155,6 +271,18 @@ fn bad_support_settings_are_typed_errors() {
         },
         PolicySearch {
             z: -1.0,
+            ..PolicySearch::default()
+        },
+        PolicySearch {
+            laterals: vec![],
+            ..PolicySearch::default()
+        },
+        PolicySearch {
+            laterals: vec![0.1, f64::NAN],
+            ..PolicySearch::default()
+        },
+        PolicySearch {
+            laterals: vec![1.01],
             ..PolicySearch::default()
         },
     ] {
@@ -181,19 +309,26 @@ fn candidates_make_the_policies_they_name() {
     let learned = departing_policy(&game);
     let search = PolicySearch {
         radii: vec![1.0, 0.6],
+        laterals: vec![0.0, 0.1],
         ..PolicySearch::default()
     };
     let candidates = search.candidates();
-    assert_eq!(candidates.len(), 5);
+    // The learned rules alone, then {FORWARD, rules} x {1.0, 0.6 m} x {0, 0.1 m}.
+    assert_eq!(candidates.len(), 9);
     assert_eq!(
         Candidate::INTERCEPTOR.apply(&learned, &game).unwrap(),
         learned.forward_everywhere()
     );
-    for c in candidates {
+    for c in &candidates {
         let policy = c.apply(&learned, &game).unwrap();
         assert_eq!(policy.departures() > 0, c.learned_rules, "{c}");
         assert_eq!(policy.support.map(|s| s.beyond), c.push_beyond, "{c}");
+        assert_eq!(policy.block_lateral, c.block_lateral, "{c}");
     }
+    assert_eq!(
+        candidates[3].to_string(),
+        "FORWARD, push beyond 1 m, lateral +0.1 m"
+    );
 }
 
 #[test]
@@ -203,6 +338,7 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
     let seeds: Vec<u64> = (7_000..7_060).collect();
     let search = PolicySearch {
         radii: vec![0.8],
+        laterals: vec![0.0, 0.1],
         scenarios: seeds.len(),
         z: 0.0,
     };
@@ -262,6 +398,7 @@ fn a_finished_run_carries_its_search_into_the_policy() {
     let mut config = TrainConfig::preset(Preset::Default, game, 6, 21);
     config.search = Some(PolicySearch {
         radii: vec![1.0, 0.6],
+        laterals: vec![0.1],
         scenarios: 20,
         z: 0.0,
     });
@@ -275,6 +412,7 @@ fn a_finished_run_carries_its_search_into_the_policy() {
     let policy = trainer.policy().unwrap();
     let adopted = selection.adopted();
     assert_eq!(policy.support.map(|s| s.beyond), adopted.push_beyond);
+    assert_eq!(policy.block_lateral, adopted.block_lateral);
     if !adopted.learned_rules {
         assert_eq!(policy.departures(), 0);
     }

@@ -232,3 +232,23 @@ fn probe_pairs_every_member_with_the_first_on_the_same_seeds() {
     );
     assert!(probe(&game, &[], 0..3, 1, &|_| {}).is_err());
 }
+
+#[test]
+fn the_combinations_start_at_the_interceptor_and_each_pushes() {
+    let combos = InterceptorVariant::combinations();
+    assert_eq!(combos[0].1, InterceptorVariant::default());
+    assert_eq!(combos.len(), 1 + 3 * 2 * 2);
+    let mut names: Vec<&str> = combos.iter().map(|(n, _)| n.as_str()).collect();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), combos.len(), "names are unique");
+    for (name, v) in &combos[1..] {
+        assert!(v.validate().is_ok(), "{name}");
+        assert!(v.support_beyond.is_some(), "{name}");
+    }
+    assert!(
+        combos
+            .iter()
+            .any(|(_, v)| v.lateral == 0.1 && v.standoff == 0.45)
+    );
+}

@@ -74,6 +74,7 @@ fn default_policy(greedy: Vec<Option<u8>>) -> Policy {
         heading: HeadingActionConfig::default(),
         gate: glam::DVec2::new(1.5, 0.0),
         support: None,
+        block_lateral: 0.0,
     }
 }
 
@@ -277,6 +278,55 @@ fn a_small_study_counts_its_replicas_consistently() {
     assert!(StudySummary::new(&baseline, &[]).is_err());
     let short = LearningCurve::default();
     assert!(baseline.study(1, &studies_policy(), &short).is_err());
+}
+
+/// The study plays each distinct policy once and reuses its trials: what it reports must be what
+/// playing every row afresh gives, for a replica met first and for one met again.
+#[test]
+fn a_study_reports_what_playing_each_row_afresh_gives() {
+    let game = GameConfig {
+        max_steps: 200,
+        ..GameConfig::default()
+    };
+    let seeds = 1_000_000..1_000_010;
+    let departing = default_policy(
+        (0..JOINT_STATES)
+            .map(|s| Some(if s % 4 == 0 { 0 } else { FORWARD as u8 }))
+            .collect(),
+    );
+    let shifted = Policy {
+        block_lateral: 0.1,
+        ..departing.clone()
+    };
+    let curve = LearningCurve {
+        total_reward: vec![0.0, 1.0, 0.5],
+        paper_reward: vec![0.0, 1.0, 0.5],
+        steps_to_win: vec![200, 150, 100],
+    };
+    let mut baseline = StudyBaseline::new(game.clone(), seeds.clone(), 2).unwrap();
+    for policy in [&departing, &shifted, &departing] {
+        let study = baseline.study(1, policy, &curve).unwrap();
+        let fresh = |kind| play(&game, kind, Some(policy), seeds.clone(), 1).unwrap();
+        let learned = fresh(BlockerKind::Learned);
+        let handcoded = play(&game, BlockerKind::HandCoded, None, seeds.clone(), 1).unwrap();
+        let pair = |other: &[strategies::evaluation::TrialResult], name: &str| {
+            strategies::evaluation::PairedComparison::new("learned", &learned, name, other).unwrap()
+        };
+        assert_eq!(
+            study.learned.wins,
+            learned.iter().filter(|t| t.won()).count() as u64
+        );
+        assert_eq!(study.vs_handcoded, pair(&handcoded, "handcoded"));
+        assert_eq!(
+            study.vs_forward,
+            pair(&fresh(BlockerKind::Forward), "forward")
+        );
+        assert_eq!(
+            study.vs_shuffled,
+            pair(&fresh(BlockerKind::Shuffled), "shuffled")
+        );
+        assert_eq!(study.block_lateral, policy.block_lateral);
+    }
 }
 
 fn studies_policy() -> Policy {

@@ -39,6 +39,11 @@ class LearnedBlocker:
         """Defender-to-disk distance (m) beyond which the blocker pushes the disk, or ``None`` if it never does."""
         return self._native.push_beyond
 
+    @property
+    def block_lateral(self):
+        """Shift (m) of the blocking point toward the disk's side of the defender's heading line (0: the interceptor's point)."""
+        return self._native.block_lateral
+
     def __repr__(self):
         return repr(self._native)
 

@@ -10,7 +10,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, swim_to};
-use crate::blocker::blocking_point::{STEERING_BLOCK_AHEAD, blocking_point};
+use crate::blocker::blocking_point::{STEERING_BLOCK_AHEAD, blocking_point, toward_disk_side};
 use crate::blocker::controller::BlockerController;
 use crate::blocker::heading::{
     ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig,
@@ -345,12 +345,27 @@ pub fn command_toward(
     obs: &Observation,
     heading_change: f64,
 ) -> FishCommand {
+    command_toward_shifted(heading, obs, heading_change, 0.0)
+}
+
+/// [`command_toward`] with the blocking point shifted `block_lateral` metres toward the side of the
+/// defender's heading line the disk is on ([`Policy::block_lateral`]); 0 is [`command_toward`].
+pub fn command_toward_shifted(
+    heading: &HeadingActionConfig,
+    obs: &Observation,
+    heading_change: f64,
+    block_lateral: f64,
+) -> FishCommand {
     match heading.reference {
         ActionReference::OwnHeading => command_for(heading, heading_change),
         ActionReference::BlockingPoint => {
             let blocker = &obs.fish[BLOCKER];
             let defender = &obs.fish[DEFENDER];
-            let point = blocking_point(defender.position, defender.heading, heading.block_ahead);
+            let mut point =
+                blocking_point(defender.position, defender.heading, heading.block_ahead);
+            if block_lateral != 0.0 {
+                point += toward_disk_side(defender, obs.disk, block_lateral);
+            }
             // The offset rotates the blocking point about the blocker, and point-to-point swimming
             // (action 0) goes there: FORWARD (offset 0) is then exactly the hand-coded interceptor,
             // including its turn through the tank centre when the point is nearly behind.
@@ -374,6 +389,7 @@ pub struct ControllerBlocker {
     gate: Vec2,
     held: Hold<f64>,
     support: Option<Supporter>,
+    block_lateral: f64,
 }
 
 impl ControllerBlocker {
@@ -394,6 +410,7 @@ impl ControllerBlocker {
             gate: policy.gate,
             held: Hold::default(),
             support,
+            block_lateral: policy.block_lateral,
         })
     }
 
@@ -427,12 +444,13 @@ impl BlockerBrain for ControllerBlocker {
             heading,
             gate,
             held,
+            block_lateral,
             ..
         } = self;
         let change = held.next_copy(heading.hold_steps, || {
             controller.heading_change(&observation_inputs(encoder, obs, *gate)?)
         })?;
-        Ok(command_toward(heading, obs, change))
+        Ok(command_toward_shifted(heading, obs, change, *block_lateral))
     }
 
     fn end_trial(&mut self) {

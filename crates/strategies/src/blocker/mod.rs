@@ -33,11 +33,13 @@ pub use crate::reward::{
     CrossingDebounce, RewardConfig, RewardEvents, RewardScene, RewardTerms, RewardTracker,
     approach_potential, scene_reward, scene_reward_terms, step_reward, step_reward_terms,
 };
-pub use blocking_point::{REWARD_BLOCK_AHEAD, STEERING_BLOCK_AHEAD, blocking_point};
+pub use blocking_point::{
+    REWARD_BLOCK_AHEAD, STEERING_BLOCK_AHEAD, blocking_point, toward_disk_side,
+};
 pub use brains::{
     BlockerKind, ControllerBlocker, IdleBlocker, InterceptorBlocker, InterceptorConfig,
-    RandomBlocker, RewardMeter, SHUFFLE_SEED, command_for, command_toward, make_brain,
-    observation_inputs,
+    RandomBlocker, RewardMeter, SHUFFLE_SEED, command_for, command_toward, command_toward_shifted,
+    make_brain, observation_inputs,
 };
 pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};

@@ -19,7 +19,7 @@ use crate::game::GameConfig;
 /// The kind of a saved policy file (a policy is about 10 kB; 64 MiB bounds what is read).
 pub const POLICY_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKPOL",
-    version: 2,
+    version: 3,
     max_len: 64 << 20,
     what: "blocker policy",
 };
@@ -27,6 +27,13 @@ pub const POLICY_FILE_KIND: FileKind = FileKind {
 /// Policy files of version 1 (before the support mode), still read: they never push.
 const POLICY_FILE_KIND_V1: FileKind = FileKind {
     version: 1,
+    ..POLICY_FILE_KIND
+};
+
+/// Policy files of version 2 (before the blocking point's lateral shift), still read: they block at
+/// the interceptor's point.
+const POLICY_FILE_KIND_V2: FileKind = FileKind {
+    version: 2,
     ..POLICY_FILE_KIND
 };
 
@@ -47,19 +54,50 @@ impl From<PolicyV1> for Policy {
             heading: old.heading,
             gate: old.gate,
             support: None,
+            block_lateral: 0.0,
         }
     }
 }
 
-/// Decodes a policy payload of the current version, or of version 1.
+/// The payload of a version-2 policy file.
+#[derive(Deserialize)]
+struct PolicyV2 {
+    greedy: Vec<Option<u8>>,
+    state: StateConfig,
+    heading: HeadingActionConfig,
+    gate: Vec2,
+    support: Option<SupportMode>,
+}
+
+impl From<PolicyV2> for Policy {
+    fn from(old: PolicyV2) -> Self {
+        Self {
+            greedy: old.greedy,
+            state: old.state,
+            heading: old.heading,
+            gate: old.gate,
+            support: old.support,
+            block_lateral: 0.0,
+        }
+    }
+}
+
+/// Decodes a policy payload of the current version, or of versions 1 and 2.
 fn decode_any_version(bytes: &[u8]) -> Result<Policy, StrategyError> {
     match checked::decode::<Policy>(&POLICY_FILE_KIND, bytes) {
         Err(rl::RlError::WrongVersion { found: 1, .. }) => {
             Ok(checked::decode::<PolicyV1>(&POLICY_FILE_KIND_V1, bytes)?.into())
         }
+        Err(rl::RlError::WrongVersion { found: 2, .. }) => {
+            Ok(checked::decode::<PolicyV2>(&POLICY_FILE_KIND_V2, bytes)?.into())
+        }
         other => Ok(other?),
     }
 }
+
+/// Largest lateral shift (m) of the blocking point a policy may hold: more than two body lengths
+/// from the defender's path is no longer blocking it.
+pub(crate) const MAX_BLOCK_LATERAL: f64 = 1.0;
 
 /// How far (m) a policy's gate may lie from the game's before the policy is refused.
 const GATE_TOLERANCE: f64 = 1e-9;
@@ -172,6 +210,11 @@ pub struct Policy {
     /// The learned support mode (push the disk while the defender is far from it), or `None`: the
     /// blocker always blocks.
     pub support: Option<SupportMode>,
+    /// Shift (m) of the point the heading actions turn from, perpendicular to the defender's heading
+    /// toward the side the disk is on (negative: away from it), chosen by the policy selection
+    /// ([`crate::blocker::selection`]). 0: the interceptor's blocking point. Used with
+    /// [`ActionReference::BlockingPoint`](crate::blocker::ActionReference::BlockingPoint) only.
+    pub block_lateral: f64,
 }
 
 impl Policy {
@@ -202,6 +245,13 @@ impl Policy {
         StateEncoder::new(self.state.clone())?;
         if let Some(support) = &self.support {
             support.validate()?;
+        }
+        if !(self.block_lateral.is_finite() && self.block_lateral.abs() <= MAX_BLOCK_LATERAL) {
+            return Err(StrategyError::parameter(
+                "policy block_lateral",
+                self.block_lateral,
+                "finite and at most 1 m in magnitude",
+            ));
         }
         self.heading.validate()
     }
@@ -258,18 +308,25 @@ impl Policy {
             heading,
             gate,
             support: None,
+            block_lateral: 0.0,
         })
     }
 
-    /// One line for people: the rule count, the rules departing from FORWARD and the support mode, for
-    /// example "5184 rules, 0 departing from FORWARD, pushes beyond 0.8 m".
+    /// One line for people: the rule count, the rules departing from FORWARD, the support mode and the
+    /// blocking point's shift, for example "5184 rules, 0 departing from FORWARD, pushes beyond 0.8 m,
+    /// blocks 0.1 m toward the disk's side".
     pub fn summary(&self) -> String {
         let support = self.support.map_or_else(
             || "never pushes".to_owned(),
             |s| format!("pushes beyond {} m", s.beyond),
         );
+        let shift = if self.block_lateral == 0.0 {
+            String::new()
+        } else {
+            format!(", blocks {} m toward the disk's side", self.block_lateral)
+        };
         format!(
-            "{} rules, {} departing from FORWARD, {support}",
+            "{} rules, {} departing from FORWARD, {support}{shift}",
             self.rules(),
             self.departures()
         )
@@ -285,18 +342,21 @@ impl Policy {
             .count()
     }
 
-    /// Control: the same settings with FORWARD in every one of the 5184 states and no support mode:
-    /// nothing learned is left, so this is the hand-coded interceptor through the same controller.
+    /// Control: the same settings with FORWARD in every one of the 5184 states, no support mode and the
+    /// interceptor's blocking point: nothing learned is left, so this is the hand-coded interceptor
+    /// through the same controller.
     pub fn forward_everywhere(&self) -> Self {
         Self {
             greedy: vec![Some(HeadingAction::Forward.index() as u8); JOINT_STATES],
             support: None,
+            block_lateral: 0.0,
             ..self.clone()
         }
     }
 
     /// Control: the same rules with their actions permuted among them (Fisher-Yates, seeded), so the
-    /// action frequencies are the learned ones but their placement is random; no support mode.
+    /// action frequencies are the learned ones but their placement is random; no support mode, the
+    /// interceptor's blocking point.
     pub fn shuffled(&self, seed: u64) -> Self {
         let mut actions: Vec<u8> = self.greedy.iter().flatten().copied().collect();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
@@ -312,6 +372,7 @@ impl Policy {
         Self {
             greedy,
             support: None,
+            block_lateral: 0.0,
             ..self.clone()
         }
     }

@@ -4,7 +4,7 @@
 //! ([`crate::blocker::support`]), make a better blocker than the interceptor is measured rather than
 //! assumed. The reference is FORWARD everywhere without support, which is the hand-coded interceptor
 //! through the same controller. The candidates are the learned rules, and FORWARD or the learned rules
-//! with each support distance. Every policy plays the same scenarios (trial seeds after the run's last
+//! with each support distance and lateral shift of the blocking point. Every policy plays the same scenarios (trial seeds after the run's last
 //! one, never learned from), and [`rl::select_paired`] adopts the candidate with the best paired gain
 //! among those above `z` standard errors, or none: the blocker then stays the interceptor. This is
 //! conservative rule building at the level of the whole policy, and a direct policy search (PEGASUS,
@@ -16,7 +16,7 @@ use rl::{PairedGain, select_paired};
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::brains::ControllerBlocker;
-use crate::blocker::policy::Policy;
+use crate::blocker::policy::{MAX_BLOCK_LATERAL, Policy};
 use crate::blocker::support::SupportMode;
 use crate::error::{StrategyError, check_each};
 use crate::game::{GameConfig, run_trial};
@@ -29,6 +29,8 @@ pub struct Candidate {
     pub learned_rules: bool,
     /// The support distance (m), or `None`: never push.
     pub push_beyond: Option<f64>,
+    /// Shift (m) of the blocking point toward the disk's side ([`Policy::block_lateral`]).
+    pub block_lateral: f64,
 }
 
 impl Candidate {
@@ -36,6 +38,7 @@ impl Candidate {
     pub const INTERCEPTOR: Self = Self {
         learned_rules: false,
         push_beyond: None,
+        block_lateral: 0.0,
     };
 
     /// The policy this candidate makes of `learned` in `game`.
@@ -49,6 +52,8 @@ impl Candidate {
             .push_beyond
             .map(|r| SupportMode::for_game(r, game))
             .transpose()?;
+        policy.block_lateral = self.block_lateral;
+        policy.validate()?;
         Ok(policy)
     }
 }
@@ -61,20 +66,36 @@ impl std::fmt::Display for Candidate {
             "FORWARD"
         })?;
         match self.push_beyond {
-            Some(r) => write!(f, ", push beyond {r} m"),
-            None => f.write_str(", never push"),
+            Some(r) => write!(f, ", push beyond {r} m")?,
+            None => f.write_str(", never push")?,
         }
+        if self.block_lateral != 0.0 {
+            write!(f, ", lateral {:+} m", self.block_lateral)?;
+        }
+        Ok(())
     }
+}
+
+fn interceptor_point() -> Vec<f64> {
+    vec![0.0]
 }
 
 /// Settings of the selection run at the end of training.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PolicySearch {
-    /// Support distances (m) tried, each with FORWARD and with the learned rules. Default 1.2 and
-    /// 0.8 m: 0.8 m was the best support distance of the interceptor's family on the tuning seeds
-    /// (docs/blocker.md), 1.2 m a farther one; nearer than about 0.5 m the defender charges the disk
-    /// and the blocker must block.
+    /// Support distances (m) tried, each with every lateral shift, with FORWARD and with the learned
+    /// rules. Default 0.8 and 0.6 m: with the 0.1 m shift, the two best support distances of the
+    /// interceptor's family on the tuning seeds (+0.040 and +0.034 of win rate; 1.0 m: -0.005,
+    /// docs/blocker.md); nearer than about 0.5 m the defender charges the disk and the blocker must
+    /// block.
     pub radii: Vec<f64>,
+    /// Lateral shifts (m) of the blocking point toward the disk's side
+    /// ([`Policy::block_lateral`]) tried with each support distance, each at most 1 m in magnitude.
+    /// Default 0.1 m: on the tuning seeds it added about +0.02 of win rate to pushing at 0.6 and
+    /// 0.8 m, and alone it is the best steering change of the interceptor's family (+0.017). A run
+    /// configuration written without this field reads as 0 (the interceptor's point).
+    #[serde(default = "interceptor_point")]
+    pub laterals: Vec<f64>,
     /// Training scenarios every policy plays, >= 1. Default 400: the paired difference of two
     /// policies then has a standard error of about 0.03 of win rate.
     pub scenarios: usize,
@@ -86,7 +107,8 @@ pub struct PolicySearch {
 impl Default for PolicySearch {
     fn default() -> Self {
         Self {
-            radii: vec![1.2, 0.8],
+            radii: vec![0.8, 0.6],
+            laterals: vec![0.1],
             scenarios: 400,
             z: 1.0,
         }
@@ -94,11 +116,27 @@ impl Default for PolicySearch {
 }
 
 impl PolicySearch {
-    /// Checks the distances (each finite and > 0 m), the scenario count and `z`.
+    /// Checks the distances (each finite and > 0 m), the lateral shifts (at least one, each finite
+    /// and at most 1 m in magnitude), the scenario count and `z`.
     pub fn validate(&self) -> Result<(), StrategyError> {
         let named: Vec<(&'static str, f64)> =
             self.radii.iter().map(|&r| ("search radius", r)).collect();
         check_each(&named, |r| r > 0.0, "finite and > 0 m")?;
+        if self.laterals.is_empty() {
+            return Err(StrategyError::Empty {
+                what: "the search's lateral shifts",
+            });
+        }
+        let named: Vec<(&'static str, f64)> = self
+            .laterals
+            .iter()
+            .map(|&l| ("search lateral", l))
+            .collect();
+        check_each(
+            &named,
+            |l| l.abs() <= MAX_BLOCK_LATERAL,
+            "finite and at most 1 m in magnitude",
+        )?;
         if self.scenarios == 0 {
             return Err(StrategyError::ZeroCount {
                 name: "search scenarios",
@@ -115,18 +153,22 @@ impl PolicySearch {
     }
 
     /// The candidates in order: the learned rules, then FORWARD and the learned rules with each
-    /// distance.
+    /// distance and each lateral shift.
     pub fn candidates(&self) -> Vec<Candidate> {
         let mut all = vec![Candidate {
             learned_rules: true,
             push_beyond: None,
+            block_lateral: 0.0,
         }];
         for &r in &self.radii {
-            for learned_rules in [false, true] {
-                all.push(Candidate {
-                    learned_rules,
-                    push_beyond: Some(r),
-                });
+            for &block_lateral in &self.laterals {
+                for learned_rules in [false, true] {
+                    all.push(Candidate {
+                        learned_rules,
+                        push_beyond: Some(r),
+                        block_lateral,
+                    });
+                }
             }
         }
         all

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, swim_to};
 use crate::attacker::Attacker;
-use crate::blocker::blocking_point::{STEERING_BLOCK_AHEAD, blocking_point};
+use crate::blocker::blocking_point::{STEERING_BLOCK_AHEAD, blocking_point, toward_disk_side};
 use crate::error::StrategyError;
 use crate::frame::{Vec2, wrap_angle};
 use crate::game::GameConfig;
@@ -176,6 +176,33 @@ impl InterceptorVariant {
     }
 }
 
+impl InterceptorVariant {
+    /// The combinations `cargo xtask probe --family combinations` measures: the interceptor first,
+    /// then pushing beyond 0.6, 0.8 and 1.0 m, each with the blocking point shifted 0 or 0.1 m toward
+    /// the disk's side and a standoff of 0.45 or 0.55 m: the two changes of [`family`](Self::family)
+    /// that gain, together, and the standoff nearest to the interceptor's that did not lose.
+    pub fn combinations() -> Vec<(String, InterceptorVariant)> {
+        let base = Self::default();
+        let mut family = vec![("interceptor".to_string(), base)];
+        for radius in [0.6, 0.8, 1.0] {
+            for lateral in [0.0, 0.1] {
+                for standoff in [0.45, 0.55] {
+                    family.push((
+                        format!("support beyond {radius} m, lateral {lateral:+} m, standoff {standoff} m"),
+                        Self {
+                            support_beyond: Some(radius),
+                            lateral,
+                            standoff,
+                            ..base
+                        },
+                    ));
+                }
+            }
+        }
+        family
+    }
+}
+
 /// A blocker playing an [`InterceptorVariant`].
 #[derive(Clone, Debug)]
 pub struct VariantBlocker {
@@ -231,9 +258,7 @@ impl VariantBlocker {
         let origin = defender.position + self.defender_velocity * v.lead;
         let mut target = blocking_point(origin, bearing, v.standoff);
         if v.lateral != 0.0 {
-            let left = Vec2::from_angle(defender.heading).perp();
-            let side = if to_disk.dot(left) >= 0.0 { 1.0 } else { -1.0 };
-            target += left * (side * v.lateral);
+            target += toward_disk_side(&defender, obs.disk, v.lateral);
         }
         if let Some(previous) = self.previous_target {
             target = previous * v.smoothing + target * (1.0 - v.smoothing);
