@@ -2,7 +2,7 @@
 //!
 //! - [`state`]: blocker and defender in the disk frame, fuzzified into 72 x 72 = 5184 joint states.
 //! - [`blocking_point`](mod@blocking_point): the defender's blocking point, which the reward, the heading actions and the
-//!   interceptor aim at.
+//!   interceptor aim at, and its shift toward the disk's side.
 //! - [`heading`]: the five fuzzy heading changes SHARP-LEFT .. SHARP-RIGHT and their gait commands.
 //! - [`learning`]: the learning blocker (crisp or fuzzy Q-learning, held decisions, shaping, n-step).
 //! - the reinforcement signal of section IV-B item 4 lives in [`crate::reward`] (re-exported here).
@@ -11,8 +11,9 @@
 //! - [`variants`]: a parametric family of hand-written blockers around the interceptor (`cargo xtask
 //!   probe`).
 //! - [`support`]: the support mode (push the disk while the defender is far from it).
-//! - [`selection`]: the end of training: the learned rules, FORWARD and the support distances played
-//!   on shared training scenarios, adopted only with evidence against the interceptor.
+//! - [`selection`]: the end of training: the learned rules and FORWARD, with the support distances and
+//!   the blocking point's shifts, played on shared training scenarios, adopted only with evidence
+//!   against the interceptor.
 //! - [`brains`]: the learning blocker, the controller blocker and the baselines (none, random, hand-coded).
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
