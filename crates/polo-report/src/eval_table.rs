@@ -183,7 +183,9 @@ pub fn study_summary_markdown(s: &StudySummary) -> String {
          - Fig. 15 steps-to-win trend below -{TREND_SE} SE: {} of {}\n\
          - Fig. 14 trend with the paper's reward terms only above +{TREND_SE} SE: {} of {} \
          (as trained, with shaping: {} of {})\n\
-         - smallest difference a replica's discordant seeds let be significant (p < 0.05): {}\n",
+         - smallest difference a replica's discordant seeds let be significant (p < 0.05): {}\n\
+         - distinct learned policies among the replicas: {} (replicas with the same policy play the same \
+         trials)\n",
         s.replicas,
         s.beat_handcoded,
         s.replicas,
@@ -204,6 +206,7 @@ pub fn study_summary_markdown(s: &StudySummary) -> String {
             Some(d) => format!("{d:+.3} on average"),
             None => "none could be".to_string(),
         },
+        s.distinct_policies,
     )
 }
 
@@ -225,9 +228,14 @@ mod tests {
             mean_win_rate: 0.66,
             handcoded_win_rate: 0.673,
             mean_detectable_difference: Some(0.042),
+            distinct_policies: 3,
         };
         let text = study_summary_markdown(&summary);
-        assert_eq!(text.lines().count(), 7);
+        assert_eq!(text.lines().count(), 8);
+        assert!(
+            text.contains("distinct learned policies among the replicas: 3 ("),
+            "{text}"
+        );
         assert!(text.contains("(p < 0.05): +0.042 on average"), "{text}");
         assert!(text.lines().all(|l| l.starts_with("- ")), "{text}");
         assert!(text.contains("mean -0.013, range -0.036 .. +0.000"));

@@ -65,6 +65,9 @@ pub struct ReplicaStudy {
     /// The learned blocker's shift of the blocking point toward the disk's side, m (0: the
     /// interceptor's point).
     pub block_lateral: f64,
+    /// Which of the distinct learned policies the baseline has studied this replica's is, in order of
+    /// first appearance: replicas with the same index play the same trials.
+    pub policy_index: usize,
     /// The learned blocker on the evaluation seeds.
     pub learned: EvalRow,
     /// Learned minus the hand-coded interceptor.
@@ -98,6 +101,8 @@ pub struct StudyBaseline {
     /// control of rules that never depart from FORWARD, replicas that adopted the same policy) is not
     /// played twice.
     played: Vec<(Policy, Vec<TrialResult>)>,
+    /// The distinct learned policies studied, in order of first appearance.
+    learned_policies: Vec<Policy>,
 }
 
 impl StudyBaseline {
@@ -113,6 +118,7 @@ impl StudyBaseline {
             handcoded,
             threads,
             played: Vec::new(),
+            learned_policies: Vec::new(),
         })
     }
 
@@ -142,6 +148,13 @@ impl StudyBaseline {
         policy: &Policy,
         curve: &LearningCurve,
     ) -> Result<ReplicaStudy, StrategyError> {
+        let policy_index = match self.learned_policies.iter().position(|p| p == policy) {
+            Some(i) => i,
+            None => {
+                self.learned_policies.push(policy.clone());
+                self.learned_policies.len() - 1
+            }
+        };
         let learned = self.play_policy(policy.clone())?;
         let shuffled = self.play_policy(policy.shuffled(SHUFFLE_SEED))?;
         let forward = self.play_policy(policy.forward_everywhere())?;
@@ -155,6 +168,7 @@ impl StudyBaseline {
             fig15: trend(curve.steps_to_win.iter().map(|&s| f64::from(s)))?,
             support: policy.support.map(|s| s.beyond),
             block_lateral: policy.block_lateral,
+            policy_index,
             learned: EvalRow::from_results("learned", &learned)?,
             vs_handcoded: paired(&self.handcoded, "handcoded")?,
             vs_forward: paired(&forward, "forward")?,
@@ -191,6 +205,10 @@ pub struct StudySummary {
     /// ([`PairedComparison::detectable_difference`]); `None` if no replica could be significant at all.
     #[serde(default)]
     pub mean_detectable_difference: Option<f64>,
+    /// Distinct learned policies among the replicas: replicas that adopted the same policy play the
+    /// same trials, so their verdicts are not independent.
+    #[serde(default)]
+    pub distinct_policies: usize,
 }
 
 fn mean_detectable_difference(replicas: &[ReplicaStudy]) -> Option<f64> {
@@ -231,6 +249,12 @@ impl StudySummary {
             mean_win_rate: replicas.iter().map(|r| r.learned.win_rate).sum::<f64>() / n as f64,
             handcoded_win_rate: hand.win_rate,
             mean_detectable_difference: mean_detectable_difference(replicas),
+            distinct_policies: {
+                let mut indices: Vec<usize> = replicas.iter().map(|r| r.policy_index).collect();
+                indices.sort_unstable();
+                indices.dedup();
+                indices.len()
+            },
         })
     }
 }

@@ -304,8 +304,10 @@ fn a_study_reports_what_playing_each_row_afresh_gives() {
         steps_to_win: vec![200, 150, 100],
     };
     let mut baseline = StudyBaseline::new(game.clone(), seeds.clone(), 2).unwrap();
-    for policy in [&departing, &shifted, &departing] {
+    let mut studies = Vec::new();
+    for (policy, index) in [(&departing, 0), (&shifted, 1), (&departing, 0)] {
         let study = baseline.study(1, policy, &curve).unwrap();
+        assert_eq!(study.policy_index, index);
         let fresh = |kind| play(&game, kind, Some(policy), seeds.clone(), 1).unwrap();
         let learned = fresh(BlockerKind::Learned);
         let handcoded = play(&game, BlockerKind::HandCoded, None, seeds.clone(), 1).unwrap();
@@ -326,7 +328,17 @@ fn a_study_reports_what_playing_each_row_afresh_gives() {
             pair(&fresh(BlockerKind::Shuffled), "shuffled")
         );
         assert_eq!(study.block_lateral, policy.block_lateral);
+        studies.push(study);
     }
+    let summary = StudySummary::new(&baseline, &studies).unwrap();
+    assert_eq!(summary.replicas, 3);
+    assert_eq!(summary.distinct_policies, 2);
+    assert_eq!(
+        StudySummary::new(&baseline, &studies[..1])
+            .unwrap()
+            .distinct_policies,
+        1
+    );
 }
 
 fn studies_policy() -> Policy {
