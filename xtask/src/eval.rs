@@ -130,7 +130,7 @@ fn learned_policy(
         (Policy::load_for(path, game)?, path.display().to_string())
     };
     policy.validate_for(game)?;
-    println!("learned blocker: {source} ({} rules)", policy.rules());
+    println!("learned blocker: {source} ({})", policy.summary());
     Ok(policy)
 }
 
