@@ -18,13 +18,11 @@ def policy_file(tmp_path_factory):
     return path
 
 
-def test_learned_policy_in_blocker_env_is_the_rust_learned_trial(policy_file):
-    policy = fishpolo.load_policy(policy_file)
-    assert policy.rules > 0 and policy.hold_steps >= 1
-    assert policy.push_beyond is None or policy.push_beyond > 0
-    env = fishpolo.BlockerEnv(action_type="command", max_steps=300)
-    for seed in (1_000_000, 1_000_001):
-        rust = fishpolo.run_trial(seed, blocker="learned", policy=policy, max_steps=300)
+def assert_python_trials_are_rust_trials(policy, seeds, max_steps):
+    """Steps `policy` in a BlockerEnv from Python on each seed; the rewards must be the Rust trial's, bit for bit."""
+    env = fishpolo.BlockerEnv(action_type="command", max_steps=max_steps)
+    for seed in seeds:
+        rust = fishpolo.run_trial(seed, blocker="learned", policy=policy, max_steps=max_steps)
         env.reset(seed=seed)
         rewards = []
         while True:
@@ -33,6 +31,13 @@ def test_learned_policy_in_blocker_env_is_the_rust_learned_trial(policy_file):
             if terminated or truncated:
                 break
         assert np.array(rewards).tobytes() == rust["rewards"].tobytes()
+
+
+def test_learned_policy_in_blocker_env_is_the_rust_learned_trial(policy_file):
+    policy = fishpolo.load_policy(policy_file)
+    assert policy.rules > 0 and policy.hold_steps >= 1
+    assert policy.push_beyond is None or policy.push_beyond > 0
+    assert_python_trials_are_rust_trials(policy, (1_000_000, 1_000_001), max_steps=300)
 
 
 def test_a_pushing_policy_is_the_rust_learned_trial_too():
@@ -42,17 +47,7 @@ def test_a_pushing_policy_is_the_rust_learned_trial_too():
     policy = fishpolo.load_policy(SHIPPED_POLICY)
     assert policy.push_beyond is not None and policy.push_beyond > 0
     assert policy.block_lateral != 0.0
-    env = fishpolo.BlockerEnv(action_type="command", max_steps=600)
-    for seed in (2_000_000, 2_000_001):
-        rust = fishpolo.run_trial(seed, blocker="learned", policy=policy, max_steps=600)
-        env.reset(seed=seed)
-        rewards = []
-        while True:
-            _, r, terminated, truncated, _ = env.step(policy.act(env))
-            rewards.append(r)
-            if terminated or truncated:
-                break
-        assert np.array(rewards).tobytes() == rust["rewards"].tobytes()
+    assert_python_trials_are_rust_trials(policy, (2_000_000, 2_000_001), max_steps=600)
 
 
 def test_learned_policy_needs_command_actions(policy_file):
