@@ -247,14 +247,16 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
         }
         None => {}
     }
-    if let (Some(scenarios), Some(search)) = (args.selection_scenarios, &mut cfg.search) {
-        search.scenarios = scenarios;
-    }
-    if let (Some(radii), Some(search)) = (&args.selection_radii, &mut cfg.search) {
-        search.radii.clone_from(radii);
-    }
-    if let (Some(laterals), Some(search)) = (&args.selection_laterals, &mut cfg.search) {
-        search.laterals.clone_from(laterals);
+    if let Some(search) = &mut cfg.search {
+        if let Some(scenarios) = args.selection_scenarios {
+            search.scenarios = scenarios;
+        }
+        if let Some(radii) = &args.selection_radii {
+            search.radii.clone_from(radii);
+        }
+        if let Some(laterals) = &args.selection_laterals {
+            search.laterals.clone_from(laterals);
+        }
     }
     if let Some(reward) = args.reward {
         cfg.game.reward = match reward {

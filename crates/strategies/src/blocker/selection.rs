@@ -4,9 +4,10 @@
 //! ([`crate::blocker::support`]), make a better blocker than the interceptor is measured rather than
 //! assumed. The reference is FORWARD everywhere without support, which is the hand-coded interceptor
 //! through the same controller. The candidates are the learned rules, and FORWARD or the learned rules
-//! with each support distance and lateral shift of the blocking point. Every policy plays the same scenarios (trial seeds after the run's last
-//! one, never learned from), and [`rl::select_paired`] adopts the candidate with the best paired gain
-//! among those above `z` standard errors, or none: the blocker then stays the interceptor. This is
+//! with each support distance and lateral shift of the blocking point. Every policy plays the same
+//! scenarios (trial seeds after the run's last one, never learned from), and [`rl::select_paired`]
+//! adopts the candidate with the best paired gain among those above `z` standard errors, or none: the
+//! blocker then stays the interceptor. This is
 //! conservative rule building at the level of the whole policy, and a direct policy search (PEGASUS,
 //! Ng and Jordan 2000) over the one choice value learning could not make. Temporal-difference learning
 //! of the support choice with the win as reward did not find it: a trial holds hundreds of decisions

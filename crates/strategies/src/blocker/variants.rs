@@ -174,9 +174,7 @@ impl InterceptorVariant {
         }
         family
     }
-}
 
-impl InterceptorVariant {
     /// The combinations `cargo xtask probe --family combinations` measures: the interceptor first,
     /// then pushing beyond 0.6, 0.8 and 1.0 m, each with the blocking point shifted 0 or 0.1 m toward
     /// the disk's side and a standoff of 0.45 or 0.55 m: the two changes of [`family`](Self::family)
