@@ -257,6 +257,15 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
         if let Some(laterals) = &args.selection_laterals {
             search.laterals.clone_from(laterals);
         }
+    } else if args.selection_scenarios.is_some()
+        || args.selection_radii.is_some()
+        || args.selection_laterals.is_some()
+    {
+        return Err(
+            "--selection-scenarios, --selection-radii and --selection-laterals set the policy \
+                    selection, which is off (--selection on turns it on)"
+                .into(),
+        );
     }
     if let Some(reward) = args.reward {
         cfg.game.reward = match reward {
@@ -550,6 +559,43 @@ mod tests {
     fn config_of(args: &[&str]) -> TaskResult<TrainConfig> {
         let cli = Cli::try_parse_from(std::iter::once("train").chain(args.iter().copied()))?;
         train_config(&cli.train)
+    }
+
+    #[test]
+    fn selection_options_reach_the_search_and_are_checked() {
+        let cfg = config_of(&[
+            "--selection-scenarios",
+            "50",
+            "--selection-radii",
+            "1.0,0.7",
+            "--selection-laterals",
+            "0,-0.05",
+        ])
+        .unwrap();
+        let search = cfg.search.unwrap();
+        assert_eq!(search.scenarios, 50);
+        assert_eq!(search.radii, vec![1.0, 0.7]);
+        assert_eq!(search.laterals, vec![0.0, -0.05]);
+        // Out of range: refused before any run folder is touched.
+        assert!(config_of(&["--selection-laterals", "1.5"]).is_err());
+        assert!(config_of(&["--selection-radii", "-0.8"]).is_err());
+        // Setting a selection that is off is refused, not ignored.
+        let err = config_of(&["--selection", "off", "--selection-radii", "0.8"]).unwrap_err();
+        assert!(err.to_string().contains("--selection on"), "{err}");
+        assert!(config_of(&["--preset", "faithful", "--selection-laterals", "0.1"]).is_err());
+        assert!(
+            config_of(&[
+                "--preset",
+                "faithful",
+                "--selection",
+                "on",
+                "--selection-laterals",
+                "0.1"
+            ])
+            .unwrap()
+            .search
+            .is_some()
+        );
     }
 
     #[test]
