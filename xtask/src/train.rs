@@ -89,6 +89,11 @@ pub struct TrainArgs {
     /// support distance, comma-separated (0 = the interceptor's point) [default: 0.1].
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub selection_laterals: Option<Vec<f64>>,
+    /// Fraction of the trials after which a first selection runs; the rest of training then plays
+    /// its adopted support distance and lateral shift. `off`: only the end-of-training selection
+    /// [default: the preset's].
+    #[arg(long)]
+    pub selection_midway: Option<MidwayArg>,
     /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
     /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
     #[arg(long)]
@@ -176,6 +181,25 @@ pub enum ActThroughArg {
     Rules,
 }
 
+/// `--selection-midway` values: a fraction of the trials, or `off`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MidwayArg(pub Option<f64>);
+
+impl std::str::FromStr for MidwayArg {
+    type Err = String;
+
+    /// `off`, or a number (the search checks that it lies in (0, 1)).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if s.trim().eq_ignore_ascii_case("off") {
+            return Ok(Self(None));
+        }
+        s.trim()
+            .parse::<f64>()
+            .map(|f| Self(Some(f)))
+            .map_err(|_| format!("`{s}` is neither a fraction of the trials nor `off`"))
+    }
+}
+
 /// `--selection` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SelectionArg {
@@ -257,13 +281,17 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
         if let Some(laterals) = &args.selection_laterals {
             search.laterals.clone_from(laterals);
         }
+        if let Some(MidwayArg(midway)) = args.selection_midway {
+            search.midway = midway;
+        }
     } else if args.selection_scenarios.is_some()
         || args.selection_radii.is_some()
         || args.selection_laterals.is_some()
+        || args.selection_midway.is_some()
     {
         return Err(
-            "--selection-scenarios, --selection-radii and --selection-laterals set the policy \
-                    selection, which is off (--selection on turns it on)"
+            "--selection-scenarios, --selection-radii, --selection-laterals and --selection-midway \
+                    set the policy selection, which is off (--selection on turns it on)"
                 .into(),
         );
     }
@@ -472,6 +500,9 @@ fn write_outputs(folder: &mut RunFolder, trainers: &[Trainer]) -> TaskResult {
             write_learning_curves(&dir, &pts, max_steps)?;
         }
         print_summary(seed, &pts, max_steps, trainer.policy()?.rules());
+        if let Some(midway) = trainer.midway_selection() {
+            println!("seed {seed}: midway {midway}");
+        }
         if let Some(selection) = trainer.selection() {
             println!("seed {seed}: {selection}");
         }
@@ -576,6 +607,13 @@ mod tests {
         assert_eq!(search.scenarios, 50);
         assert_eq!(search.radii, vec![1.0, 0.7]);
         assert_eq!(search.laterals, vec![0.0, -0.05]);
+        let midway = |arg: &str| {
+            config_of(&["--selection-midway", arg]).map(|c| c.search.and_then(|s| s.midway))
+        };
+        assert_eq!(midway("0.25").unwrap(), Some(0.25));
+        assert_eq!(midway("off").unwrap(), None);
+        assert!(midway("1.0").is_err());
+        assert!(midway("half").is_err());
         // Out of range: refused before any run folder is touched.
         assert!(config_of(&["--selection-laterals", "1.5"]).is_err());
         assert!(config_of(&["--selection-radii", "-0.8"]).is_err());

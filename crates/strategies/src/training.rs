@@ -13,9 +13,11 @@ use rl::checked::{self, FileKind};
 use rl::{Algorithm, Exploration, Learner, LearnerConfig, Schedule, Traces};
 use serde::{Deserialize, Serialize};
 
+use crate::blocker::selection::{PlayedPolicies, select_policy_cached};
 use crate::blocker::{
-    BLOCKER_ACTIONS, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker, LearningSetup,
-    Policy, PolicySearch, PolicySelection, RuleBuilding, StateConfig, StateEncoder, select_policy,
+    BLOCKER_ACTIONS, Candidate, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker,
+    LearningSetup, Policy, PolicySearch, PolicySelection, RuleBuilding, StateConfig, StateEncoder,
+    SupportMode,
 };
 use crate::error::StrategyError;
 use crate::evaluation::HELD_OUT_SEED_BASE;
@@ -26,11 +28,11 @@ pub use crate::blocker::Variant;
 pub use crate::replicas::train_replicas;
 
 /// The kind of a trainer checkpoint file: the run id, the configuration as one value, the learner,
-/// the schedules' clocks and the history. Version 4 (the policy search's lateral shifts); checkpoints
+/// the schedules' clocks, the history and the midway selection. Version 5 (the midway selection); checkpoints
 /// of other versions are refused with a typed error.
 pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKTRN",
-    version: 4,
+    version: 5,
     max_len: 1 << 30,
     what: "trainer checkpoint",
 };
@@ -338,6 +340,10 @@ pub struct Trainer {
     history: Vec<TrialSummary>,
     /// The policy selection's result, once the last trial is learned.
     selection: Option<PolicySelection>,
+    /// The midway selection's result ([`PolicySearch::midway`]), once its trial is learned.
+    midway: Option<PolicySelection>,
+    /// Policies the selections of this run played, with their wins (a resumed run replays them).
+    played: PlayedPolicies,
     /// Threads the policy selection plays on (results do not depend on it).
     search_threads: usize,
 }
@@ -349,6 +355,7 @@ struct CheckpointFile {
     config: TrainConfig,
     history: Vec<TrialSummary>,
     learner: Vec<u8>,
+    midway: Option<PolicySelection>,
 }
 
 /// A trainer read back from a checkpoint, with the id of the run that wrote it.
@@ -380,6 +387,8 @@ impl Trainer {
             learner,
             history: Vec::new(),
             selection: None,
+            midway: None,
+            played: PlayedPolicies::default(),
             search_threads: 1,
         })
     }
@@ -395,21 +404,41 @@ impl Trainer {
         self.selection.as_ref()
     }
 
+    /// What the midway selection measured and adopted, once its trial is learned (`None` before, or
+    /// when the run has none).
+    pub fn midway_selection(&self) -> Option<&PolicySelection> {
+        self.midway.as_ref()
+    }
+
+    /// The trials after which the midway selection runs, if the run has one.
+    fn midway_trial(&self) -> Option<usize> {
+        self.config
+            .search
+            .as_ref()
+            .and_then(|s| s.midway_trial(self.config.trials))
+    }
+
     /// Runs the configured policy selection on the rules learned so far.
-    fn select(&mut self) -> Result<(), StrategyError> {
+    fn run_selection(&mut self) -> Result<Option<PolicySelection>, StrategyError> {
         let Some(search) = &self.config.search else {
-            return Ok(());
+            return Ok(None);
         };
         let rules = self.rules()?;
         let scenarios = self.config.search_scenarios();
-        let selection = select_policy(
+        select_policy_cached(
             search,
             &self.config.game,
             &rules,
             &scenarios,
             self.search_threads,
-        )?;
-        self.selection = Some(selection);
+            &mut self.played,
+        )
+        .map(Some)
+    }
+
+    /// The end-of-training selection.
+    fn select(&mut self) -> Result<(), StrategyError> {
+        self.selection = self.run_selection()?;
         Ok(())
     }
 
@@ -438,7 +467,7 @@ impl Trainer {
     pub fn run_trial(&mut self) -> Result<TrialSummary, StrategyError> {
         let trial = self.history.len();
         let seed = training_trial_seed(self.config.seed, trial);
-        let setup = self.learning_setup();
+        let setup = self.learning_setup()?;
         let mut brain = LearningBlocker::new(&mut self.learner, &self.encoder, &setup)?;
         let report = run_trial(&self.config.game, &mut brain, seed, false)?;
         let rewards = brain.last_trial_rewards();
@@ -451,15 +480,27 @@ impl Trainer {
             outcome: report.outcome,
         };
         self.history.push(summary.clone());
+        if Some(self.history.len()) == self.midway_trial() {
+            self.midway = self.run_selection()?;
+        }
         if self.history.len() == self.config.trials {
             self.select()?;
         }
         Ok(summary)
     }
 
-    /// What the learning brain of this run needs.
-    fn learning_setup(&self) -> LearningSetup {
-        LearningSetup {
+    /// What the learning brain of this run needs: after the midway selection, its adopted support
+    /// distance and lateral shift.
+    fn learning_setup(&self) -> Result<LearningSetup, StrategyError> {
+        let adopted = self
+            .midway
+            .as_ref()
+            .map_or(Candidate::INTERCEPTOR, PolicySelection::adopted);
+        let support = adopted
+            .push_beyond
+            .map(|r| SupportMode::for_game(r, &self.config.game))
+            .transpose()?;
+        Ok(LearningSetup {
             heading: self.config.heading.clone(),
             gate: self.config.gate(),
             variant: self.config.variant,
@@ -471,7 +512,9 @@ impl Trainer {
                 .learner
                 .act_through_rules
                 .then_some(self.config.learner.rules),
-        }
+            support,
+            block_lateral: adopted.block_lateral,
+        })
     }
 
     /// Plays the remaining trials, calling `on_trial` after each.
@@ -515,6 +558,7 @@ impl Trainer {
             config: self.config.clone(),
             history: self.history.clone(),
             learner: rl::persist::to_bytes(&self.learner)?,
+            midway: self.midway.clone(),
         };
         Ok(checked::write(path, &CHECKPOINT_FILE_KIND, &file)?)
     }
@@ -543,8 +587,18 @@ impl Trainer {
                 reason: "its history is not the run's first trials in order",
             });
         }
+        let midway_due = trainer
+            .midway_trial()
+            .is_some_and(|k| file.history.len() >= k);
+        if midway_due != file.midway.is_some() {
+            return Err(StrategyError::Corrupt {
+                what: "checkpoint",
+                reason: "its midway selection does not match its history",
+            });
+        }
         trainer.learner = learner;
         trainer.history = file.history;
+        trainer.midway = file.midway;
         if trainer.finished() {
             trainer.select()?;
         }
@@ -576,6 +630,7 @@ mod tests {
             config: trainer.config().clone(),
             history,
             learner: rl::persist::to_bytes(trainer.learner()).unwrap(),
+            midway: None,
         };
         let path =
             std::env::temp_dir().join(format!("fishpolo-corrupt-{}.ckpt", std::process::id()));

@@ -341,6 +341,7 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
         laterals: vec![0.0, 0.1],
         scenarios: seeds.len(),
         z: 0.0,
+        midway: None,
     };
     let one = select_policy(&search, &game, &learned, &seeds, 1).unwrap();
     let two = select_policy(&search, &game, &learned, &seeds, 2).unwrap();
@@ -401,6 +402,7 @@ fn a_finished_run_carries_its_search_into_the_policy() {
         laterals: vec![0.1],
         scenarios: 20,
         z: 0.0,
+        midway: None,
     });
     let mut trainer = Trainer::new(config.clone()).unwrap();
     while !trainer.finished() {

@@ -189,6 +189,8 @@ fn the_shaping_the_learner_receives_telescopes_over_a_trial() {
         n_step: 2,
         reward: reward.clone(),
         act_through: None,
+        support: None,
+        block_lateral: 0.0,
     };
     let mut brain = LearningBlocker::new(&mut learner, &encoder, &setup).unwrap();
     let mut recorder = Recorder {

@@ -18,10 +18,11 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rl::{Action, Activation, HoldReturn, Learner, NStepBuffer, Transition, potential_shaping};
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::brains::{Hold, command_toward, observation_inputs};
+use crate::blocker::brains::{Hold, command_toward_shifted, observation_inputs};
 use crate::blocker::heading::{BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 use crate::blocker::policy::RuleBuilding;
 use crate::blocker::state::StateEncoder;
+use crate::blocker::support::{SupportMode, Supporter};
 use crate::error::StrategyError;
 use crate::frame::Vec2;
 use crate::player::{BlockerBrain, StepFeedback, TrialEnd};
@@ -121,6 +122,14 @@ pub struct LearningSetup {
     /// building will make. Exploratory decisions, and decisions in a state not visited yet (which has
     /// no rule), play as drawn. `None`: the paper's behaviour.
     pub act_through: Option<RuleBuilding>,
+    /// The support mode training plays (see [`crate::blocker::support`]), `None`: never push. While
+    /// the blocker pushes it makes no decisions and learns nothing: the decision held when a push
+    /// starts ends there, bootstrapping from the state the push starts in.
+    pub support: Option<SupportMode>,
+    /// Shift (m) of the blocking point toward the disk's side
+    /// ([`crate::blocker::Policy::block_lateral`]) the heading actions turn from; 0: the
+    /// interceptor's point.
+    pub block_lateral: f64,
 }
 
 /// The rewards one trial gave the learner.
@@ -150,6 +159,7 @@ pub struct LearningBlocker<'a> {
     returns: NStepBuffer,
     scratch: SparseActivation,
     hold: Hold<Decision>,
+    supporter: Option<Supporter>,
     current: TrialRewards,
     last: TrialRewards,
 }
@@ -166,6 +176,11 @@ impl<'a> LearningBlocker<'a> {
     ) -> Result<Self, StrategyError> {
         setup.heading.validate()?;
         setup.reward.validate()?;
+        let supporter = setup
+            .support
+            .as_ref()
+            .map(|mode| Supporter::new(mode, setup.gate))
+            .transpose()?;
         Ok(Self {
             learner,
             encoder,
@@ -174,6 +189,7 @@ impl<'a> LearningBlocker<'a> {
             returns: NStepBuffer::new(setup.n_step)?,
             scratch: SparseActivation::new(),
             hold: Hold::default(),
+            supporter,
             current: TrialRewards::default(),
             last: TrialRewards::default(),
         })
@@ -253,10 +269,18 @@ impl<'a> LearningBlocker<'a> {
         }
     }
 
+    /// Whether the support mode pushes at `obs` (the next step's observation).
+    fn pushes_at(&self, obs: &Observation) -> bool {
+        self.supporter.as_ref().is_some_and(|s| s.pushes(obs))
+    }
+
+    /// Learns from a decision whose hold ended at `step`: at its full length, at the trial's end,
+    /// or `interrupted` by a push (the n-step returns then end there too, bootstrapping).
     fn close_decision(
         &mut self,
         decision: Decision,
         step: &StepFeedback<'_>,
+        interrupted: bool,
     ) -> Result<(), StrategyError> {
         let terminal = step.end == Some(TrialEnd::Goal);
         let next_state = self.activation(&step.after.observed)?;
@@ -281,7 +305,7 @@ impl<'a> LearningBlocker<'a> {
         )? {
             self.learn(&t)?;
         }
-        if step.end.is_some() {
+        if step.end.is_some() || interrupted {
             for t in self.returns.flush(&next_state, terminal, gamma)? {
                 self.learn(&t)?;
             }
@@ -301,12 +325,28 @@ impl BlockerBrain for LearningBlocker<'_> {
         obs: &Observation,
         rng: &mut Xoshiro256PlusPlus,
     ) -> Result<FishCommand, StrategyError> {
+        if let Some(push) = self
+            .supporter
+            .as_mut()
+            .map(|s| s.command(obs))
+            .transpose()?
+            .flatten()
+        {
+            // `feedback` ends the held decision before a push; nothing is held here.
+            self.hold = Hold::default();
+            return Ok(push);
+        }
         if self.hold.is_empty() {
             let decision = self.decide(obs, rng)?;
             self.hold.start(decision);
         }
         let change = self.hold.current().map_or(0.0, |d| d.change);
-        Ok(command_toward(&self.setup.heading, obs, change))
+        Ok(command_toward_shifted(
+            &self.setup.heading,
+            obs,
+            change,
+            self.setup.block_lateral,
+        ))
     }
 
     fn feedback(&mut self, step: &StepFeedback<'_>) -> Result<(), StrategyError> {
@@ -323,11 +363,12 @@ impl BlockerBrain for LearningBlocker<'_> {
             decision.start_potential = p;
         }
         decision.reward.push(terms.total(), gamma)?;
-        if let Some(decision) = self
-            .hold
-            .count_step(self.setup.heading.hold_steps, step.end.is_some())
-        {
-            self.close_decision(decision, step)?;
+        let interrupted = step.end.is_none() && self.pushes_at(&step.after.observed);
+        if let Some(decision) = self.hold.count_step(
+            self.setup.heading.hold_steps,
+            step.end.is_some() || interrupted,
+        ) {
+            self.close_decision(decision, step, interrupted)?;
         }
         Ok(())
     }
@@ -336,6 +377,9 @@ impl BlockerBrain for LearningBlocker<'_> {
         self.hold = Hold::default();
         self.returns.clear();
         self.rewards.reset();
+        if let Some(supporter) = &mut self.supporter {
+            supporter.reset();
+        }
         self.last = std::mem::take(&mut self.current);
         self.learner.end_episode();
     }

@@ -103,6 +103,13 @@ pub struct PolicySearch {
     /// A candidate is adopted only if its paired gain over the interceptor exceeds `z` standard errors,
     /// >= 0. Default 1.0: the gain must be above its own noise (one-sided, about 84 % confidence).
     pub z: f64,
+    /// Fraction of the run's trials, in (0, 1), after which a first selection runs on the rules
+    /// learned so far; the remaining trials play its adopted support distance and lateral shift
+    /// while learning, so the second half of training plays the policy the run is heading for. The
+    /// end-of-training selection still decides the policy. `None`: only the end-of-training
+    /// selection (a run configuration written without this field reads so).
+    #[serde(default)]
+    pub midway: Option<f64>,
 }
 
 impl Default for PolicySearch {
@@ -112,6 +119,7 @@ impl Default for PolicySearch {
             laterals: vec![0.1],
             scenarios: 400,
             z: 1.0,
+            midway: None,
         }
     }
 }
@@ -150,7 +158,24 @@ impl PolicySearch {
                 "finite and >= 0",
             ));
         }
+        if let Some(f) = self.midway
+            && !(f > 0.0 && f < 1.0)
+        {
+            return Err(StrategyError::parameter(
+                "search midway",
+                f,
+                "a fraction of the trials in (0, 1)",
+            ));
+        }
         Ok(())
+    }
+
+    /// The number of trials after which the midway selection of a run of `trials` trials runs, if
+    /// it has one that falls strictly inside the run.
+    pub fn midway_trial(&self, trials: usize) -> Option<usize> {
+        let f = self.midway?;
+        let k = (f * trials as f64).round() as usize;
+        (k > 0 && k < trials).then_some(k)
     }
 
     /// The candidates in order: the learned rules, then FORWARD and the learned rules with each
@@ -220,6 +245,24 @@ impl std::fmt::Display for PolicySelection {
     }
 }
 
+/// Wins (1 or 0 per scenario) of policies already played on one list of scenario seeds, so a second
+/// selection of the same run plays only the policies the first did not. A trial is a pure function
+/// of the policy, the game and the seed, so a cached result is the one a replay would give.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PlayedPolicies {
+    seeds: Vec<u64>,
+    played: Vec<(Policy, Vec<f64>)>,
+}
+
+impl PlayedPolicies {
+    fn wins_of(&self, policy: &Policy) -> Option<&[f64]> {
+        self.played
+            .iter()
+            .find(|(p, _)| p == policy)
+            .map(|(_, w)| w.as_slice())
+    }
+}
+
 /// Plays the interceptor and every candidate of `search` made of `learned` on `scenario_seeds`, on
 /// `threads` threads (the result does not depend on the count), and adopts the candidate
 /// [`rl::select_paired`] chooses.
@@ -232,6 +275,20 @@ pub fn select_policy(
     learned: &Policy,
     scenario_seeds: &[u64],
     threads: usize,
+) -> Result<PolicySelection, StrategyError> {
+    let mut played = PlayedPolicies::default();
+    select_policy_cached(search, game, learned, scenario_seeds, threads, &mut played)
+}
+
+/// [`select_policy`] that takes the wins of policies in `played` (when it holds the same scenario
+/// seeds) instead of playing them again, and adds the policies it plays.
+pub(crate) fn select_policy_cached(
+    search: &PolicySearch,
+    game: &GameConfig,
+    learned: &Policy,
+    scenario_seeds: &[u64],
+    threads: usize,
+    played: &mut PlayedPolicies,
 ) -> Result<PolicySelection, StrategyError> {
     search.validate()?;
     if scenario_seeds.is_empty() {
@@ -256,17 +313,34 @@ pub fn select_policy(
             }
         })
         .collect();
-    let jobs: Vec<(usize, u64)> = (0..distinct.len())
+    if played.seeds != scenario_seeds {
+        *played = PlayedPolicies {
+            seeds: scenario_seeds.to_vec(),
+            played: Vec::new(),
+        };
+    }
+    let new: Vec<&Policy> = distinct
+        .iter()
+        .copied()
+        .filter(|p| played.wins_of(p).is_none())
+        .collect();
+    let jobs: Vec<(usize, u64)> = (0..new.len())
         .flat_map(|p| scenario_seeds.iter().map(move |&s| (p, s)))
         .collect();
     let wins = map_in_order(jobs, threads, "policy selection", |_, (p, seed)| {
-        let mut brain = ControllerBlocker::new(distinct[p])?;
+        let mut brain = ControllerBlocker::new(new[p])?;
         let won = run_trial(game, &mut brain, seed, false)?.outcome.is_goal();
         Ok::<_, StrategyError>(f64::from(u8::from(won)))
     })?
     .into_iter()
     .collect::<Result<Vec<f64>, _>>()?;
-    let per_distinct: Vec<&[f64]> = wins.chunks(scenario_seeds.len()).collect();
+    for (policy, wins) in new.iter().zip(wins.chunks(scenario_seeds.len())) {
+        played.played.push(((*policy).clone(), wins.to_vec()));
+    }
+    let per_distinct: Vec<&[f64]> = distinct
+        .iter()
+        .map(|p| played.wins_of(p).unwrap_or(&[]))
+        .collect();
     let per_policy: Vec<&[f64]> = slots.iter().map(|&i| per_distinct[i]).collect();
     let picked = select_paired(per_policy[0], &per_policy[1..], search.z)?;
     let count = |scores: &[f64]| scores.iter().filter(|&&w| w > 0.5).count();

@@ -103,12 +103,19 @@ impl Supporter {
         &mut self,
         obs: &polo_sim::Observation,
     ) -> Result<Option<FishCommand>, StrategyError> {
-        let defender = obs.fish[crate::player::DEFENDER];
-        if (defender.position - obs.disk).length() <= self.beyond {
+        if !self.pushes(obs) {
             return Ok(None);
         }
         let blocker = obs.fish[crate::player::BLOCKER];
         Ok(Some(self.playing.act(&blocker, obs.disk)?.command))
+    }
+
+    /// Whether the blocker pushes at `obs`: the defender is farther than the mode's distance from the
+    /// disk.
+    pub(crate) fn pushes(&self, obs: &polo_sim::Observation) -> bool {
+        let defender = obs.fish[crate::player::DEFENDER];
+        let near = (defender.position - obs.disk).length() <= self.beyond;
+        !near
     }
 
     /// Starts the next trial with the strategy as built.
