@@ -427,13 +427,7 @@ impl BlockerBrain for ControllerBlocker {
         obs: &Observation,
         _rng: &mut Xoshiro256PlusPlus,
     ) -> Result<FishCommand, StrategyError> {
-        if let Some(push) = self
-            .support
-            .as_mut()
-            .map(|s| s.command(obs))
-            .transpose()?
-            .flatten()
-        {
+        if let Some(push) = Supporter::push_of(&mut self.support, obs)? {
             // A decision held from before the push would be stale when blocking resumes.
             self.held = Hold::default();
             return Ok(push);

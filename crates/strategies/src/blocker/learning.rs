@@ -325,13 +325,7 @@ impl BlockerBrain for LearningBlocker<'_> {
         obs: &Observation,
         rng: &mut Xoshiro256PlusPlus,
     ) -> Result<FishCommand, StrategyError> {
-        if let Some(push) = self
-            .supporter
-            .as_mut()
-            .map(|s| s.command(obs))
-            .transpose()?
-            .flatten()
-        {
+        if let Some(push) = Supporter::push_of(&mut self.supporter, obs)? {
             // `feedback` ends the held decision before a push; nothing is held here.
             self.hold = Hold::default();
             return Ok(push);

@@ -118,6 +118,15 @@ impl Supporter {
         !near
     }
 
+    /// The push command of an optional support mode at `obs`: `None` without a mode or while the
+    /// blocker blocks.
+    pub(crate) fn push_of(
+        support: &mut Option<Self>,
+        obs: &polo_sim::Observation,
+    ) -> Result<Option<FishCommand>, StrategyError> {
+        support.as_mut().map_or(Ok(None), |s| s.command(obs))
+    }
+
     /// Starts the next trial with the strategy as built.
     pub(crate) fn reset(&mut self) {
         self.playing = self.fresh.clone();
