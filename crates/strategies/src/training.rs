@@ -246,6 +246,15 @@ impl TrainConfig {
         StateEncoder::new(self.state.clone())?;
         if let Some(search) = &self.search {
             search.validate()?;
+            if let Some(f) = search.midway
+                && search.midway_trial(self.trials).is_none()
+            {
+                return Err(StrategyError::parameter(
+                    "search midway",
+                    f,
+                    "a fraction that falls on a trial strictly inside the run (more trials)",
+                ));
+            }
         }
         Ok(())
     }

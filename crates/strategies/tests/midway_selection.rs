@@ -202,7 +202,10 @@ fn midway_fractions_outside_the_run_are_refused_or_have_no_trial() {
     };
     assert_eq!(half.midway_trial(1000), Some(500));
     assert_eq!(half.midway_trial(7), Some(4));
-    // A run of one trial has no trial strictly inside it.
+    // A run of one trial has no trial strictly inside it: refused rather than silently skipped.
     assert_eq!(half.midway_trial(1), None);
+    let mut one_trial = midway_config(Some(0.5));
+    one_trial.trials = 1;
+    assert!(Trainer::new(one_trial).is_err());
     assert_eq!(PolicySearch::default().midway_trial(1000), None);
 }
