@@ -28,8 +28,8 @@ pub use crate::blocker::Variant;
 pub use crate::replicas::train_replicas;
 
 /// The kind of a trainer checkpoint file: the run id, the configuration as one value, the learner,
-/// the schedules' clocks, the history and the midway selection. Version 5 (the midway selection); checkpoints
-/// of other versions are refused with a typed error.
+/// the schedules' clocks, the history and the midway selection. Version 5 (the midway selection);
+/// checkpoints of other versions are refused with a typed error.
 pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKTRN",
     version: 5,

@@ -105,7 +105,7 @@ pub struct PolicySearch {
     pub z: f64,
     /// Fraction of the run's trials, in (0, 1), after which a first selection runs on the rules
     /// learned so far; the remaining trials play its adopted support distance and lateral shift
-    /// while learning, so the second half of training plays the policy the run is heading for. The
+    /// while learning, so the rest of training plays the policy the run is heading for. The
     /// end-of-training selection still decides the policy. `None`: only the end-of-training
     /// selection (a run configuration written without this field reads so).
     #[serde(default)]
