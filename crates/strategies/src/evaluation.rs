@@ -23,6 +23,7 @@ use crate::error::StrategyError;
 use crate::game::{GameConfig, Outcome, run_trial};
 use crate::parallel::map_in_order;
 use crate::player::BlockerBrain;
+use crate::reward::{RewardConfig, RewardTerms};
 
 /// First evaluation seed: training trial seeds are always below it, so evaluation never replays a
 /// start the blocker learned on.
@@ -182,6 +183,62 @@ pub fn play_brains(
     })?;
     // Every trial has run; the first failure in seed order is the one reported.
     trials.into_iter().collect()
+}
+
+/// Where a blocker's reward comes from: the mean of each reward term per trial over a seed range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RewardBreakdown {
+    /// Trials played.
+    pub trials: usize,
+    /// Trials the offence won.
+    pub wins: usize,
+    /// Mean control steps per trial (a defended trial counts all its steps).
+    pub mean_steps: f64,
+    /// Mean of each term per trial (reward units), scored with the breakdown's reward settings.
+    pub mean_terms: RewardTerms,
+}
+
+/// Plays one trial per seed in `seeds` with a fresh brain from `new_brain` (as [`play_brains`]) and
+/// scores every step with `reward`, term by term: which terms a blocker earns, and how often. Sums are
+/// taken in seed order, so the result does not depend on the thread count.
+///
+/// # Errors
+/// An empty seed range, invalid `reward` settings, or any error of `new_brain`, the game or the brain.
+pub fn reward_breakdown(
+    game: &GameConfig,
+    reward: &RewardConfig,
+    seeds: Range<u64>,
+    threads: usize,
+    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
+) -> Result<RewardBreakdown, StrategyError> {
+    if seeds.is_empty() {
+        return Err(StrategyError::SeedRange {
+            start: seeds.start,
+            end: seeds.end,
+        });
+    }
+    reward.validate()?;
+    let trials = map_in_order(seeds.collect(), threads, "reward breakdown", |_, seed| {
+        let mut brain = new_brain()?;
+        let mut meter = RewardMeter::new(brain.as_mut(), reward.clone());
+        let report = run_trial(game, &mut meter, seed, false)?;
+        Ok::<_, StrategyError>((report.outcome.is_goal(), report.steps, meter.term_totals()))
+    })?
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
+    let n = trials.len();
+    let mut terms = RewardTerms::default();
+    let mut steps = 0_u64;
+    for (_, s, t) in &trials {
+        terms += *t;
+        steps += u64::from(*s);
+    }
+    Ok(RewardBreakdown {
+        trials: n,
+        wins: trials.iter().filter(|(won, _, _)| *won).count(),
+        mean_steps: steps as f64 / n as f64,
+        mean_terms: terms.scaled(1.0 / n as f64),
+    })
 }
 
 /// Plays `kind` on `seeds` (see [`play`]) and tallies the offence's wins.

@@ -217,6 +217,30 @@ impl RewardTerms {
     }
 }
 
+impl std::ops::AddAssign for RewardTerms {
+    /// Term by term: the terms of several steps or trials summed.
+    fn add_assign(&mut self, other: Self) {
+        self.crossed_between += other.crossed_between;
+        self.defender_turned_away += other.defender_turned_away;
+        self.defender_holds_disk += other.defender_holds_disk;
+        self.goal += other.goal;
+        self.blocker_touches_disk += other.blocker_touches_disk;
+    }
+}
+
+impl RewardTerms {
+    /// Every term multiplied by `k` (a sum scaled to a mean, for example).
+    pub fn scaled(&self, k: f64) -> Self {
+        Self {
+            crossed_between: self.crossed_between * k,
+            defender_turned_away: self.defender_turned_away * k,
+            defender_holds_disk: self.defender_holds_disk * k,
+            goal: self.goal * k,
+            blocker_touches_disk: self.blocker_touches_disk * k,
+        }
+    }
+}
+
 /// The reward terms of one step from the scene before it, the scene after it and its events.
 pub fn scene_reward_terms(
     cfg: &RewardConfig,

@@ -21,7 +21,7 @@ use crate::blocker::support::Supporter;
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
 use crate::player::{BLOCKER, BlockerBrain, DEFENDER, StepFeedback};
-use crate::reward::{RewardConfig, RewardTracker};
+use crate::reward::{RewardConfig, RewardTerms, RewardTracker};
 
 /// Which blocker plays.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -462,6 +462,7 @@ pub struct RewardMeter<'b> {
     tracker: RewardTracker,
     total: f64,
     paper: f64,
+    terms: RewardTerms,
     steps: Vec<f64>,
 }
 
@@ -473,8 +474,14 @@ impl<'b> RewardMeter<'b> {
             tracker: RewardTracker::new(reward),
             total: 0.0,
             paper: 0.0,
+            terms: RewardTerms::default(),
             steps: Vec::new(),
         }
+    }
+
+    /// Each reward term summed over the steps so far.
+    pub fn term_totals(&self) -> RewardTerms {
+        self.terms
     }
 
     /// The reward of every control step so far (the sum of its terms).
@@ -506,6 +513,7 @@ impl BlockerBrain for RewardMeter<'_> {
         let terms = self.tracker.step(step.before, step.after, step.outcome);
         self.total += terms.total();
         self.paper += terms.paper_total();
+        self.terms += terms;
         self.steps.push(terms.total());
         self.brain.feedback(step)
     }
