@@ -205,7 +205,9 @@ fn the_reward_breakdown_is_the_mean_of_each_trials_terms() {
     let paper = RewardConfig::paper();
     let seeds = 1_000_000..1_000_006;
     let new_brain = || -> Result<Box<dyn BlockerBrain>, StrategyError> {
-        Ok(Box::new(InterceptorBlocker::new(InterceptorConfig::default())?))
+        Ok(Box::new(InterceptorBlocker::new(
+            InterceptorConfig::default(),
+        )?))
     };
     let mut sums = [0.0; 4];
     let mut wins = 0;
@@ -230,7 +232,10 @@ fn the_reward_breakdown_is_the_mean_of_each_trials_terms() {
         wins += usize::from(report.outcome.is_goal());
         steps += u64::from(report.steps);
     }
-    assert!(any_term, "no reward term in six trials: the check would be empty");
+    assert!(
+        any_term,
+        "no reward term in six trials: the check would be empty"
+    );
     let one = reward_breakdown(&game, &paper, seeds.clone(), 1, &new_brain).unwrap();
     let two = reward_breakdown(&game, &paper, seeds.clone(), 2, &new_brain).unwrap();
     assert_eq!(one, two, "the thread count changed the breakdown");
