@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
 use crate::error::StrategyError;
-use crate::game::{GameConfig, Outcome, run_trial};
+use crate::game::{GameConfig, Outcome, TrialReport, run_trial};
 use crate::parallel::map_in_order;
 use crate::player::BlockerBrain;
 use crate::reward::{RewardConfig, RewardTerms};
@@ -161,6 +161,37 @@ pub fn play_brains(
     threads: usize,
     new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
 ) -> Result<Vec<TrialResult>, StrategyError> {
+    play_metered(
+        game,
+        &game.reward,
+        seeds,
+        threads,
+        new_brain,
+        |seed, report, meter| {
+            let goal_step = match report.outcome {
+                Outcome::Goal { step } => Some(step),
+                Outcome::Defended => None,
+            };
+            TrialResult {
+                seed,
+                goal_step,
+                total_reward: meter.total(),
+            }
+        },
+    )
+}
+
+/// The one evaluation loop: one trial per seed with a fresh brain from `new_brain`, scored by a
+/// [`RewardMeter`] with `reward`, each trial summarised by `summary`; results in seed order on
+/// `threads` threads, the first failure in seed order reported.
+fn play_metered<R: Send>(
+    game: &GameConfig,
+    reward: &RewardConfig,
+    seeds: Range<u64>,
+    threads: usize,
+    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
+    summary: impl Fn(u64, &TrialReport, &RewardMeter<'_>) -> R + Sync,
+) -> Result<Vec<R>, StrategyError> {
     if seeds.is_empty() {
         return Err(StrategyError::SeedRange {
             start: seeds.start,
@@ -169,17 +200,9 @@ pub fn play_brains(
     }
     let trials = map_in_order(seeds.collect(), threads, "evaluation", |_, seed| {
         let mut brain = new_brain()?;
-        let mut meter = RewardMeter::new(brain.as_mut(), game.reward.clone());
+        let mut meter = RewardMeter::new(brain.as_mut(), reward.clone());
         let report = run_trial(game, &mut meter, seed, false)?;
-        let goal_step = match report.outcome {
-            Outcome::Goal { step } => Some(step),
-            Outcome::Defended => None,
-        };
-        Ok::<_, StrategyError>(TrialResult {
-            seed,
-            goal_step,
-            total_reward: meter.total(),
-        })
+        Ok::<_, StrategyError>(summary(seed, &report, &meter))
     })?;
     // Every trial has run; the first failure in seed order is the one reported.
     trials.into_iter().collect()
@@ -211,21 +234,15 @@ pub fn reward_breakdown(
     threads: usize,
     new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
 ) -> Result<RewardBreakdown, StrategyError> {
-    if seeds.is_empty() {
-        return Err(StrategyError::SeedRange {
-            start: seeds.start,
-            end: seeds.end,
-        });
-    }
     reward.validate()?;
-    let trials = map_in_order(seeds.collect(), threads, "reward breakdown", |_, seed| {
-        let mut brain = new_brain()?;
-        let mut meter = RewardMeter::new(brain.as_mut(), reward.clone());
-        let report = run_trial(game, &mut meter, seed, false)?;
-        Ok::<_, StrategyError>((report.outcome.is_goal(), report.steps, meter.term_totals()))
-    })?
-    .into_iter()
-    .collect::<Result<Vec<_>, _>>()?;
+    let trials = play_metered(
+        game,
+        reward,
+        seeds,
+        threads,
+        new_brain,
+        |_, report, meter| (report.outcome.is_goal(), report.steps, meter.term_totals()),
+    )?;
     let n = trials.len();
     let mut terms = RewardTerms::default();
     let mut steps = 0_u64;
