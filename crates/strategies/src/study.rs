@@ -10,6 +10,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
+use crate::blocker::policy::PlayedPolicies;
 use crate::blocker::{BlockerKind, InterceptorVariant, Policy, SHUFFLE_SEED, VariantBlocker};
 use crate::error::StrategyError;
 use crate::evaluation::{EvalRow, PairedComparison, TrialResult, play, play_brains};
@@ -96,11 +97,10 @@ pub struct StudyBaseline {
     pub handcoded: Vec<TrialResult>,
     /// Worker threads of the evaluations.
     pub threads: usize,
-    /// Policies already played on the seeds, with their trials. A trial is a pure function of the
-    /// policy and the seed, so a policy met again (the FORWARD control of every replica, the shuffled
-    /// control of rules that never depart from FORWARD, replicas that adopted the same policy) is not
-    /// played twice.
-    played: Vec<(Policy, Vec<TrialResult>)>,
+    /// Policies already played on the seeds, with their trials: a policy met again (the FORWARD
+    /// control of every replica, the shuffled control of rules that never depart from FORWARD,
+    /// replicas that adopted the same policy) is not played twice.
+    played: PlayedPolicies<Vec<TrialResult>>,
     /// The distinct learned policies studied, in order of first appearance.
     learned_policies: Vec<Policy>,
 }
@@ -117,14 +117,15 @@ impl StudyBaseline {
             seeds,
             handcoded,
             threads,
-            played: Vec::new(),
+            played: PlayedPolicies::default(),
             learned_policies: Vec::new(),
         })
     }
 
     /// The trials of `policy`'s controller on the seeds, played once per distinct policy.
     fn play_policy(&mut self, policy: Policy) -> Result<Vec<TrialResult>, StrategyError> {
-        if let Some((_, trials)) = self.played.iter().find(|(p, _)| *p == policy) {
+        self.played.keep_for(self.seeds.clone());
+        if let Some(trials) = self.played.get(&policy) {
             return Ok(trials.clone());
         }
         let trials = play(
@@ -134,7 +135,7 @@ impl StudyBaseline {
             self.seeds.clone(),
             self.threads,
         )?;
-        self.played.push((policy, trials.clone()));
+        self.played.insert(policy, trials.clone());
         Ok(trials)
     }
 

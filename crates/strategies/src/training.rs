@@ -13,7 +13,8 @@ use rl::checked::{self, FileKind};
 use rl::{Algorithm, Exploration, Learner, LearnerConfig, Schedule, Traces};
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::selection::{PlayedPolicies, select_policy_cached};
+use crate::blocker::policy::PlayedPolicies;
+use crate::blocker::selection::select_policy_cached;
 use crate::blocker::{
     BLOCKER_ACTIONS, Candidate, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker,
     LearningSetup, Policy, PolicySearch, PolicySelection, RuleBuilding, StateConfig, StateEncoder,
@@ -352,7 +353,7 @@ pub struct Trainer {
     /// The midway selection's result ([`PolicySearch::midway`]), once its trial is learned.
     midway: Option<PolicySelection>,
     /// Policies the selections of this run played, with their wins (a resumed run replays them).
-    played: PlayedPolicies,
+    played: PlayedPolicies<Vec<f64>>,
     /// Threads the policy selection plays on (results do not depend on it).
     search_threads: usize,
 }

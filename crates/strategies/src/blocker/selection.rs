@@ -17,7 +17,7 @@ use rl::{PairedGain, select_paired};
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::brains::ControllerBlocker;
-use crate::blocker::policy::{MAX_BLOCK_LATERAL, Policy};
+use crate::blocker::policy::{MAX_BLOCK_LATERAL, PlayedPolicies, Policy};
 use crate::blocker::support::SupportMode;
 use crate::error::{StrategyError, check_each};
 use crate::game::{GameConfig, run_trial};
@@ -245,24 +245,6 @@ impl std::fmt::Display for PolicySelection {
     }
 }
 
-/// Wins (1 or 0 per scenario) of policies already played on one list of scenario seeds, so a second
-/// selection of the same run plays only the policies the first did not. A trial is a pure function
-/// of the policy, the game and the seed, so a cached result is the one a replay would give.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct PlayedPolicies {
-    seeds: Vec<u64>,
-    played: Vec<(Policy, Vec<f64>)>,
-}
-
-impl PlayedPolicies {
-    fn wins_of(&self, policy: &Policy) -> Option<&[f64]> {
-        self.played
-            .iter()
-            .find(|(p, _)| p == policy)
-            .map(|(_, w)| w.as_slice())
-    }
-}
-
 /// Plays the interceptor and every candidate of `search` made of `learned` on `scenario_seeds`, on
 /// `threads` threads (the result does not depend on the count), and adopts the candidate
 /// [`rl::select_paired`] chooses.
@@ -280,15 +262,16 @@ pub fn select_policy(
     select_policy_cached(search, game, learned, scenario_seeds, threads, &mut played)
 }
 
-/// [`select_policy`] that takes the wins of policies in `played` (when it holds the same scenario
-/// seeds) instead of playing them again, and adds the policies it plays.
+/// [`select_policy`] that takes the wins (1 or 0 per scenario) of policies in `played` (when they
+/// were played on the same scenario seeds) instead of playing them again, and adds the policies it
+/// plays.
 pub(crate) fn select_policy_cached(
     search: &PolicySearch,
     game: &GameConfig,
     learned: &Policy,
     scenario_seeds: &[u64],
     threads: usize,
-    played: &mut PlayedPolicies,
+    played: &mut PlayedPolicies<Vec<f64>>,
 ) -> Result<PolicySelection, StrategyError> {
     search.validate()?;
     if scenario_seeds.is_empty() {
@@ -313,16 +296,11 @@ pub(crate) fn select_policy_cached(
             }
         })
         .collect();
-    if played.seeds != scenario_seeds {
-        *played = PlayedPolicies {
-            seeds: scenario_seeds.to_vec(),
-            played: Vec::new(),
-        };
-    }
+    played.keep_for(scenario_seeds.iter().copied());
     let new: Vec<&Policy> = distinct
         .iter()
         .copied()
-        .filter(|p| played.wins_of(p).is_none())
+        .filter(|p| played.get(p).is_none())
         .collect();
     let jobs: Vec<(usize, u64)> = (0..new.len())
         .flat_map(|p| scenario_seeds.iter().map(move |&s| (p, s)))
@@ -335,11 +313,11 @@ pub(crate) fn select_policy_cached(
     .into_iter()
     .collect::<Result<Vec<f64>, _>>()?;
     for (policy, wins) in new.iter().zip(wins.chunks(scenario_seeds.len())) {
-        played.played.push(((*policy).clone(), wins.to_vec()));
+        played.insert((*policy).clone(), wins.to_vec());
     }
     let per_distinct: Vec<&[f64]> = distinct
         .iter()
-        .map(|p| played.wins_of(p).unwrap_or(&[]))
+        .map(|p| played.get(p).map_or(&[][..], Vec::as_slice))
         .collect();
     let per_policy: Vec<&[f64]> = slots.iter().map(|&i| per_distinct[i]).collect();
     let picked = select_paired(per_policy[0], &per_policy[1..], search.z)?;

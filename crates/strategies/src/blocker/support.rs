@@ -114,6 +114,7 @@ impl Supporter {
     /// disk.
     pub(crate) fn pushes(&self, obs: &polo_sim::Observation) -> bool {
         let defender = obs.fish[crate::player::DEFENDER];
+        // Written as "not near" so that a non-finite distance counts as far, as the mode always has.
         let near = (defender.position - obs.disk).length() <= self.beyond;
         !near
     }
