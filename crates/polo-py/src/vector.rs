@@ -14,6 +14,11 @@ use crate::core::{COMMAND, DISCRETE, HEADING, control};
 use crate::error::{to_py, value_error};
 use crate::game::{game_config, heading_config};
 
+/// Most worlds one vector environment holds. Each world takes about 10 KB, so the cap is about
+/// 0.7 GB: far more than two cores can step at a useful rate, and a mistyped count fails with a
+/// `ValueError` instead of exhausting the machine's memory.
+pub(crate) const MAX_WORLDS: usize = 1 << 16;
+
 /// Worlds per thread below which a step stays on the calling thread (spawning costs more).
 const MIN_WORLDS_PER_THREAD: usize = 16;
 
@@ -59,6 +64,11 @@ impl VectorCore {
     ) -> PyResult<Self> {
         if num_envs == 0 {
             return Err(value_error("num_envs must be at least 1"));
+        }
+        if num_envs > MAX_WORLDS {
+            return Err(value_error(format!(
+                "num_envs must be at most {MAX_WORLDS}, got {num_envs}"
+            )));
         }
         let kind = match action_type {
             "discrete" => DISCRETE,

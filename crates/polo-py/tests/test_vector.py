@@ -94,6 +94,16 @@ def test_bad_vector_settings():
         fishpolo.VectorBlockerEnv(0)
     with pytest.raises(ValueError):
         fishpolo.VectorBlockerEnv(2, action_type="joystick")
+    # Too many worlds, or a count that is not an integer, fails before any memory is taken.
+    for count in (-1, fishpolo.MAX_VECTOR_WORLDS + 1, 10**9, 2.5, True, "4"):
+        with pytest.raises(ValueError):
+            fishpolo.VectorBlockerEnv(count)
+    for threads in (-1, 1.5, None):
+        with pytest.raises(ValueError):
+            fishpolo.VectorBlockerEnv(2, threads=threads)
+    # The native class checks the count itself too.
+    with pytest.raises(ValueError, match="at most"):
+        fishpolo._core.VectorCore(fishpolo.MAX_VECTOR_WORLDS + 1)
     vec = fishpolo.VectorBlockerEnv(2)
     with pytest.raises(ValueError):
         vec.reset(seed=[1, 2])

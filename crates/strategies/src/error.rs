@@ -200,6 +200,17 @@ pub enum StrategyError {
         /// One past the last seed.
         end: u64,
     },
+    /// More trials than one evaluation or selection plays ([`crate::evaluation::MAX_TRIALS`]): a
+    /// mistyped count fails here instead of exhausting memory on the per-trial results.
+    #[error("{what}: {trials} trials, at most {max}")]
+    TooManyTrials {
+        /// What would have played them.
+        what: &'static str,
+        /// Trials asked for.
+        trials: u64,
+        /// The limit.
+        max: u64,
+    },
     /// A seed is listed twice.
     #[error("seed {seed} is given more than once")]
     DuplicateSeed {

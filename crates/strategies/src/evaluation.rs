@@ -29,6 +29,11 @@ use crate::reward::{RewardConfig, RewardTerms};
 /// start the blocker learned on.
 pub const HELD_OUT_SEED_BASE: u64 = 1_000_000;
 
+/// Most trials one evaluation (and one policy selection) plays: ten million, 80 MB of per-trial
+/// results and days of play on two cores, far beyond the 1000 of the protocol. Beyond it the
+/// evaluation fails with [`StrategyError::TooManyTrials`] before anything is played or allocated.
+pub const MAX_TRIALS: u64 = 10_000_000;
+
 /// Evaluation seeds for comparing settings during development (1000 trials).
 pub const TUNING_SEEDS: Range<u64> = 1_000_000..1_001_000;
 /// Evaluation seeds of the reported tables (1000 trials), never used to choose a setting.
@@ -138,12 +143,7 @@ pub fn play(
     seeds: Range<u64>,
     threads: usize,
 ) -> Result<Vec<TrialResult>, StrategyError> {
-    if seeds.is_empty() {
-        return Err(StrategyError::SeedRange {
-            start: seeds.start,
-            end: seeds.end,
-        });
-    }
+    check_seed_range(&seeds, "evaluation")?;
     // Fail early, before spawning threads, on a missing policy.
     make_brain(kind, policy)?;
     play_brains(game, seeds, threads, &|| make_brain(kind, policy))
@@ -181,6 +181,25 @@ pub fn play_brains(
     )
 }
 
+/// A non-empty range of at most [`MAX_TRIALS`] seeds, for `what`.
+fn check_seed_range(seeds: &Range<u64>, what: &'static str) -> Result<(), StrategyError> {
+    if seeds.is_empty() {
+        return Err(StrategyError::SeedRange {
+            start: seeds.start,
+            end: seeds.end,
+        });
+    }
+    let trials = seeds.end - seeds.start;
+    if trials > MAX_TRIALS {
+        return Err(StrategyError::TooManyTrials {
+            what,
+            trials,
+            max: MAX_TRIALS,
+        });
+    }
+    Ok(())
+}
+
 /// The one evaluation loop: one trial per seed with a fresh brain from `new_brain`, scored by a
 /// [`RewardMeter`] with `reward`, each trial summarised by `summary`; results in seed order on
 /// `threads` threads, the first failure in seed order reported.
@@ -192,12 +211,7 @@ fn play_metered<R: Send>(
     new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
     summary: impl Fn(u64, &TrialReport, &RewardMeter<'_>) -> R + Sync,
 ) -> Result<Vec<R>, StrategyError> {
-    if seeds.is_empty() {
-        return Err(StrategyError::SeedRange {
-            start: seeds.start,
-            end: seeds.end,
-        });
-    }
+    check_seed_range(&seeds, "evaluation")?;
     let trials = map_in_order(seeds.collect(), threads, "evaluation", |_, seed| {
         let mut brain = new_brain()?;
         let mut meter = RewardMeter::new(brain.as_mut(), reward.clone());
@@ -466,6 +480,31 @@ pub fn mcnemar_exact_p(b: u64, c: u64) -> f64 {
 mod tests {
     use super::*;
     use proptest::strategy::Strategy;
+
+    #[test]
+    fn empty_and_oversized_seed_ranges_fail_before_any_play() {
+        let game = GameConfig::default();
+        let err = play(&game, BlockerKind::HandCoded, None, 5..5, 1).unwrap_err();
+        assert!(matches!(err, StrategyError::SeedRange { start: 5, end: 5 }));
+        // 10^14 trials would abort on allocating their seeds; they are refused at once.
+        let huge = 1_000_000..1_000_000 + 100_000_000_000_000;
+        let err = play(&game, BlockerKind::HandCoded, None, huge, 1).unwrap_err();
+        assert!(matches!(
+            err,
+            StrategyError::TooManyTrials {
+                trials: 100_000_000_000_000,
+                max: MAX_TRIALS,
+                ..
+            }
+        ));
+        let over = 0..MAX_TRIALS + 1;
+        let reward = RewardConfig::default();
+        let err = reward_breakdown(&game, &reward, over, 1, &|| {
+            make_brain(BlockerKind::HandCoded, None)
+        })
+        .unwrap_err();
+        assert!(matches!(err, StrategyError::TooManyTrials { .. }));
+    }
 
     #[test]
     fn wilson_matches_a_hand_computed_case() {

@@ -270,6 +270,10 @@ fn bad_support_settings_are_typed_errors() {
             ..PolicySearch::default()
         },
         PolicySearch {
+            scenarios: strategies::evaluation::MAX_TRIALS as usize + 1,
+            ..PolicySearch::default()
+        },
+        PolicySearch {
             z: -1.0,
             ..PolicySearch::default()
         },

@@ -15,7 +15,7 @@ Units are SI (m, s, rad); one environment step is one control period of 0.1 s un
 """
 
 from . import _core
-from ._core import HELD_OUT_SEED_BASE, OBSERVATION_LEN, OBSERVATION_NAMES
+from ._core import HELD_OUT_SEED_BASE, MAX_VECTOR_WORLDS, OBSERVATION_LEN, OBSERVATION_NAMES
 from .blocker_env import BlockerEnv
 from .parallel import FishPoloParallelEnv, parallel_env
 from .policy import LearnedBlocker, evaluate, load_policy, run_trial, train_policy
@@ -34,6 +34,7 @@ __all__ = [
     "OBSERVATION_LEN",
     "OBSERVATION_NAMES",
     "HELD_OUT_SEED_BASE",
+    "MAX_VECTOR_WORLDS",
 ]
 __version__ = _core.VERSION
 

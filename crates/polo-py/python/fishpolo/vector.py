@@ -20,6 +20,9 @@ class VectorBlockerEnv(VectorEnv):
     step; the returned observation is the new trial's first, ``infos["final_obs"]`` holds the ended
     trial's last (masked by ``infos["_final_obs"]``). Trial k of world i after ``reset(seed=s)`` is the
     Rust game's trial of seed ``s + i + k * N`` (``s`` = 0 without a seed).
+
+    ``num_envs`` is an integer in [1, ``fishpolo.MAX_VECTOR_WORLDS``] (65 536; a world takes about
+    10 KB), ``threads`` an integer >= 0; anything else raises ``ValueError``.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
@@ -34,7 +37,9 @@ class VectorBlockerEnv(VectorEnv):
         threads=0,
         heading_reference="blocking_point",
     ):
-        self.num_envs = int(num_envs)
+        self.num_envs = _world_count(num_envs)
+        if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0:
+            raise ValueError(f"threads must be an integer >= 0 (0 = every core), got {threads!r}")
         self.action_type = action_type
         self.single_action_space = blocker_action_space(action_type)
         self.single_observation_space = observation_space()
@@ -90,3 +95,13 @@ class VectorBlockerEnv(VectorEnv):
 
     def close(self, **kwargs):
         self._closed = True
+
+
+def _world_count(num_envs):
+    """``num_envs`` as an int in [1, ``MAX_VECTOR_WORLDS``], checked before any space is batched."""
+    if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+        raise ValueError(f"num_envs must be an integer, got {num_envs!r}")
+    count = int(num_envs)
+    if not 1 <= count <= _core.MAX_VECTOR_WORLDS:
+        raise ValueError(f"num_envs must be in [1, {_core.MAX_VECTOR_WORLDS}], got {count}")
+    return count

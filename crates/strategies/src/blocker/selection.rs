@@ -97,7 +97,7 @@ pub struct PolicySearch {
     /// configuration written without this field reads as 0 (the interceptor's point).
     #[serde(default = "interceptor_point")]
     pub laterals: Vec<f64>,
-    /// Training scenarios every policy plays, >= 1. Default 400: the paired difference of two
+    /// Training scenarios every policy plays, in [1, [`crate::evaluation::MAX_TRIALS`]]. Default 400: the paired difference of two
     /// policies then has a standard error of about 0.03 of win rate.
     pub scenarios: usize,
     /// A candidate is adopted only if its paired gain over the interceptor exceeds `z` standard errors,
@@ -149,6 +149,13 @@ impl PolicySearch {
         if self.scenarios == 0 {
             return Err(StrategyError::ZeroCount {
                 name: "search scenarios",
+            });
+        }
+        if self.scenarios as u64 > crate::evaluation::MAX_TRIALS {
+            return Err(StrategyError::TooManyTrials {
+                what: "policy selection",
+                trials: self.scenarios as u64,
+                max: crate::evaluation::MAX_TRIALS,
             });
         }
         if !(self.z.is_finite() && self.z >= 0.0) {
