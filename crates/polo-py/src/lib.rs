@@ -27,6 +27,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         strategies::env::OBSERVATION_NAMES.to_vec(),
     )?;
     m.add("MAX_VECTOR_WORLDS", vector::MAX_WORLDS)?;
+    m.add("MAX_FRAME_SIDE", render::MAX_SIDE)?;
     m.add("PRIMITIVE_ACTIONS", strategies::env::PRIMITIVE_ACTIONS)?;
     m.add("BLOCKER_ACTIONS", strategies::blocker::BLOCKER_ACTIONS)?;
     let (low, high) = strategies::blocker::heading::HEADING_CHANGE_RANGE;

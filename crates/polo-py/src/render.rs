@@ -10,7 +10,7 @@ use crate::error::value_error;
 /// Fish colours: attacker red, blocker blue, defender green (as the replay page).
 const FISH_RGB: [[u8; 3]; 3] = [[214, 60, 50], [40, 90, 210], [40, 160, 70]];
 /// Largest frame side, pixels.
-const MAX_SIDE: u32 = 4096;
+pub(crate) const MAX_SIDE: u32 = 4096;
 
 fn paint(rgb: [u8; 3]) -> Paint<'static> {
     let mut p = Paint::default();

@@ -181,6 +181,16 @@ def test_bad_settings_raise():
         fishpolo.BlockerEnv(render_mode="human")
     with pytest.raises(ValueError):
         fishpolo.BlockerEnv(heading_reference="north")
+    # Frame sizes are checked when the environment is made, not at the first render.
+    for width, height in ((0, 320), (480, -1), (4.5, 320), (True, 320), (480, 4097), ("480", 320)):
+        with pytest.raises(ValueError):
+            fishpolo.BlockerEnv(render_mode="rgb_array", width=width, height=height)
+    with pytest.raises(ValueError):
+        fishpolo.parallel_env(render_mode="rgb_array", width=0)
+    # A scripted trial's heading changes are checked like the environment's continuous actions.
+    for bad in (float("nan"), float("inf"), 10.0):
+        with pytest.raises(ValueError):
+            fishpolo.run_trial(1, changes=[0.0, bad], max_steps=SHORT)
 
 
 def test_reward_overrides_change_the_reward():

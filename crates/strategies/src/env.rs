@@ -428,9 +428,18 @@ fn primitive(
     })
 }
 
+/// A blocker heading change (rad): finite and within the sharpest turn.
+fn check_heading_change(change: f64) -> Result<(), StrategyError> {
+    let (low, high) = crate::blocker::heading::HEADING_CHANGE_RANGE;
+    if change.is_finite() && (low..=high).contains(&change) {
+        Ok(())
+    } else {
+        Err(StrategyError::HeadingChangeOutOfRange { change, low, high })
+    }
+}
+
 /// Checks one control before anything moves.
 fn check_control(fish: usize, control: &Control) -> Result<(), StrategyError> {
-    let (low, high) = crate::blocker::heading::HEADING_CHANGE_RANGE;
     match *control {
         Control::Strategy => Ok(()),
         Control::Command(c) => {
@@ -451,10 +460,8 @@ fn check_control(fish: usize, control: &Control) -> Result<(), StrategyError> {
                     fish,
                     reason: "a heading-change control is for the blocker (fish 1) only",
                 })
-            } else if !(change.is_finite() && (low..=high).contains(&change)) {
-                Err(StrategyError::HeadingChangeOutOfRange { change, low, high })
             } else {
-                Ok(())
+                check_heading_change(change)
             }
         }
         Control::Primitive(action) => {
@@ -635,8 +642,15 @@ pub struct ScriptedBlocker {
 
 impl ScriptedBlocker {
     /// A brain playing `changes` (rad) with `heading`'s mapping.
+    ///
+    /// # Errors
+    /// An invalid `heading`; [`StrategyError::HeadingChangeOutOfRange`] for a change that is not
+    /// finite or beyond the sharpest turn (the range a [`Control::Heading`] accepts).
     pub fn new(heading: HeadingActionConfig, changes: Vec<f64>) -> Result<Self, StrategyError> {
         heading.validate()?;
+        for &change in &changes {
+            check_heading_change(change)?;
+        }
         Ok(Self {
             heading,
             changes,
@@ -776,6 +790,19 @@ mod tests {
             m.step([Control::Strategy; 3]).is_err(),
             "stepping a finished trial"
         );
+    }
+
+    #[test]
+    fn scripted_changes_are_checked_like_heading_controls() {
+        let (low, high) = crate::blocker::heading::HEADING_CHANGE_RANGE;
+        for bad in [f64::NAN, f64::INFINITY, high + 1e-9, low - 1e-9] {
+            let err = ScriptedBlocker::new(HeadingActionConfig::default(), vec![0.0, bad]);
+            assert!(
+                matches!(err, Err(StrategyError::HeadingChangeOutOfRange { .. })),
+                "{bad}"
+            );
+        }
+        assert!(ScriptedBlocker::new(HeadingActionConfig::default(), vec![low, 0.0, high]).is_ok());
     }
 
     #[test]

@@ -56,8 +56,8 @@ class BlockerEnv(gym.Env):
     plays the same trial). Without a seed, the next trial seed is drawn from the environment's
     ``np_random``, itself seeded with 0 if it never was, so unseeded runs are reproducible too.
 
-    Render modes: ``"rgb_array"`` (``width`` x ``height`` RGB frames, for Gymnasium's video wrapper)
-    and ``"html"`` (the replay page of the trial so far, as a string).
+    Render modes: ``"rgb_array"`` (``width`` x ``height`` RGB frames, for Gymnasium's video wrapper;
+    each side an integer in [1, ``fishpolo._core.MAX_FRAME_SIDE``] = 4096 pixels) and ``"html"`` (the replay page of the trial so far, as a string).
     """
 
     metadata = {"render_modes": _render.RENDER_MODES, "render_fps": 10}
@@ -80,7 +80,7 @@ class BlockerEnv(gym.Env):
         self.action_space = blocker_action_space(action_type)
         self.observation_space = observation_space()
         self.render_mode = render_mode
-        self.width, self.height = int(width), int(height)
+        self.width, self.height = _render.frame_size(width, height)
         self._core = _core.Core(
             max_steps=max_steps,
             noise=noise,

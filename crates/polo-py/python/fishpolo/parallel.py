@@ -76,7 +76,7 @@ class FishPoloParallelEnv(ParallelEnv):
         self._obs_space = observation_space()
         self._action_spaces = {a: self._make_action_space(a) for a in self.possible_agents}
         self.render_mode = render_mode
-        self.width, self.height = int(width), int(height)
+        self.width, self.height = _render.frame_size(width, height)
         native_policy = policy._native if policy is not None else None
         self._core = _core.Core(
             max_steps=max_steps,
