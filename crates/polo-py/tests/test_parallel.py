@@ -2,13 +2,36 @@
 
 import numpy as np
 import pytest
-from pettingzoo.test import parallel_api_test, parallel_seed_test
+from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
 import fishpolo
 
 
 def test_parallel_api_all_command_agents():
     parallel_api_test(fishpolo.parallel_env(max_steps=200), num_cycles=300)
+
+
+# PettingZoo's advice, not failures: the fish's own command is a MultiDiscrete([16, 15]) space, and
+# the agents are named by role.
+@pytest.mark.filterwarnings("ignore:Action space for each agent", "ignore:We recommend agents to be named")
+def test_aec_env_passes_the_api_test_and_plays_the_parallel_game():
+    api_test(fishpolo.aec_env(max_steps=200), num_cycles=300)
+    # Turn-based play of fixed commands gives the parallel game's observations and rewards.
+    commands = {"attacker": np.array([15, 7]), "blocker": np.array([12, 5]), "defender": np.array([15, 9])}
+    par = fishpolo.parallel_env(max_steps=50)
+    par_obs, _ = par.reset(seed=77)
+    aec = fishpolo.aec_env(max_steps=50)
+    aec.reset(seed=77)
+    for _ in range(50):
+        par_obs, par_rewards, par_term, par_trunc, _ = par.step(dict(commands))
+        for agent in ("attacker", "blocker", "defender"):
+            assert aec.agent_selection == agent
+            aec.step(commands[agent])
+        for agent in par.possible_agents:
+            assert np.array_equal(aec.observe(agent), par_obs[agent])
+            assert aec.rewards[agent] == par_rewards[agent]
+        if any(par_term.values()) or any(par_trunc.values()):
+            break
 
 
 def test_parallel_api_role_actions_and_hand_coded_roles():

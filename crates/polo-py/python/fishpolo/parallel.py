@@ -17,6 +17,15 @@ def parallel_env(**kwargs):
     return FishPoloParallelEnv(**kwargs)
 
 
+def aec_env(**kwargs):
+    """The same game as PettingZoo's turn-based ``AECEnv`` (``parallel_to_aec`` of
+    :func:`parallel_env` with ``kwargs``): the agents act in turn, ``attacker``, ``blocker``,
+    ``defender``, and the world steps once all live agents have acted."""
+    from pettingzoo.utils.conversions import parallel_to_aec
+
+    return parallel_to_aec(FishPoloParallelEnv(**kwargs))
+
+
 class FishPoloParallelEnv(ParallelEnv):
     """Water polo 2 vs 1 with any of the three fish as agents.
 
