@@ -1,5 +1,7 @@
 """The PettingZoo parallel environment."""
 
+import warnings
+
 import numpy as np
 import pytest
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
@@ -11,11 +13,13 @@ def test_parallel_api_all_command_agents():
     parallel_api_test(fishpolo.parallel_env(max_steps=200), num_cycles=300)
 
 
-# PettingZoo's advice, not failures: the fish's own command is a MultiDiscrete([16, 15]) space, and
-# the agents are named by role.
-@pytest.mark.filterwarnings("ignore:Action space for each agent", "ignore:We recommend agents to be named")
 def test_aec_env_passes_the_api_test_and_plays_the_parallel_game():
-    api_test(fishpolo.aec_env(max_steps=200), num_cycles=300)
+    with warnings.catch_warnings():
+        # PettingZoo's advice, not failures: the fish's own command is a MultiDiscrete([16, 15])
+        # space, and the agents are named by role.
+        warnings.filterwarnings("ignore", "Action space for each agent")
+        warnings.filterwarnings("ignore", "We recommend agents to be named")
+        api_test(fishpolo.aec_env(max_steps=200), num_cycles=300)
     # Turn-based play of fixed commands gives the parallel game's observations and rewards.
     commands = {"attacker": np.array([15, 7]), "blocker": np.array([12, 5]), "defender": np.array([15, 9])}
     par = fishpolo.parallel_env(max_steps=50)
