@@ -1,5 +1,6 @@
 """VectorBlockerEnv: same trials as single environments, autoreset seeds, bad actions."""
 
+import gymnasium
 import numpy as np
 import pytest
 
@@ -29,6 +30,27 @@ def test_vector_equals_single_envs_and_autoresets():
                 o, _ = e.reset(seed=100 + i + episodes[i] * n)
             assert obs[i].tobytes() == o.tobytes()
     assert all(k >= 1 for k in episodes)
+
+
+def test_make_vec_builds_the_native_vector_env_and_matches_gymnasiums_sync_form():
+    native = gymnasium.make_vec(
+        "fishpolo/Blocker-v0", num_envs=3, vectorization_mode="vector_entry_point", max_steps=30, threads=1
+    )
+    assert isinstance(native, fishpolo.VectorBlockerEnv) and native.num_envs == 3
+    sync = gymnasium.make_vec("fishpolo/Blocker-v0", num_envs=3, vectorization_mode="sync", max_steps=30)
+    # Both seed world i with seed + i; they agree until a trial ends (their autoreset modes differ).
+    obs_native, _ = native.reset(seed=40)
+    obs_sync, _ = sync.reset(seed=40)
+    assert obs_native.tobytes() == obs_sync.tobytes()
+    rng = np.random.default_rng(8)
+    for _ in range(29):
+        actions = rng.integers(0, 5, size=3)
+        obs_native, r_native, *_ = native.step(actions)
+        obs_sync, r_sync, *_ = sync.step(actions)
+        assert obs_native.tobytes() == obs_sync.tobytes()
+        assert r_native.tolist() == r_sync.tolist()
+    native.close()
+    sync.close()
 
 
 def test_thread_count_does_not_change_results():

@@ -44,6 +44,10 @@ try:
     import gymnasium
 
     if "fishpolo/Blocker-v0" not in gymnasium.registry:
-        gymnasium.register(id="fishpolo/Blocker-v0", entry_point="fishpolo:BlockerEnv")
+        gymnasium.register(
+            id="fishpolo/Blocker-v0",
+            entry_point="fishpolo:BlockerEnv",
+            vector_entry_point="fishpolo:VectorBlockerEnv",
+        )
 except ImportError:  # pragma: no cover - gymnasium is a dependency
     pass
