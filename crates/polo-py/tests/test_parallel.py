@@ -90,6 +90,16 @@ def test_hand_coded_everyone_else_reaches_a_goal_without_defender_interference()
         env.step({"attacker": 1})
 
 
+def test_bad_parallel_settings():
+    for agents in ([], ["ghost"], ["blocker", "blocker"]):
+        with pytest.raises(ValueError):
+            fishpolo.parallel_env(agents=agents)
+    with pytest.raises(ValueError):
+        fishpolo.parallel_env(action_types={"blocker": "joystick"})
+    with pytest.raises(ValueError):
+        fishpolo.parallel_env(blocker="learned")
+
+
 def test_bad_parallel_actions():
     env = fishpolo.parallel_env(max_steps=50)
     env.reset(seed=0)

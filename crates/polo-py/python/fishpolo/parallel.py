@@ -68,6 +68,9 @@ class FishPoloParallelEnv(ParallelEnv):
     ):
         _render.check_mode(render_mode)
         agents = list(agents)
+        if not agents:
+            # With every fish hand-coded there is nobody to step the game.
+            raise ValueError(f"agents must name at least one of {ROLES} (run_trial plays all hand-coded)")
         for a in agents:
             if a not in ROLES:
                 raise ValueError(f"agent {a!r} is not one of {ROLES}")
