@@ -134,6 +134,20 @@ impl Core {
         Ok(Self { game, repeat })
     }
 
+    /// A copy that continues bit-identically (`copy.copy` / `copy.deepcopy` of an environment: a
+    /// planner's look-ahead), the hand-coded or learned blocker's state included.
+    fn __copy__(&self) -> PyResult<Self> {
+        Ok(Self {
+            game: self.game.try_clone().map_err(to_py)?,
+            repeat: self.repeat,
+        })
+    }
+
+    /// As `__copy__`: the game shares nothing with Python objects.
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> PyResult<Self> {
+        self.__copy__()
+    }
+
     /// Starts the trial of `seed` (the Rust game's trial of that seed); returns the blocker's
     /// observation. `record` keeps frames for `render_html`.
     #[pyo3(signature = (seed, record = false))]

@@ -21,6 +21,7 @@ use crate::error::{to_py, value_error};
 /// with it to play the Rust game's learned trial from Python. The controller's decision hold restarts
 /// at the first step of every trial.
 #[pyclass(module = "fishpolo._core", unsendable)]
+#[derive(Clone)]
 pub struct LearnedPolicy {
     policy: Policy,
     brain: ControllerBlocker,
@@ -56,6 +57,16 @@ impl LearnedPolicy {
             .act(&env.observation(), &mut self.rng)
             .map_err(|e| value_error(format!("learned blocker: {e}")))?;
         Ok((speed_level, turn_level))
+    }
+
+    /// A copy that continues exactly, its held decision included (`copy.copy` / `copy.deepcopy`).
+    fn __copy__(&self) -> Self {
+        self.clone()
+    }
+
+    /// As `__copy__`: the policy shares nothing with Python objects.
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.clone()
     }
 
     /// Forgets the held decision (the start of a trial).

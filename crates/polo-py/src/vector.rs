@@ -155,6 +155,28 @@ impl VectorCore {
         Ok(arrays.into_tuple())
     }
 
+    /// A copy of every world that continues bit-identically (`copy.copy` / `copy.deepcopy`).
+    fn __copy__(&self) -> PyResult<Self> {
+        let games = self
+            .games
+            .iter()
+            .map(Match::try_clone)
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(to_py)?;
+        Ok(Self {
+            games,
+            base_seed: self.base_seed,
+            episodes: self.episodes.clone(),
+            threads: self.threads,
+            kind: self.kind,
+        })
+    }
+
+    /// As `__copy__`: the worlds share nothing with Python objects.
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> PyResult<Self> {
+        self.__copy__()
+    }
+
     /// Number of worlds.
     #[getter]
     fn num_envs(&self) -> usize {

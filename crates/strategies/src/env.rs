@@ -144,8 +144,9 @@ impl std::fmt::Debug for Match {
 }
 
 impl Clone for Match {
-    /// A copy that continues bit-identically, except that a blocker brain is not copied (the copy's
-    /// blocker strategy is idle until [`Match::set_brain`]).
+    /// A copy that continues bit-identically, its blocker brain copied by
+    /// [`BlockerBrain::boxed_clone`]. A brain that cannot be copied is left out (the copy's blocker
+    /// strategy is then idle until [`Match::set_brain`]); [`Match::try_clone`] refuses instead.
     fn clone(&self) -> Self {
         Self {
             cfg: self.cfg.clone(),
@@ -153,7 +154,7 @@ impl Clone for Match {
             heading: self.heading.clone(),
             trial: self.trial.clone(),
             gate: self.gate,
-            brain: None,
+            brain: self.brain.as_ref().and_then(|b| b.boxed_clone()),
             seed: self.seed,
             engaged: self.engaged,
             rewards: self.rewards.clone(),
@@ -187,6 +188,21 @@ impl Match {
     pub fn with_brain(mut self, brain: Box<dyn BlockerBrain + Send>) -> Self {
         self.brain = Some(brain);
         self
+    }
+
+    /// A copy that continues bit-identically, blocker brain included: a planner's look-ahead.
+    ///
+    /// # Errors
+    /// [`StrategyError::NotCopyable`] if the blocker brain cannot be copied
+    /// ([`BlockerBrain::boxed_clone`] gives `None`).
+    pub fn try_clone(&self) -> Result<Self, StrategyError> {
+        let copy = self.clone();
+        if self.brain.is_some() && copy.brain.is_none() {
+            return Err(StrategyError::NotCopyable {
+                what: "the blocker's strategy brain",
+            });
+        }
+        Ok(copy)
     }
 
     /// Replaces (or, with `None`, removes) the blocker's strategy brain.
@@ -681,6 +697,10 @@ impl ScriptedBlocker {
 }
 
 impl BlockerBrain for ScriptedBlocker {
+    fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn act(
         &mut self,
         obs: &polo_sim::Observation,
@@ -746,6 +766,87 @@ mod tests {
             let bits = |v: &[f64]| v.iter().map(|r| r.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&rewards), bits(&expected), "seed {seed}");
         }
+    }
+
+    /// Steps `m` with every fish on its strategy until its trial ends; the blocker's rewards and the
+    /// final snapshot.
+    fn finish(m: &mut Match) -> (Vec<u64>, Snapshot) {
+        let mut rewards = Vec::new();
+        while !m.is_done() {
+            rewards.push(
+                m.step([Control::Strategy; 3])
+                    .unwrap()
+                    .rewards
+                    .blocker
+                    .to_bits(),
+            );
+        }
+        (rewards, *m.snapshot())
+    }
+
+    #[test]
+    fn a_copy_mid_trial_continues_exactly_brain_included() {
+        let policy = crate::blocker::shipped::shipped_policy().unwrap();
+        let brains: Vec<Box<dyn BlockerBrain + Send>> = vec![
+            Box::new(InterceptorBlocker::new(InterceptorConfig::default()).unwrap()),
+            Box::new(RandomBlocker::new(HeadingActionConfig::default()).unwrap()),
+            Box::new(crate::blocker::ControllerBlocker::new(&policy).unwrap()),
+        ];
+        for brain in brains {
+            let mut m = Match::new(short_game()).unwrap().with_brain(brain);
+            m.reset(1_000_004, false).unwrap();
+            for _ in 0..150 {
+                m.step([Control::Strategy; 3]).unwrap();
+            }
+            let mut copy = m.try_clone().unwrap();
+            let mut plain_copy = m.clone();
+            let original = finish(&mut m);
+            assert!(!original.0.is_empty());
+            assert_eq!(finish(&mut copy), original);
+            assert_eq!(finish(&mut plain_copy), original);
+        }
+    }
+
+    /// A brain that cannot be copied (the default `boxed_clone`).
+    struct Uncopyable;
+
+    impl BlockerBrain for Uncopyable {
+        fn act(
+            &mut self,
+            _obs: &polo_sim::Observation,
+            _rng: &mut Xoshiro256PlusPlus,
+        ) -> Result<FishCommand, StrategyError> {
+            Ok(FishCommand::straight(15))
+        }
+    }
+
+    #[test]
+    fn a_brain_that_cannot_be_copied_is_refused_by_try_clone_and_left_out_by_clone() {
+        let mut m = Match::new(short_game())
+            .unwrap()
+            .with_brain(Box::new(Uncopyable));
+        m.reset(5, false).unwrap();
+        assert!(matches!(
+            m.try_clone(),
+            Err(StrategyError::NotCopyable { .. })
+        ));
+        let mut copy = m.clone();
+        // The copy's blocker is idle: it stays where it starts while the original's swims.
+        for _ in 0..30 {
+            m.step([Control::Strategy; 3]).unwrap();
+            copy.step([Control::Strategy; 3]).unwrap();
+        }
+        let start = Match::new(short_game()).map(|mut s| {
+            s.reset(5, false).unwrap();
+            s.snapshot().fish[BLOCKER].pose.position
+        });
+        let start = start.unwrap();
+        assert!(m.snapshot().fish[BLOCKER].pose.position.distance(start) > 0.05);
+        assert!(copy.snapshot().fish[BLOCKER].pose.position.distance(start) < 0.05);
+        // Without a brain there is nothing to refuse.
+        let mut bare = Match::new(short_game()).unwrap();
+        bare.reset(5, false).unwrap();
+        assert!(bare.try_clone().is_ok());
     }
 
     #[test]

@@ -183,6 +183,12 @@ pub enum StrategyError {
         /// The order given.
         order: [usize; 3],
     },
+    /// Something that a copy needs cannot be copied.
+    #[error("{what} cannot be copied")]
+    NotCopyable {
+        /// What cannot be copied.
+        what: &'static str,
+    },
     /// A [`crate::Match`] was stepped after its trial ended.
     #[error("the trial is over: reset the match before stepping it again")]
     MatchOver,

@@ -60,4 +60,10 @@ pub trait BlockerBrain {
 
     /// Called once when the trial ends (also after an error), so the brain is ready for the next trial.
     fn end_trial(&mut self) {}
+
+    /// A copy of the brain that continues exactly as it would, or `None` if it cannot be copied (the
+    /// default: a learning brain borrows its learner). [`crate::Match`]'s copies use it.
+    fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
+        None
+    }
 }

@@ -139,6 +139,10 @@ pub fn observation_inputs(
 pub struct IdleBlocker;
 
 impl BlockerBrain for IdleBlocker {
+    fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn act(
         &mut self,
         _obs: &Observation,
@@ -247,6 +251,10 @@ impl<T> Hold<T> {
 }
 
 impl BlockerBrain for RandomBlocker {
+    fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn act(
         &mut self,
         obs: &Observation,
@@ -316,6 +324,10 @@ impl InterceptorBlocker {
 }
 
 impl BlockerBrain for InterceptorBlocker {
+    fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn act(
         &mut self,
         obs: &Observation,
@@ -422,6 +434,10 @@ impl ControllerBlocker {
 }
 
 impl BlockerBrain for ControllerBlocker {
+    fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn act(
         &mut self,
         obs: &Observation,

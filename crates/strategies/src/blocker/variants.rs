@@ -267,6 +267,10 @@ impl VariantBlocker {
 }
 
 impl BlockerBrain for VariantBlocker {
+    fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn act(
         &mut self,
         obs: &Observation,
