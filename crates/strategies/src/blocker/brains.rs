@@ -140,7 +140,7 @@ pub struct IdleBlocker;
 
 impl BlockerBrain for IdleBlocker {
     fn boxed_clone(&self) -> Option<Box<dyn BlockerBrain + Send>> {
-        Some(Box::new(self.clone()))
+        Some(Box::new(*self))
     }
 
     fn act(
