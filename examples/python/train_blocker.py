@@ -13,22 +13,11 @@ trials draw their seeds below that).
 
 import argparse
 import json
-import math
 import time
 
 import numpy as np
 
 import fishpolo
-
-
-def wilson(wins, n, z=1.959963984540054):
-    if n == 0:
-        return (0.0, 1.0)
-    p = wins / n
-    d = 1 + z * z / n
-    c = (p + z * z / (2 * n)) / d
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
 
 
 class TrainingSeeds(fishpolo.BlockerEnv):
@@ -42,34 +31,6 @@ class TrainingSeeds(fishpolo.BlockerEnv):
         if seed is None:
             seed = int(self._seeds.integers(0, fishpolo.HELD_OUT_SEED_BASE))
         return super().reset(seed=seed, options=options)
-
-
-def evaluate_agent(model, seeds, repeat):
-    env = fishpolo.BlockerEnv(action_repeat=repeat)
-    wins, steps_to_goal, rewards = 0, [], []
-    for seed in seeds:
-        obs, _ = env.reset(seed=seed)
-        total = 0.0
-        while True:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, r, terminated, truncated, info = env.step(int(action))
-            total += r
-            if terminated or truncated:
-                break
-        rewards.append(total)
-        if terminated:
-            wins += 1
-            steps_to_goal.append(info["steps"])
-    n = len(seeds)
-    return {
-        "blocker": "sb3-ppo",
-        "trials": n,
-        "wins": wins,
-        "win_rate": wins / n,
-        "ci95": wilson(wins, n),
-        "mean_steps_to_goal": float(np.mean(steps_to_goal)) if steps_to_goal else None,
-        "mean_total_reward": float(np.mean(rewards)),
-    }
 
 
 def main():
@@ -105,7 +66,9 @@ def main():
     train_s = time.perf_counter() - start
 
     seeds = list(range(args.first_seed, args.first_seed + args.eval_trials))
-    rows = [evaluate_agent(model, seeds, args.repeat)]
+    ppo = fishpolo.evaluate_agent(lambda obs: int(model.predict(obs, deterministic=True)[0]), args.eval_trials,
+                                  first_seed=args.first_seed, name="sb3-ppo", action_repeat=args.repeat)
+    rows = [ppo]
     if args.policy:
         policy = fishpolo.load_policy(args.policy)
     else:
@@ -125,8 +88,17 @@ def main():
         steps = row["mean_steps_to_goal"]
         print(f"{row['blocker']:<12} {row['win_rate']:>8.3f}  {lo:.3f}-{hi:.3f}   "
               f"{'-' if steps is None else f'{steps:.0f}':>18}")
+    # Paired on the shared seeds: each pair's win-rate difference, its 95% interval and McNemar's p.
+    learned, handcoded = rows[1], rows[2]
+    pairs = [fishpolo.compare(ppo, learned), fishpolo.compare(ppo, handcoded), fishpolo.compare(learned, handcoded)]
+    print(f"{'paired':<24} {'difference':>10}  {'95% interval':<15} {'McNemar p':>9}")
+    for c in pairs:
+        lo, hi = c["ci95"]
+        print(f"{c['first'] + ' - ' + c['second']:<24} {c['difference']:>+10.3f}  {lo:+.3f}..{hi:+.3f}  "
+              f"{c['mcnemar_p']:>9.2g}")
+    plain = [{k: v for k, v in row.items() if k not in ("seeds", "goals")} for row in rows]
     with open(f"{args.out}_eval.json", "w") as f:
-        json.dump({"args": vars(args), "train_seconds": train_s, "rows": rows}, f, indent=1)
+        json.dump({"args": vars(args), "train_seconds": train_s, "rows": plain, "paired": pairs}, f, indent=1)
 
 
 if __name__ == "__main__":

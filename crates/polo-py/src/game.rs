@@ -9,6 +9,7 @@ use strategies::blocker::{
     ActionReference, BlockerKind, HeadingActionConfig, RewardConfig, make_brain,
 };
 use strategies::env::ScriptedBlocker;
+use strategies::evaluation::{EvalRow, PairedComparison, TrialResult};
 use strategies::{GameConfig, run_trial as rust_run_trial};
 
 use crate::error::{to_py, value_error};
@@ -163,8 +164,9 @@ pub fn run_trial<'py>(
 }
 
 /// The offence's win rate with a Rust blocker over `trials` seeds from `first_seed` (the held-out seeds
-/// from 1 000 000 by default), by `strategies::evaluation::evaluate`: a dict with `blocker`, `trials`,
-/// `wins`, `win_rate`, `ci95` (Wilson), `mean_steps_to_goal` and `mean_total_reward`.
+/// from 1 000 000 by default), by `strategies::evaluation::play`: a dict with `blocker`, `trials`,
+/// `wins`, `win_rate`, `ci95` (Wilson), `mean_steps_to_goal`, `mean_total_reward`, and per trial
+/// `seeds` (uint64) and `goals` (bool: the offence scored), for paired comparisons.
 #[pyfunction]
 #[pyo3(signature = (blocker, trials, first_seed = strategies::evaluation::HELD_OUT_SEED_BASE,
     policy = None, max_steps = 3000, noise = true, threads = 0))]
@@ -190,11 +192,12 @@ pub fn evaluate<'py>(
     } else {
         threads
     };
-    let row = py
+    let results = py
         .detach(|| {
-            strategies::evaluation::evaluate(&cfg, kind, policy.as_ref(), first_seed..end, threads)
+            strategies::evaluation::play(&cfg, kind, policy.as_ref(), first_seed..end, threads)
         })
         .map_err(to_py)?;
+    let row = EvalRow::from_results(kind.name(), &results).map_err(to_py)?;
     let dict = PyDict::new(py);
     dict.set_item("blocker", row.blocker)?;
     dict.set_item("trials", row.trials)?;
@@ -203,7 +206,53 @@ pub fn evaluate<'py>(
     dict.set_item("ci95", row.ci95)?;
     dict.set_item("mean_steps_to_goal", row.mean_steps_to_goal)?;
     dict.set_item("mean_total_reward", row.mean_total_reward)?;
+    let seeds: Vec<u64> = results.iter().map(|r| r.seed).collect();
+    let goals: Vec<bool> = results.iter().map(TrialResult::won).collect();
+    dict.set_item("seeds", PyArray1::from_vec(py, seeds))?;
+    dict.set_item("goals", PyArray1::from_vec(py, goals))?;
     Ok(dict)
+}
+
+/// Paired comparison of two blockers from the offence's result on each shared seed (`first[i]` and
+/// `second[i]` on the same seed), by `strategies::evaluation::PairedComparison`: a dict with `first`,
+/// `second`, `trials`, `both`, `first_only`, `second_only`, `difference` (first's win rate minus the
+/// second's), `ci95` (paired), `mcnemar_p` (exact, two-sided) and `detectable_difference` (the
+/// smallest difference these discordant seeds could show at p < 0.05, or None).
+#[pyfunction]
+#[pyo3(signature = (first, second, first_name = "first", second_name = "second"))]
+pub fn compare<'py>(
+    py: Python<'py>,
+    first: Vec<bool>,
+    second: Vec<bool>,
+    first_name: &str,
+    second_name: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let c = PairedComparison::from_wins(first_name, &first, second_name, &second).map_err(to_py)?;
+    let dict = PyDict::new(py);
+    dict.set_item("first", &c.first)?;
+    dict.set_item("second", &c.second)?;
+    dict.set_item("trials", c.trials)?;
+    dict.set_item("both", c.both)?;
+    dict.set_item("first_only", c.first_only)?;
+    dict.set_item("second_only", c.second_only)?;
+    dict.set_item("difference", c.difference)?;
+    dict.set_item("ci95", c.ci95)?;
+    dict.set_item("mcnemar_p", c.mcnemar_p)?;
+    dict.set_item("detectable_difference", c.detectable_difference(0.05))?;
+    Ok(dict)
+}
+
+/// Wilson score interval (95%) of `wins` out of `trials`, as `evaluate`'s `ci95`.
+#[pyfunction]
+pub fn wilson_interval(wins: u64, trials: u64) -> PyResult<(f64, f64)> {
+    if wins > trials {
+        return Err(value_error(format!("wins {wins} exceed trials {trials}")));
+    }
+    Ok(strategies::evaluation::wilson_interval(
+        wins,
+        trials,
+        strategies::evaluation::Z_95,
+    ))
 }
 
 /// One trial of `cfg` with `brain`, and the blocker's reward of every step (the game's reward terms).

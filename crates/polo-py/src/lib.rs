@@ -46,6 +46,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(core::observation_bounds, m)?)?;
     m.add_function(wrap_pyfunction!(game::run_trial, m)?)?;
     m.add_function(wrap_pyfunction!(game::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(game::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(game::wilson_interval, m)?)?;
     m.add_function(wrap_pyfunction!(policy::load_policy, m)?)?;
     m.add_function(wrap_pyfunction!(policy::train_policy, m)?)?;
     m.add_class::<core::Core>()?;

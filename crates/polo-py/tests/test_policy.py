@@ -92,3 +92,62 @@ def test_evaluate_gives_the_rust_win_rate():
         fishpolo.evaluate("learned", trials=2)
     with pytest.raises(ValueError):
         fishpolo.evaluate("goalkeeper", trials=2)
+
+
+def test_evaluate_lists_each_seed_and_its_outcome():
+    row = fishpolo.evaluate("handcoded", trials=6, first_seed=2_000_000, max_steps=800)
+    assert row["seeds"].tolist() == list(range(2_000_000, 2_000_006))
+    assert row["goals"].dtype == bool and int(row["goals"].sum()) == row["wins"]
+    for seed, goal in zip(row["seeds"], row["goals"]):
+        assert fishpolo.run_trial(int(seed), max_steps=800)["goal"] == goal
+
+
+def test_a_python_agent_evaluates_on_the_rust_seeds():
+    policy = fishpolo.load_policy(SHIPPED_POLICY)
+    rust = fishpolo.evaluate("learned", trials=8, first_seed=2_000_000, policy=policy, max_steps=900)
+    python = fishpolo.evaluate_agent(policy, trials=8, first_seed=2_000_000, name="shipped", max_steps=900)
+    assert python["blocker"] == "shipped"
+    assert python["seeds"].tolist() == rust["seeds"].tolist()
+    assert python["goals"].tolist() == rust["goals"].tolist()
+    assert python["wins"] == rust["wins"] and python["ci95"] == rust["ci95"]
+    assert python["mean_steps_to_goal"] == rust["mean_steps_to_goal"]
+    assert python["mean_total_reward"] == pytest.approx(rust["mean_total_reward"], rel=1e-12, abs=1e-12)
+    # Any callable of the observation is an agent; here FORWARD every step.
+    forward = fishpolo.evaluate_agent(lambda obs: 2, trials=3, first_seed=2_000_000, max_steps=200)
+    assert forward["trials"] == 3 and forward["goals"].shape == (3,)
+
+
+def test_compare_pairs_two_evaluations_seed_by_seed():
+    policy = fishpolo.load_policy(SHIPPED_POLICY)
+    learned = fishpolo.evaluate("learned", trials=30, first_seed=2_000_000, policy=policy, max_steps=1500)
+    none = fishpolo.evaluate("none", trials=30, first_seed=2_000_000, max_steps=1500)
+    c = fishpolo.compare(learned, none)
+    a, b = learned["goals"], none["goals"]
+    assert (c["first"], c["second"], c["trials"]) == ("learned", "none", 30)
+    assert c["both"] == int(np.sum(a & b))
+    assert c["first_only"] == int(np.sum(a & ~b)) and c["second_only"] == int(np.sum(~a & b))
+    assert c["difference"] == pytest.approx(learned["win_rate"] - none["win_rate"], abs=1e-12)
+    low, high = c["ci95"]
+    assert low <= c["difference"] <= high and 0.0 < c["mcnemar_p"] <= 1.0
+    same = fishpolo.compare(learned, learned)
+    assert (same["difference"], same["mcnemar_p"], same["first_only"], same["second_only"]) == (0.0, 1.0, 0, 0)
+    assert same["detectable_difference"] is None
+    shifted = fishpolo.evaluate("none", trials=30, first_seed=2_000_001, max_steps=1500)
+    with pytest.raises(ValueError):
+        fishpolo.compare(learned, shifted)
+    with pytest.raises(ValueError):
+        fishpolo.compare(learned, {"goals": [True]})
+
+
+def test_bad_agent_evaluations_raise():
+    for trials in (0, -1, 2.5, True):
+        with pytest.raises(ValueError):
+            fishpolo.evaluate_agent(lambda obs: 2, trials=trials)
+    with pytest.raises(ValueError):
+        fishpolo.evaluate_agent(lambda obs: 2, trials=2, first_seed=-1)
+    with pytest.raises(ValueError):
+        fishpolo.evaluate_agent("not an agent", trials=2)
+    with pytest.raises(ValueError):  # an action the environment refuses
+        fishpolo.evaluate_agent(lambda obs: 7, trials=1, max_steps=10)
+    with pytest.raises(ValueError):
+        fishpolo._core.wilson_interval(5, 4)

@@ -377,12 +377,31 @@ impl PairedComparison {
                 second: b.seed,
             });
         }
+        let wins =
+            |results: &[TrialResult]| results.iter().map(TrialResult::won).collect::<Vec<_>>();
+        Self::from_wins(first_name, &wins(first), second_name, &wins(second))
+    }
+
+    /// Compares two blockers from whether the offence won each shared seed (`first[i]` and
+    /// `second[i]` on the same seed, the caller's promise): for results played elsewhere, such as a
+    /// Python agent's.
+    ///
+    /// # Errors
+    /// Empty or unequal lists.
+    pub fn from_wins(
+        first_name: &str,
+        first: &[bool],
+        second_name: &str,
+        second: &[bool],
+    ) -> Result<Self, StrategyError> {
+        if first.is_empty() || first.len() != second.len() {
+            return Err(StrategyError::Unpaired {
+                first: first.len(),
+                second: second.len(),
+            });
+        }
         let count = |f: fn(bool, bool) -> bool| {
-            first
-                .iter()
-                .zip(second)
-                .filter(|(a, b)| f(a.won(), b.won()))
-                .count() as u64
+            first.iter().zip(second).filter(|&(&a, &b)| f(a, b)).count() as u64
         };
         let both = count(|a, b| a && b);
         let first_only = count(|a, b| a && !b);
@@ -639,5 +658,12 @@ mod tests {
         ];
         assert!(PairedComparison::new("a", &a, "b", &shifted).is_err());
         assert!(PairedComparison::new("a", &a, "b", &b[..2]).is_err());
+        let wins = |r: &[TrialResult]| r.iter().map(TrialResult::won).collect::<Vec<_>>();
+        assert_eq!(
+            PairedComparison::from_wins("a", &wins(&a), "b", &wins(&b)).unwrap(),
+            cmp
+        );
+        assert!(PairedComparison::from_wins("a", &[], "b", &[]).is_err());
+        assert!(PairedComparison::from_wins("a", &[true], "b", &[true, false]).is_err());
     }
 }

@@ -9,7 +9,9 @@ exposes them as
 - :func:`parallel_env`: a PettingZoo ``ParallelEnv`` with the attacker, blocker and defender as agents
   (:func:`aec_env`: the same game as a turn-based ``AECEnv``);
 - :func:`load_policy`: the learned fuzzy blocker written by ``cargo xtask train``;
-- :func:`run_trial` and :func:`evaluate`: the Rust game's own trial and evaluation, for comparisons.
+- :func:`run_trial` and :func:`evaluate`: the Rust game's own trial and evaluation, for comparisons;
+  :func:`evaluate_agent` plays a Python agent on the same seeds, and :func:`compare` pairs two
+  evaluations seed by seed (difference, paired interval, exact McNemar p-value).
 
 Units are SI (m, s, rad); one environment step is one control period of 0.1 s unless
 ``action_repeat`` says otherwise.
@@ -19,7 +21,7 @@ from . import _core
 from ._core import HELD_OUT_SEED_BASE, MAX_VECTOR_WORLDS, OBSERVATION_LEN, OBSERVATION_NAMES
 from .blocker_env import BlockerEnv
 from .parallel import FishPoloParallelEnv, aec_env, parallel_env
-from .policy import LearnedBlocker, evaluate, load_policy, run_trial, train_policy
+from .policy import LearnedBlocker, compare, evaluate, evaluate_agent, load_policy, run_trial, train_policy
 from .vector import VectorBlockerEnv
 
 __all__ = [
@@ -33,6 +35,8 @@ __all__ = [
     "train_policy",
     "run_trial",
     "evaluate",
+    "evaluate_agent",
+    "compare",
     "OBSERVATION_LEN",
     "OBSERVATION_NAMES",
     "HELD_OUT_SEED_BASE",

@@ -73,7 +73,91 @@ def run_trial(seed, blocker="handcoded", policy=None, actions=None, changes=None
 
 def evaluate(blocker, trials, first_seed=_core.HELD_OUT_SEED_BASE, policy=None, max_steps=3000, noise=True, threads=0):
     """The offence's win rate with a Rust blocker (``none``, ``random``, ``handcoded``, ``learned`` with
-    ``policy``) on ``trials`` seeds from ``first_seed`` (the held-out evaluation seeds by default)."""
+    ``policy``) on ``trials`` seeds from ``first_seed`` (the held-out evaluation seeds by default): a dict
+    with ``blocker``, ``trials``, ``wins``, ``win_rate``, ``ci95`` (Wilson), ``mean_steps_to_goal``,
+    ``mean_total_reward`` and, per trial, ``seeds`` and ``goals`` (for :func:`compare`)."""
     native = policy._native if policy is not None else None
     return _core.evaluate(blocker, int(trials), first_seed=int(first_seed), policy=native,
                           max_steps=max_steps, noise=noise, threads=threads)
+
+
+def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="agent", **env_kwargs):
+    """The offence's win rate with a Python blocker on ``trials`` seeds from ``first_seed``: the same
+    seeds, and the same dict (``seeds`` and ``goals`` included), as :func:`evaluate` gives for a Rust
+    blocker, so the two compare seed by seed with :func:`compare`.
+
+    ``agent`` is called with each observation and returns the action of a
+    ``BlockerEnv(**env_kwargs)`` (for example ``lambda obs: model.predict(obs, deterministic=True)[0]``
+    for a Stable-Baselines3 model); a :class:`LearnedBlocker` acts through fish commands (its
+    environment then defaults to ``action_type="command"``). ``mean_total_reward`` is the environment's
+    reward summed over each trial.
+    """
+    from .blocker_env import BlockerEnv
+
+    if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
+        raise ValueError(f"trials must be an integer >= 1, got {trials!r}")
+    if isinstance(first_seed, bool) or not isinstance(first_seed, (int, np.integer)) or first_seed < 0:
+        raise ValueError(f"first_seed must be an integer >= 0, got {first_seed!r}")
+    if int(first_seed) + int(trials) > 2**64:
+        raise ValueError("first_seed + trials overflows the seed range")
+    if isinstance(agent, LearnedBlocker):
+        env_kwargs.setdefault("action_type", "command")
+        policy = agent
+
+        def act(_obs, env):
+            return policy.act(env)
+    elif callable(agent):
+        def act(obs, _env):
+            return agent(obs)
+    else:
+        raise ValueError(f"agent must be callable (observation -> action) or a LearnedBlocker, got {agent!r}")
+    env = BlockerEnv(**env_kwargs)
+    seeds = np.arange(int(first_seed), int(first_seed) + int(trials), dtype=np.uint64)
+    goals = np.zeros(len(seeds), dtype=bool)
+    goal_steps, totals = [], []
+    for i, seed in enumerate(seeds):
+        obs, _ = env.reset(seed=int(seed))
+        total = 0.0
+        while True:
+            obs, reward, terminated, truncated, info = env.step(act(obs, env))
+            total += reward
+            if terminated or truncated:
+                break
+        totals.append(total)
+        goals[i] = terminated
+        if terminated:
+            goal_steps.append(info["steps"])
+    env.close()
+    wins = int(goals.sum())
+    return {
+        "blocker": name,
+        "trials": len(seeds),
+        "wins": wins,
+        "win_rate": wins / len(seeds),
+        "ci95": _core.wilson_interval(wins, len(seeds)),
+        "mean_steps_to_goal": float(np.mean(goal_steps)) if goal_steps else None,
+        "mean_total_reward": float(np.mean(totals)),
+        "seeds": seeds,
+        "goals": goals,
+    }
+
+
+def compare(first, second):
+    """Paired comparison of two blockers on shared seeds: ``first`` and ``second`` are dicts of
+    :func:`evaluate` or :func:`evaluate_agent` (their ``seeds`` must agree). Returns a dict with the
+    offence's win-rate ``difference`` (first minus second), its paired ``ci95``, the exact two-sided
+    ``mcnemar_p``, the discordant counts ``first_only`` / ``second_only``, ``both``, ``trials`` and
+    ``detectable_difference`` (the smallest difference these seeds could show at p < 0.05, or None).
+    """
+    for which, result in (("first", first), ("second", second)):
+        if not isinstance(result, dict) or "goals" not in result or "seeds" not in result:
+            raise ValueError(f"{which} must be a result of fishpolo.evaluate or evaluate_agent")
+    seeds_a, seeds_b = np.asarray(first["seeds"]), np.asarray(second["seeds"])
+    if seeds_a.shape != seeds_b.shape or not np.array_equal(seeds_a, seeds_b):
+        raise ValueError("a paired comparison needs both blockers played on the same seeds")
+    return _core.compare(
+        [bool(g) for g in first["goals"]],
+        [bool(g) for g in second["goals"]],
+        first_name=str(first.get("blocker", "first")),
+        second_name=str(second.get("blocker", "second")),
+    )
