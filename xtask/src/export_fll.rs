@@ -22,6 +22,14 @@ pub struct ExportFllArgs {
 /// Runs the task.
 pub fn run(args: &ExportFllArgs) -> TaskResult {
     let policy_path = args.policy.clone().unwrap_or_else(default_policy_path);
+    if args.policy.is_none() && !policy_path.exists() {
+        return Err(format!(
+            "no trained run: {} does not exist; run `cargo xtask train` first, or export the shipped \
+             policy with --policy crates/strategies/policies/default-blocker.bin --out blocker.fll",
+            policy_path.display()
+        )
+        .into());
+    }
     let out = args
         .out
         .clone()

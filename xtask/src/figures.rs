@@ -30,6 +30,14 @@ pub fn run(args: &FiguresArgs) -> TaskResult {
         .run
         .clone()
         .unwrap_or_else(|| workspace_root().join(RUNS_DIR).join(LATEST));
+    if args.run.is_none() && !run.exists() {
+        return Err(format!(
+            "no trained run: {} does not exist; run `cargo xtask train` first, or name a run folder \
+             with --run",
+            run.display()
+        )
+        .into());
+    }
     let csv_path = run.join(TRIALS_CSV_FILE);
     let csv = std::fs::read_to_string(&csv_path)
         .map_err(|e| format!("cannot read {}: {e}", csv_path.display()))?;
