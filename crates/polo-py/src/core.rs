@@ -26,6 +26,10 @@ pub const HEADING: u8 = 2;
 pub const DISCRETE: u8 = 3;
 /// Primitive action `a` (attacker or defender).
 pub const PRIMITIVE: u8 = 4;
+/// The paper's five heading changes (index `a` 0..=4) and the push (index 5, [`Control::Push`]).
+pub const DISCRETE_PUSH: u8 = 5;
+/// The index of the push in the `DISCRETE_PUSH` actions.
+pub const PUSH_ACTION: i64 = strategies::blocker::BLOCKER_ACTIONS as i64;
 
 /// A control from its Python encoding `(kind, a, b, value)`, checked for integer ranges (the match
 /// checks the rest before anything moves).
@@ -48,6 +52,12 @@ pub fn control(kind: u8, a: i64, b: i64, value: f64) -> PyResult<Control> {
             .and_then(HeadingAction::from_index)
             .map(|h| Control::Heading(h.heading_change()))
             .ok_or_else(|| value_error(format!("blocker action {a} is not one of 0, 1, 2, 3, 4"))),
+        DISCRETE_PUSH if a == PUSH_ACTION => Ok(Control::Push),
+        DISCRETE_PUSH => control(DISCRETE, a, b, value).map_err(|_| {
+            value_error(format!(
+                "blocker action {a} is not one of 0, 1, 2, 3, 4 (heading changes) or 5 (push)"
+            ))
+        }),
         PRIMITIVE => Ok(Control::Primitive(level(a, 3, "primitive action")?)),
         other => Err(value_error(format!("unknown control kind {other}"))),
     }
@@ -347,12 +357,19 @@ mod tests {
             control(PRIMITIVE, 3, 0, 0.0).unwrap(),
             Control::Primitive(3)
         );
+        assert_eq!(control(DISCRETE_PUSH, 5, 0, 0.0).unwrap(), Control::Push);
+        assert_eq!(
+            control(DISCRETE_PUSH, 2, 0, 0.0).unwrap(),
+            control(DISCRETE, 2, 0, 0.0).unwrap()
+        );
         for (kind, a, b) in [
             (COMMAND, 16, 7),
             (COMMAND, -1, 7),
             (COMMAND, 3, 15),
             (DISCRETE, 5, 0),
             (DISCRETE, -1, 0),
+            (DISCRETE_PUSH, 6, 0),
+            (DISCRETE_PUSH, -1, 0),
             (PRIMITIVE, 4, 0),
             (9, 0, 0),
         ] {

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use strategies::env::{BLOCKER_ORDER, Control, OBSERVATION_LEN, TeamRewardConfig};
 use strategies::{Match, StrategyError};
 
-use crate::core::{COMMAND, DISCRETE, HEADING, control};
+use crate::core::{COMMAND, DISCRETE, DISCRETE_PUSH, HEADING, control};
 use crate::error::{to_py, value_error};
 use crate::game::{game_config, heading_config};
 
@@ -46,7 +46,8 @@ struct WorldStep {
 #[pymethods]
 impl VectorCore {
     /// `num_envs` games with the settings of `Core`; `action_type` is `discrete` (one of the five
-    /// heading changes), `continuous` (heading change, rad) or `command` (speed, turn levels);
+    /// heading changes), `discrete_push` (those and 5, the push), `continuous` (heading change, rad)
+    /// or `command` (speed, turn levels);
     /// `threads` = 0 uses every core.
     #[new]
     #[pyo3(signature = (num_envs, action_type = "discrete", max_steps = 3000, noise = true,
@@ -72,11 +73,12 @@ impl VectorCore {
         }
         let kind = match action_type {
             "discrete" => DISCRETE,
+            "discrete_push" => DISCRETE_PUSH,
             "continuous" => HEADING,
             "command" => COMMAND,
             other => {
                 return Err(value_error(format!(
-                    "action_type `{other}` is not discrete, continuous or command"
+                    "action_type `{other}` is not discrete, discrete_push, continuous or command"
                 )));
             }
         };
@@ -126,7 +128,7 @@ impl VectorCore {
         PyArray1::from_vec(py, obs).reshape([self.games.len(), OBSERVATION_LEN])
     }
 
-    /// Steps every world once. `actions`: int64 of shape (N,) for `discrete`, float64 (N,) for
+    /// Steps every world once. `actions`: int64 of shape (N,) for `discrete` and `discrete_push`, float64 (N,) for
     /// `continuous`, int64 (N, 2) for `command`. Returns (observations (N, D), rewards (N,),
     /// terminated (N,), truncated (N,), final observations (N, D): the ended trials' last observations,
     /// zero elsewhere). All actions are checked before any world moves.
@@ -220,7 +222,7 @@ impl VectorCore {
             Ok(c)
         };
         match self.kind {
-            DISCRETE => {
+            kind @ (DISCRETE | DISCRETE_PUSH) => {
                 let a: PyReadonlyArray1<i64> = actions
                     .extract()
                     .map_err(|_| shape_error("an int64 array of shape (N,)"))?;
@@ -228,7 +230,7 @@ impl VectorCore {
                 if a.len() != n {
                     return Err(shape_error("shape (N,)"));
                 }
-                a.iter().map(|&i| control(DISCRETE, i, 0, 0.0)).collect()
+                a.iter().map(|&i| control(kind, i, 0, 0.0)).collect()
             }
             HEADING => {
                 let a: PyReadonlyArray1<f64> = actions

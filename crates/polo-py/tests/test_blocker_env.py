@@ -26,7 +26,7 @@ def rollout(env, seed, actions):
     return np.array(out), np.array(rewards)
 
 
-@pytest.mark.parametrize("action_type", ["discrete", "continuous", "command"])
+@pytest.mark.parametrize("action_type", ["discrete", "discrete_push", "continuous", "command"])
 def test_check_env(action_type):
     env = fishpolo.BlockerEnv(action_type=action_type, max_steps=SHORT)
     check_env(env, skip_render_check=True)
@@ -137,6 +137,28 @@ def test_action_repeat_sums_the_reward_of_its_control_steps():
     assert obs5.tobytes() == one.core.observe(1).tobytes()
 
 
+def test_the_push_action_pushes_and_the_heading_actions_are_the_discrete_ones():
+    plain = fishpolo.BlockerEnv(max_steps=SHORT)
+    push = fishpolo.BlockerEnv(action_type="discrete_push", max_steps=SHORT)
+    assert push.action_space.n == 6
+    headings = [(i // 9) % 5 for i in range(SHORT)]
+    obs_plain, r_plain = rollout(plain, 2_000_021, headings)
+    obs_push, r_push = rollout(push, 2_000_021, headings)
+    assert obs_plain.tobytes() == obs_push.tobytes() and r_plain.tobytes() == r_push.tobytes()
+    # Pushing plays the attacker's strategy: the blocker swims to the disk and reaches it, while the
+    # heading actions keep it near the defender's blocking point, away from the disk.
+    pushed, _ = rollout(push, 2_000_021, [5] * SHORT)
+    distance = np.hypot(pushed[:, 0], pushed[:, 1])  # the blocker's distance to the observed disk (m)
+    assert distance.min() < 0.12 < distance[0]
+    assert np.hypot(obs_plain[:, 0], obs_plain[:, 1]).min() > 0.12
+    assert pushed.tobytes() != obs_plain.tobytes()
+    vec = fishpolo.VectorBlockerEnv(2, action_type="discrete_push", max_steps=SHORT, threads=1)
+    vec.reset(seed=2_000_021)
+    for k in range(1, 40):
+        obs, *_ = vec.step(np.array([5, headings[k - 1]]))
+        assert obs[0].tobytes() == pushed[k].tobytes()
+
+
 @pytest.mark.parametrize(
     "action_type, bad",
     [
@@ -147,6 +169,9 @@ def test_action_repeat_sums_the_reward_of_its_control_steps():
         ("discrete", np.array([1, 2])),
         ("discrete", "2"),
         ("discrete", True),
+        ("discrete_push", 6),
+        ("discrete_push", -1),
+        ("discrete_push", 5.0),
         ("continuous", np.array([1.5])),
         ("continuous", np.array([float("nan")])),
         ("continuous", np.array([0.1, 0.2])),

@@ -91,6 +91,8 @@ def test_blocks_of_worlds_over_threads_do_not_change_any_output():
         ("discrete", np.array([0, 1, 2])),
         ("discrete", np.array([0, 1, 2, 5])),
         ("discrete", np.array([0.0, 1.0, 2.0, 3.0])),
+        ("discrete_push", np.array([0, 1, 5, 6])),
+        ("discrete_push", np.array([-1, 1, 5, 0])),
         ("continuous", np.array([0.0, 0.1, np.nan, 0.0])),
         ("continuous", np.array([0.0, 0.1, 2.0, 0.0])),
         ("continuous", np.array([0, 1, 0, 0])),

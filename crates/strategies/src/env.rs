@@ -5,8 +5,8 @@
 //! [`Match`] owns the world, the hand-coded attacker and defender and the blocker's random stream,
 //! exactly as `run_trial` builds them. Each [`Match::step`] takes one [`Control`] per fish: the fish's
 //! hand-coded strategy, a raw gait command, a blocker heading change (the paper's five fuzzy actions are
-//! [`HeadingAction`]s) or one of the primitive actions 0-3 of paper section V for the attacker or the
-//! defender. With every fish on its strategy (and the blocker's brain given to [`Match::with_brain`]) a
+//! [`HeadingAction`]s), a blocker push (the attacker's strategy as a second pusher) or one of the
+//! primitive actions 0-3 of paper section V for the attacker or the defender. With every fish on its strategy (and the blocker's brain given to [`Match::with_brain`]) a
 //! match plays the very trial `run_trial` plays from the same seed, bit for bit (tested).
 //!
 //! Observations for learning agents come from [`observation`]: a fixed-length vector in the offence's
@@ -17,6 +17,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::actions::{ActionConfig, PushPhase, push_along, pushing_point, shake_head, tail_pat};
+use crate::attacker::Attacker;
 use crate::blocker::{BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig, command_toward};
 use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
@@ -49,6 +50,10 @@ pub enum Control {
     /// pushing point G, 1 pushes along the disk-to-target line (temporary goals, then the push),
     /// 2 shakes the head toward the disk, 3 pats the disk with the tail.
     Primitive(u8),
+    /// Blocker only: push the disk as a second attacker this step, with the game's attacker strategy
+    /// (the learned blocker's support mode, chosen step by step). The strategy's waypoints carry over
+    /// between a trial's pushing steps and start afresh with each trial.
+    Push,
 }
 
 /// Per-role rewards of one control step.
@@ -131,6 +136,9 @@ pub struct Match {
     /// Whether the attacker / defender is in the drive phase of a [`Control::Primitive`] push.
     engaged: [bool; 2],
     rewards: RewardTracker,
+    /// The blocker's [`Control::Push`] strategy as it starts each trial, and as it plays now.
+    pusher_start: Attacker,
+    pusher: Attacker,
 }
 
 impl std::fmt::Debug for Match {
@@ -158,6 +166,8 @@ impl Clone for Match {
             seed: self.seed,
             engaged: self.engaged,
             rewards: self.rewards.clone(),
+            pusher_start: self.pusher_start.clone(),
+            pusher: self.pusher.clone(),
         }
     }
 }
@@ -169,7 +179,12 @@ impl Match {
         cfg.validate()?;
         let trial = TrialState::new(&cfg, 0, false)?;
         let gate = gate_centre(&cfg);
+        // As the support mode of a learned policy plays it (`SupportMode::for_game`).
+        let tank = cfg.world.tank;
+        let pusher = Attacker::in_tank(&cfg.attacker, gate, tank.length, tank.width)?;
         let mut m = Self {
+            pusher_start: pusher.clone(),
+            pusher,
             team: TeamRewardConfig::default(),
             heading: HeadingActionConfig::default(),
             trial,
@@ -241,6 +256,7 @@ impl Match {
         self.trial.reset(&self.cfg, seed, record)?;
         self.seed = seed;
         self.engaged = [false; 2];
+        self.pusher = self.pusher_start.clone();
         self.rewards = RewardTracker::new(self.cfg.reward.clone());
         Ok(())
     }
@@ -250,7 +266,7 @@ impl Match {
     /// The order of decisions is `run_trial`'s: attacker, blocker, defender, all from the observation
     /// at the start of the step. Errors (the world is unchanged): the trial is over; a command level out
     /// of range; a heading change that is not finite or outside `[-3 pi / 4, 3 pi / 4]`; a heading
-    /// control for a fish other than the blocker; a primitive action for the blocker or beyond 3; a
+    /// or push control for a fish other than the blocker; a primitive action for the blocker or beyond 3; a
     /// non-finite observation.
     pub fn step(&mut self, controls: [Control; 3]) -> Result<MatchStep, StrategyError> {
         if self.is_done() {
@@ -317,6 +333,7 @@ impl Match {
             Control::Strategy => unreachable_strategy()?,
             Control::Command(command) => command,
             Control::Heading(change) => command_toward(&self.heading, obs, change),
+            Control::Push => self.pusher.act(&obs.fish[BLOCKER], obs.disk)?.command,
             Control::Primitive(action) => {
                 let (target, actions, slack, slot) = if fish == ATTACKER {
                     let p = &self.cfg.attacker.pusher;
@@ -496,6 +513,11 @@ fn check_control(fish: usize, control: &Control) -> Result<(), StrategyError> {
                 Ok(())
             }
         }
+        Control::Push if fish != BLOCKER => Err(StrategyError::WrongControl {
+            fish,
+            reason: "a push control is for the blocker (fish 1) only: the attacker pushes by its strategy",
+        }),
+        Control::Push => Ok(()),
     }
 }
 
@@ -907,6 +929,31 @@ mod tests {
     }
 
     #[test]
+    fn push_controls_play_the_support_mode_that_always_pushes() {
+        use crate::blocker::{InterceptorVariant, VariantBlocker};
+        let cfg = short_game();
+        // Beyond a micrometre: every defender is farther than that from the disk, so it always pushes.
+        let always = InterceptorVariant {
+            support_beyond: Some(1e-6),
+            ..InterceptorVariant::default()
+        };
+        let mut m = Match::new(cfg.clone()).unwrap();
+        for seed in [1_000_005, 1_000_006, 1_000_005] {
+            let mut brain = VariantBlocker::new(always, &cfg).unwrap();
+            let (report, expected) = metered(&cfg, &mut brain, seed);
+            m.reset(seed, false).unwrap();
+            let mut rewards = Vec::new();
+            while !m.is_done() {
+                let pushed = [Control::Strategy, Control::Push, Control::Strategy];
+                rewards.push(m.step(pushed).unwrap().rewards.blocker.to_bits());
+            }
+            assert_eq!(m.steps(), report.steps, "seed {seed}");
+            let bits: Vec<u64> = expected.iter().map(|r| r.to_bits()).collect();
+            assert_eq!(rewards, bits, "seed {seed}");
+        }
+    }
+
+    #[test]
     fn bad_controls_are_errors_and_change_nothing() {
         let mut m = Match::new(short_game()).unwrap();
         m.reset(3, false).unwrap();
@@ -931,6 +978,8 @@ mod tests {
             [Control::Heading(0.0), Control::Strategy, Control::Strategy],
             [Control::Strategy, Control::Primitive(0), Control::Strategy],
             [Control::Strategy, Control::Strategy, Control::Primitive(4)],
+            [Control::Push, Control::Strategy, Control::Strategy],
+            [Control::Strategy, Control::Strategy, Control::Push],
         ];
         for controls in bad {
             assert!(m.step(controls).is_err(), "{controls:?}");

@@ -7,9 +7,11 @@ import numpy as np
 
 from . import _core
 
-STRATEGY, COMMAND, HEADING, DISCRETE, PRIMITIVE = 0, 1, 2, 3, 4
+STRATEGY, COMMAND, HEADING, DISCRETE, PRIMITIVE, DISCRETE_PUSH = 0, 1, 2, 3, 4, 5
 MAX_CHANGE = _core.HEADING_CHANGE_RANGE[1]
-ACTION_TYPES = ("discrete", "continuous", "command")
+ACTION_TYPES = ("discrete", "discrete_push", "continuous", "command")
+# The push of "discrete_push": after the paper's five heading changes.
+PUSH_ACTION = _core.BLOCKER_ACTIONS
 
 
 def integer(action, what):
@@ -54,6 +56,8 @@ def blocker_control(action_type, action):
     """The (kind, a, b, value) control of a blocker action."""
     if action_type == "discrete":
         return DISCRETE, integer(action, "a discrete blocker action"), 0, 0.0
+    if action_type == "discrete_push":
+        return DISCRETE_PUSH, integer(action, "a discrete blocker action"), 0, 0.0
     if action_type == "continuous":
         return HEADING, 0, 0, heading(action)
     speed, turn = command(action)

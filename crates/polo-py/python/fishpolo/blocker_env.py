@@ -16,6 +16,8 @@ def observation_space():
 def blocker_action_space(action_type):
     if action_type == "discrete":
         return spaces.Discrete(_core.BLOCKER_ACTIONS)
+    if action_type == "discrete_push":
+        return spaces.Discrete(_core.BLOCKER_ACTIONS + 1)
     if action_type == "continuous":
         return spaces.Box(low=-1.0, high=1.0, shape=(1,), dtype=np.float32)
     if action_type == "command":
@@ -40,6 +42,9 @@ class BlockerEnv(gym.Env):
       LEFT (+pi/4), FORWARD (0), RIGHT (-pi/4), SHARP-RIGHT (-pi/2), offsets from the bearing of the
       defender's blocking point (``heading_reference="blocking_point"``, the Rust game's default) or
       from the blocker's own heading (``"own_heading"``, the paper's literal reading);
+    - ``"discrete_push"``: ``Discrete(6)``, those five and 5, the push: the blocker plays the game's
+      attacker strategy for the step, as a second pusher (the learned blocker's support mode, chosen
+      step by step; its waypoints carry over between a trial's pushing steps);
     - ``"continuous"``: ``Box(-1, 1, (1,))``, a heading change of ``action * 3 pi / 4`` rad;
     - ``"command"``: ``MultiDiscrete([16, 15])``, the fish's own gait command (speed level, turn level;
       7 is straight). :func:`fishpolo.load_policy` acts in this form.

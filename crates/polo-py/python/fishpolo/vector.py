@@ -11,7 +11,8 @@ from .blocker_env import blocker_action_space, observation_space
 class VectorBlockerEnv(VectorEnv):
     """``num_envs`` :class:`BlockerEnv` games in one native object (Gymnasium's vector API).
 
-    ``step(actions)`` takes a numpy array (int64 of shape (N,) for ``"discrete"``, float32/64 of shape
+    ``step(actions)`` takes a numpy array (int64 of shape (N,) for ``"discrete"`` and
+    ``"discrete_push"``, float32/64 of shape
     (N,) or (N, 1) in [-1, 1] for ``"continuous"``, int64 (N, 2) for ``"command"``), checks every
     action, then steps all worlds in Rust over ``threads`` threads (0 = every core) with the GIL
     released, and returns ``(obs (N, 29) float64, rewards (N,), terminated (N,), truncated (N,), infos)``.
