@@ -44,6 +44,8 @@ def test_parallel_api_role_actions_and_hand_coded_roles():
     parallel_api_test(env, num_cycles=300)
     parallel_api_test(fishpolo.parallel_env(agents=["attacker"], action_types={"attacker": "role"}, max_steps=100),
                       num_cycles=150)
+    parallel_api_test(fishpolo.parallel_env(agents=["blocker"], action_types={"blocker": "role_push"}, max_steps=100),
+                      num_cycles=150)
 
 
 def test_parallel_seed_test():
@@ -52,14 +54,16 @@ def test_parallel_seed_test():
                                                      max_steps=200))
 
 
-def test_blocker_only_parallel_env_is_the_blocker_env():
-    env = fishpolo.parallel_env(agents=["blocker"], action_types={"blocker": "role"}, blocker="none", max_steps=80)
-    single = fishpolo.BlockerEnv(max_steps=80)
+@pytest.mark.parametrize("role, action_type, count", [("role", "discrete", 5), ("role_push", "discrete_push", 6)])
+def test_blocker_only_parallel_env_is_the_blocker_env(role, action_type, count):
+    env = fishpolo.parallel_env(agents=["blocker"], action_types={"blocker": role}, blocker="none", max_steps=80)
+    assert env.action_space("blocker").n == count
+    single = fishpolo.BlockerEnv(action_type=action_type, max_steps=80)
     obs, _ = env.reset(seed=11)
     o, _ = single.reset(seed=11)
     assert obs["blocker"].tobytes() == o.tobytes()
     for i in range(80):
-        a = i % 5
+        a = (i // 4) % count
         obs, rewards, terms, truncs, _ = env.step({"blocker": a})
         o, r, te, tr, _ = single.step(a)
         assert obs["blocker"].tobytes() == o.tobytes() and rewards["blocker"] == r
@@ -96,8 +100,15 @@ def test_bad_parallel_settings():
             fishpolo.parallel_env(agents=agents)
     with pytest.raises(ValueError):
         fishpolo.parallel_env(action_types={"blocker": "joystick"})
+    with pytest.raises(ValueError):  # only the blocker pushes by a control
+        fishpolo.parallel_env(action_types={"attacker": "role_push"})
     with pytest.raises(ValueError):
         fishpolo.parallel_env(blocker="learned")
+    pushing = fishpolo.parallel_env(agents=["blocker"], action_types={"blocker": "role_push"}, max_steps=20)
+    pushing.reset(seed=1)
+    with pytest.raises(ValueError):
+        pushing.step({"blocker": 6})
+    pushing.step({"blocker": 5})
 
 
 def test_bad_parallel_actions():

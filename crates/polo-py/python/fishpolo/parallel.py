@@ -35,7 +35,8 @@ class FishPoloParallelEnv(ParallelEnv):
 
     ``action_types``: per role, ``"command"`` (default: ``MultiDiscrete([16, 15])``, the fish's own
     speed and turn levels) or ``"role"``: for the blocker ``Discrete(5)``, the paper's five heading
-    changes (as in :class:`fishpolo.BlockerEnv`); for the attacker and the defender ``Discrete(4)``,
+    changes (as in :class:`fishpolo.BlockerEnv`), or with ``"role_push"`` ``Discrete(6)``, those and 5,
+    the push (``action_type="discrete_push"`` of :class:`fishpolo.BlockerEnv`); for the attacker and the defender ``Discrete(4)``,
     the paper's primitive actions 0-3 aimed at the role's own target (the gate for the attacker, its
     clearing target for the defender): 0 swim to the pushing point, 1 push along the line, 2 shake the
     head, 3 tail pat.
@@ -82,8 +83,9 @@ class FishPoloParallelEnv(ParallelEnv):
         for role in types:
             if role not in self.possible_agents:
                 raise ValueError(f"action_types names {role!r}, which is not an agent")
-            if types[role] not in ("command", "role"):
-                raise ValueError(f"action type of {role!r} must be 'command' or 'role', got {types[role]!r}")
+            allowed = ("command", "role", "role_push") if role == "blocker" else ("command", "role")
+            if types[role] not in allowed:
+                raise ValueError(f"action type of {role!r} must be one of {allowed}, got {types[role]!r}")
         self.action_types = {a: types.get(a, "command") for a in self.possible_agents}
         self._obs_space = observation_space()
         self._action_spaces = {a: self._make_action_space(a) for a in self.possible_agents}
@@ -105,7 +107,8 @@ class FishPoloParallelEnv(ParallelEnv):
         if self.action_types[agent] == "command":
             return spaces.MultiDiscrete(np.array([16, 15], dtype=np.int64), dtype=np.int64)
         if agent == "blocker":
-            return spaces.Discrete(_core.BLOCKER_ACTIONS)
+            pushes = self.action_types[agent] == "role_push"
+            return spaces.Discrete(_core.BLOCKER_ACTIONS + (1 if pushes else 0))
         return spaces.Discrete(_core.PRIMITIVE_ACTIONS)
 
     @functools.lru_cache(maxsize=None)
@@ -138,7 +141,8 @@ class FishPoloParallelEnv(ParallelEnv):
             speed, turn = _actions.command(action)
             return _actions.COMMAND, speed, turn, 0.0
         if agent == "blocker":
-            return _actions.DISCRETE, _actions.integer(action, "the blocker's role action"), 0, 0.0
+            kind = _actions.DISCRETE_PUSH if self.action_types[agent] == "role_push" else _actions.DISCRETE
+            return kind, _actions.integer(action, "the blocker's role action"), 0, 0.0
         return _actions.PRIMITIVE, _actions.integer(action, f"the {agent}'s role action"), 0, 0.0
 
     def step(self, actions):
