@@ -62,7 +62,8 @@ class BlockerEnv(gym.Env):
     ``np_random``, itself seeded with 0 if it never was, so unseeded runs are reproducible too.
 
     Render modes: ``"rgb_array"`` (``width`` x ``height`` RGB frames, for Gymnasium's video wrapper;
-    each side an integer in [1, ``fishpolo._core.MAX_FRAME_SIDE``] = 4096 pixels) and ``"html"`` (the replay page of the trial so far, as a string).
+    each side an integer in [1, ``fishpolo._core.MAX_FRAME_SIDE``] = 4096 pixels) and ``"html"`` (the
+    replay page of the trial so far, as a string).
     """
 
     metadata = {"render_modes": _render.RENDER_MODES, "render_fps": 10}

@@ -36,10 +36,10 @@ class FishPoloParallelEnv(ParallelEnv):
     ``action_types``: per role, ``"command"`` (default: ``MultiDiscrete([16, 15])``, the fish's own
     speed and turn levels) or ``"role"``: for the blocker ``Discrete(5)``, the paper's five heading
     changes (as in :class:`fishpolo.BlockerEnv`), or with ``"role_push"`` ``Discrete(6)``, those and 5,
-    the push (``action_type="discrete_push"`` of :class:`fishpolo.BlockerEnv`); for the attacker and the defender ``Discrete(4)``,
-    the paper's primitive actions 0-3 aimed at the role's own target (the gate for the attacker, its
-    clearing target for the defender): 0 swim to the pushing point, 1 push along the line, 2 shake the
-    head, 3 tail pat.
+    the push (``action_type="discrete_push"`` of :class:`fishpolo.BlockerEnv`); for the attacker and
+    the defender ``Discrete(4)``, the paper's primitive actions 0-3 aimed at the role's own target (the
+    gate for the attacker, its clearing target for the defender): 0 swim to the pushing point, 1 push
+    along the line, 2 shake the head, 3 tail pat.
 
     Observations: each agent's 29-value vector in the offence's disk frame (see
     :class:`fishpolo.BlockerEnv`), its own fish first: attacker (attacker, blocker, defender), blocker
