@@ -128,10 +128,10 @@ impl VectorCore {
         PyArray1::from_vec(py, obs).reshape([self.games.len(), OBSERVATION_LEN])
     }
 
-    /// Steps every world once. `actions`: int64 of shape (N,) for `discrete` and `discrete_push`, float64 (N,) for
-    /// `continuous`, int64 (N, 2) for `command`. Returns (observations (N, D), rewards (N,),
-    /// terminated (N,), truncated (N,), final observations (N, D): the ended trials' last observations,
-    /// zero elsewhere). All actions are checked before any world moves.
+    /// Steps every world once. `actions`: int64 of shape (N,) for `discrete` and `discrete_push`,
+    /// float64 (N,) for `continuous`, int64 (N, 2) for `command`. Returns (observations (N, D),
+    /// rewards (N,), terminated (N,), truncated (N,), final observations (N, D): the ended trials'
+    /// last observations, zero elsewhere). All actions are checked before any world moves.
     #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,

@@ -6,8 +6,9 @@
 //! exactly as `run_trial` builds them. Each [`Match::step`] takes one [`Control`] per fish: the fish's
 //! hand-coded strategy, a raw gait command, a blocker heading change (the paper's five fuzzy actions are
 //! [`HeadingAction`]s), a blocker push (the attacker's strategy as a second pusher) or one of the
-//! primitive actions 0-3 of paper section V for the attacker or the defender. With every fish on its strategy (and the blocker's brain given to [`Match::with_brain`]) a
-//! match plays the very trial `run_trial` plays from the same seed, bit for bit (tested).
+//! primitive actions 0-3 of paper section V for the attacker or the defender. With every fish on its
+//! strategy (and the blocker's brain given to [`Match::with_brain`]) a match plays the very trial
+//! `run_trial` plays from the same seed, bit for bit (tested).
 //!
 //! Observations for learning agents come from [`observation`]: a fixed-length vector in the offence's
 //! disk frame ([`OBSERVATION_LEN`] values, named by [`OBSERVATION_NAMES`], SI units).
@@ -266,8 +267,8 @@ impl Match {
     /// The order of decisions is `run_trial`'s: attacker, blocker, defender, all from the observation
     /// at the start of the step. Errors (the world is unchanged): the trial is over; a command level out
     /// of range; a heading change that is not finite or outside `[-3 pi / 4, 3 pi / 4]`; a heading
-    /// or push control for a fish other than the blocker; a primitive action for the blocker or beyond 3; a
-    /// non-finite observation.
+    /// or push control for a fish other than the blocker; a primitive action for the blocker or
+    /// beyond 3; a non-finite observation.
     pub fn step(&mut self, controls: [Control; 3]) -> Result<MatchStep, StrategyError> {
         if self.is_done() {
             return Err(StrategyError::MatchOver);

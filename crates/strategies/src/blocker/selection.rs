@@ -97,8 +97,9 @@ pub struct PolicySearch {
     /// configuration written without this field reads as 0 (the interceptor's point).
     #[serde(default = "interceptor_point")]
     pub laterals: Vec<f64>,
-    /// Training scenarios every policy plays, in [1, [`crate::evaluation::MAX_TRIALS`]]. Default 400: the paired difference of two
-    /// policies then has a standard error of about 0.03 of win rate.
+    /// Training scenarios every policy plays, in [1, [`crate::evaluation::MAX_TRIALS`]]. Default
+    /// 400: the paired difference of two policies then has a standard error of about 0.03 of win
+    /// rate.
     pub scenarios: usize,
     /// A candidate is adopted only if its paired gain over the interceptor exceeds `z` standard errors,
     /// >= 0. Default 1.0: the gain must be above its own noise (one-sided, about 84 % confidence).
