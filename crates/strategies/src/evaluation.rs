@@ -354,6 +354,14 @@ pub struct PairedComparison {
     pub mcnemar_p: f64,
 }
 
+/// Two non-empty lists of equal length `first` and `second`, or [`StrategyError::Unpaired`].
+fn check_paired(first: usize, second: usize) -> Result<(), StrategyError> {
+    if first == 0 || first != second {
+        return Err(StrategyError::Unpaired { first, second });
+    }
+    Ok(())
+}
+
 impl PairedComparison {
     /// Compares `first` with `second`, trial by trial.
     ///
@@ -365,12 +373,7 @@ impl PairedComparison {
         second_name: &str,
         second: &[TrialResult],
     ) -> Result<Self, StrategyError> {
-        if first.is_empty() || first.len() != second.len() {
-            return Err(StrategyError::Unpaired {
-                first: first.len(),
-                second: second.len(),
-            });
-        }
+        check_paired(first.len(), second.len())?;
         if let Some((a, b)) = first.iter().zip(second).find(|(a, b)| a.seed != b.seed) {
             return Err(StrategyError::SeedMismatch {
                 first: a.seed,
@@ -394,12 +397,7 @@ impl PairedComparison {
         second_name: &str,
         second: &[bool],
     ) -> Result<Self, StrategyError> {
-        if first.is_empty() || first.len() != second.len() {
-            return Err(StrategyError::Unpaired {
-                first: first.len(),
-                second: second.len(),
-            });
-        }
+        check_paired(first.len(), second.len())?;
         let count = |f: fn(bool, bool) -> bool| {
             first.iter().zip(second).filter(|&(&a, &b)| f(a, b)).count() as u64
         };
