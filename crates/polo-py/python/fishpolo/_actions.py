@@ -14,6 +14,17 @@ ACTION_TYPES = ("discrete", "discrete_push", "continuous", "command")
 PUSH_ACTION = _core.BLOCKER_ACTIONS
 
 
+def setting(value, what, low=None, high=None):
+    """A setting that must be an integer (an int or numpy integer, not a bool) in [low, high]."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{what} must be an integer, got {value!r}")
+    value = int(value)
+    if (low is not None and value < low) or (high is not None and value > high):
+        bounds = f"[{'-inf' if low is None else low}, {'inf' if high is None else high}]"
+        raise ValueError(f"{what} must be in {bounds}, got {value}")
+    return value
+
+
 def integer(action, what):
     """A Python int from an int, a numpy integer or a 0-d / one-element integer array."""
     if isinstance(action, (bool, np.bool_)):

@@ -1,8 +1,7 @@
 """Rendering shared by the environments."""
 
-import numpy as np
-
 from . import _core
+from ._actions import setting
 
 RENDER_MODES = ["rgb_array", "html"]
 
@@ -14,12 +13,8 @@ def check_mode(render_mode):
 
 def frame_size(width, height):
     """``(width, height)`` checked: integers (not bools) in [1, ``MAX_FRAME_SIDE``] pixels."""
-    for name, side in (("width", width), ("height", height)):
-        if isinstance(side, bool) or not isinstance(side, (int, np.integer)):
-            raise ValueError(f"frame {name} must be an integer number of pixels, got {side!r}")
-        if not 1 <= int(side) <= _core.MAX_FRAME_SIDE:
-            raise ValueError(f"frame {name} must be in [1, {_core.MAX_FRAME_SIDE}] pixels, got {side}")
-    return int(width), int(height)
+    side = _core.MAX_FRAME_SIDE
+    return setting(width, "frame width (pixels)", 1, side), setting(height, "frame height (pixels)", 1, side)
 
 
 def render(core, render_mode, width, height):

@@ -3,6 +3,7 @@
 import numpy as np
 
 from . import _core
+from ._actions import setting
 
 
 class LearnedBlocker:
@@ -94,11 +95,9 @@ def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="age
     """
     from .blocker_env import BlockerEnv
 
-    if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
-        raise ValueError(f"trials must be an integer >= 1, got {trials!r}")
-    if isinstance(first_seed, bool) or not isinstance(first_seed, (int, np.integer)) or first_seed < 0:
-        raise ValueError(f"first_seed must be an integer >= 0, got {first_seed!r}")
-    if int(first_seed) + int(trials) > 2**64:
+    trials = setting(trials, "trials", 1)
+    first_seed = setting(first_seed, "first_seed", 0)
+    if first_seed + trials > 2**64:
         raise ValueError("first_seed + trials overflows the seed range")
     if isinstance(agent, LearnedBlocker):
         env_kwargs.setdefault("action_type", "command")
@@ -112,7 +111,7 @@ def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="age
     else:
         raise ValueError(f"agent must be callable (observation -> action) or a LearnedBlocker, got {agent!r}")
     env = BlockerEnv(**env_kwargs)
-    seeds = np.arange(int(first_seed), int(first_seed) + int(trials), dtype=np.uint64)
+    seeds = np.arange(first_seed, first_seed + trials, dtype=np.uint64)
     goals = np.zeros(len(seeds), dtype=bool)
     goal_steps, totals = [], []
     for i, seed in enumerate(seeds):

@@ -38,9 +38,9 @@ class VectorBlockerEnv(VectorEnv):
         threads=0,
         heading_reference="blocking_point",
     ):
-        self.num_envs = _world_count(num_envs)
-        if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0:
-            raise ValueError(f"threads must be an integer >= 0 (0 = every core), got {threads!r}")
+        # Checked before any space is batched: a mistyped count must not allocate.
+        self.num_envs = _actions.setting(num_envs, "num_envs", 1, _core.MAX_VECTOR_WORLDS)
+        threads = _actions.setting(threads, "threads (0 = every core)", 0)
         self.action_type = action_type
         self.single_action_space = blocker_action_space(action_type)
         self.single_observation_space = observation_space()
@@ -96,13 +96,3 @@ class VectorBlockerEnv(VectorEnv):
 
     def close(self, **kwargs):
         self._closed = True
-
-
-def _world_count(num_envs):
-    """``num_envs`` as an int in [1, ``MAX_VECTOR_WORLDS``], checked before any space is batched."""
-    if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
-        raise ValueError(f"num_envs must be an integer, got {num_envs!r}")
-    count = int(num_envs)
-    if not 1 <= count <= _core.MAX_VECTOR_WORLDS:
-        raise ValueError(f"num_envs must be in [1, {_core.MAX_VECTOR_WORLDS}], got {count}")
-    return count
