@@ -7,6 +7,10 @@ use serde::{Deserialize, Serialize};
 use crate::error::{FishbodyError, in_range};
 use crate::wave::BodyWave;
 
+/// Most joint angles (turn levels x rows x links) a gait table may hold: 2^20, 8 MiB of angles and
+/// about a second of fitting. The default table holds 810.
+pub const MAX_TABLE_ANGLES: usize = 1 << 20;
+
 /// How a [`crate::GaitTable`] discretises the commands and the body wave.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GaitTableConfig {
@@ -51,8 +55,9 @@ impl GaitTableConfig {
     /// # Errors
     /// [`FishbodyError::TooFewSpeedLevels`], [`FishbodyError::InvalidTurnLevels`],
     /// [`FishbodyError::TooFewRows`], the errors of [`BodyWave::validate`],
-    /// [`FishbodyError::OutOfRange`] / [`FishbodyError::NonFinite`] for the deflection or a weight, and
-    /// [`FishbodyError::WeightCountMismatch`].
+    /// [`FishbodyError::OutOfRange`] / [`FishbodyError::NonFinite`] for the deflection or a weight,
+    /// [`FishbodyError::WeightCountMismatch`], and [`FishbodyError::TableTooLarge`] beyond
+    /// [`MAX_TABLE_ANGLES`].
     pub fn validate(&self, link_count: usize) -> Result<(), FishbodyError> {
         if self.speed_levels < 2 {
             return Err(FishbodyError::TooFewSpeedLevels {
@@ -66,6 +71,19 @@ impl GaitTableConfig {
         }
         if self.rows < 2 {
             return Err(FishbodyError::TooFewRows { rows: self.rows });
+        }
+        // Every row is fitted and every angle stored: an absurd size must be refused before the
+        // product overflows, the allocation aborts or the fitting runs for hours.
+        let angles = self
+            .turn_levels
+            .checked_mul(self.rows)
+            .and_then(|n| n.checked_mul(link_count));
+        if angles.is_none_or(|n| n > MAX_TABLE_ANGLES) {
+            return Err(FishbodyError::TableTooLarge {
+                turn_levels: self.turn_levels,
+                rows: self.rows,
+                links: link_count,
+            });
         }
         self.wave.validate()?;
         in_range("max_deflection", self.max_deflection, 0.0, FRAC_PI_2)?;

@@ -57,6 +57,19 @@ pub enum FishbodyError {
         /// The requested number of turn levels.
         levels: usize,
     },
+    /// The gait table would hold more than [`crate::MAX_TABLE_ANGLES`] joint angles.
+    #[error(
+        "a gait table of {turn_levels} turn levels x {rows} rows x {links} links exceeds {} joint angles",
+        crate::MAX_TABLE_ANGLES
+    )]
+    TableTooLarge {
+        /// The requested number of turn levels.
+        turn_levels: usize,
+        /// The requested number of rows per period.
+        rows: usize,
+        /// Number of links of the robot.
+        links: usize,
+    },
     /// There is not exactly one deflection weight per link.
     #[error("expected one deflection weight per link ({links} links), got {weights} weights")]
     WeightCountMismatch {

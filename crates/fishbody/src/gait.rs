@@ -83,13 +83,16 @@ impl GaitTable {
     /// Fits the tail of `spec` to the `config.rows` rows of the body wave and builds every turn level.
     ///
     /// # Errors
-    /// The errors of [`RobotSpec::validate`] and [`GaitTableConfig::validate`],
+    /// The errors of [`RobotSpec::validate`] and [`GaitTableConfig::validate`], those of
+    /// [`BodyWave::validate`] for the wave at the robot's `max_frequency`,
     /// [`FishbodyError::LinkNotFitted`] if a link cannot be fitted on the curve, and
     /// [`FishbodyError::TailFolds`] if a deflected joint would need half a turn or more.
     pub fn new(spec: &RobotSpec, config: &GaitTableConfig) -> Result<Self, FishbodyError> {
         spec.validate()?;
         config.validate(spec.link_count())?;
         let wave = base_wave(spec, config);
+        // The robot's top frequency replaces the configured one: it must keep the wave finite too.
+        wave.validate()?;
         let links = spec.link_count();
         let rows = config.rows;
 

@@ -31,7 +31,7 @@ mod gait;
 mod spec;
 mod wave;
 
-pub use config::GaitTableConfig;
+pub use config::{GaitTableConfig, MAX_TABLE_ANGLES};
 pub use error::FishbodyError;
 pub use fit::{LinkFit, fit_links, joint_positions};
 pub use gait::{GaitTable, wrap_phase};

@@ -45,8 +45,10 @@ impl BodyWave {
     /// A validated wave.
     ///
     /// # Errors
-    /// [`FishbodyError::NonFinite`] for a non-finite parameter, [`FishbodyError::NonPositive`] for a
-    /// wavelength `<= 0`, [`FishbodyError::OutOfRange`] for a negative frequency.
+    /// [`FishbodyError::NonFinite`] for a non-finite parameter or one so extreme that the wave number
+    /// `2 pi / wavelength`, the angular frequency `2 pi f` or the wave speed overflows,
+    /// [`FishbodyError::NonPositive`] for a wavelength `<= 0`, [`FishbodyError::OutOfRange`] for a
+    /// negative frequency.
     pub fn new(c1: f64, c2: f64, wavelength: f64, frequency: f64) -> Result<Self, FishbodyError> {
         let wave = Self {
             c1,
@@ -81,6 +83,11 @@ impl BodyWave {
         finite("c2", self.c2)?;
         positive("wavelength", self.wavelength)?;
         in_range("frequency", self.frequency, 0.0, f64::INFINITY)?;
+        // A subnormal wavelength or a frequency near f64::MAX passes the checks above, but the curve
+        // would then be NaN everywhere.
+        finite("wave number", self.k())?;
+        finite("angular frequency", self.omega())?;
+        finite("wave speed", self.wave_speed())?;
         Ok(())
     }
 

@@ -254,3 +254,85 @@ fn a_period_needs_two_rows() {
     let y = wave.row_y(0.1, 1, 4).unwrap();
     assert_eq!(y, wave.y_at_phase(0.1, 0.25));
 }
+
+#[test]
+fn oversized_gait_tables_are_refused_before_allocating() {
+    let spec = RobotSpec::default();
+    let base = GaitTableConfig::default();
+    for config in [
+        GaitTableConfig {
+            turn_levels: usize::MAX,
+            ..base.clone()
+        },
+        GaitTableConfig {
+            rows: usize::MAX,
+            ..base.clone()
+        },
+        GaitTableConfig {
+            rows: 1_000_000_000,
+            ..base.clone()
+        },
+        GaitTableConfig {
+            turn_levels: (1 << 40) + 1,
+            ..base.clone()
+        },
+    ] {
+        let result = GaitTable::new(&spec, &config);
+        assert!(
+            matches!(result, Err(FishbodyError::TableTooLarge { links: 3, .. })),
+            "{result:?}"
+        );
+    }
+    // Deserialisation checks the size before it multiplies the counts.
+    let wave = BodyWave {
+        frequency: spec.max_frequency,
+        ..base.wave
+    };
+    let huge = GaitTableConfig {
+        rows: 1 << 62,
+        turn_levels: 5,
+        ..base.clone()
+    };
+    let std = bincode::config::standard();
+    let bytes =
+        bincode::serde::encode_to_vec((&spec, &huge, &wave, Vec::<f64>::new()), std).unwrap();
+    let decoded = bincode::serde::decode_from_slice::<GaitTable, _>(&bytes, std);
+    assert!(decoded.unwrap_err().to_string().contains("joint angles"));
+}
+
+#[test]
+fn waves_whose_derived_quantities_overflow_are_rejected() {
+    assert!(matches!(
+        BodyWave::new(0.1, 0.6, 5e-324, 2.0),
+        Err(FishbodyError::NonFinite {
+            what: "wave number",
+            ..
+        })
+    ));
+    assert!(matches!(
+        BodyWave::new(0.1, 0.6, 0.4, 1e308),
+        Err(FishbodyError::NonFinite {
+            what: "angular frequency",
+            ..
+        })
+    ));
+    assert!(matches!(
+        BodyWave::new(0.1, 0.6, 1e308, 2.0),
+        Err(FishbodyError::NonFinite {
+            what: "wave speed",
+            ..
+        })
+    ));
+    // The table's wave runs at the robot's top frequency, which the spec alone does not bound.
+    let fast = RobotSpec {
+        max_frequency: 1e308,
+        ..RobotSpec::default()
+    };
+    assert!(matches!(
+        GaitTable::new(&fast, &GaitTableConfig::default()),
+        Err(FishbodyError::NonFinite {
+            what: "angular frequency",
+            ..
+        })
+    ));
+}

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{SimError, finite, in_range, non_negative, positive};
 use crate::math::Vec2;
+use crate::substep::MAX_YAW_RATE;
 
 /// The rectangular tank. Origin at its centre, +x toward the defender's (right) wall.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -233,7 +234,8 @@ pub const MAX_SUBSTEPS: u32 = 10_000;
 /// Time stepping.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PhysicsConfig {
-    /// Physics sub-step (s). Default 0.01 s; at least `control_period / MAX_SUBSTEPS`.
+    /// Physics sub-step (s). Default 0.01 s; at least `control_period / MAX_SUBSTEPS`, and short
+    /// enough that `max_speed * dt` stays within the tank's width.
     pub dt: f64,
     /// Control period (s): one [`crate::World::step`]. Default 0.1 s, the paper's and competition's
     /// decision cycle; it must be a whole number of sub-steps.
@@ -263,17 +265,19 @@ pub struct DisturbanceConfig {
     /// Stationary standard deviation of each component of the local water current felt by each body
     /// (m/s), an Ornstein-Uhlenbeck process per body. Default 0.01 m/s (2.4% of top speed): a disk
     /// left alone wanders about 0.35 m per axis in a 5-minute match (`sqrt(2 sigma^2 tau t)`).
+    /// At most `physics.max_speed`.
     pub current_std: f64,
     /// Standard deviation of the water's rotation felt by each fish (rad/s), also Ornstein-Uhlenbeck.
     /// Default 0.03 rad/s: an uncorrected straight swimmer's heading wanders about 11 deg in 10 s.
+    /// At most 10 rad/s, the cap on a fish's yaw rate.
     pub yaw_current_std: f64,
     /// Correlation time of the currents (s). Default 2.0 s: eddies the size of the fish passing at
     /// swimming speed. The currents are sampled once per control period.
     pub correlation_time: f64,
     /// Half-width of the uniform vision noise on observed positions, per axis (m). Default 0.03 m
-    /// (competition vision, REFERENCE section 4).
+    /// (competition vision, REFERENCE section 4). At most the tank's longer side.
     pub vision_position_noise: f64,
-    /// Half-width of the uniform vision noise on observed headings (rad). Default 5 deg.
+    /// Half-width of the uniform vision noise on observed headings (rad). Default 5 deg; at most pi.
     pub vision_heading_noise: f64,
 }
 
@@ -354,7 +358,7 @@ pub struct StartRegion {
     pub area: Rect,
     /// Central heading (rad).
     pub heading: f64,
-    /// Half-width of the uniform heading range (rad).
+    /// Half-width of the uniform heading range (rad), in `[0, pi]`.
     pub heading_spread: f64,
 }
 
@@ -547,6 +551,17 @@ impl WorldConfig {
                 max: f64::INFINITY,
             });
         }
+        // The wall escape resolves shallow penetrations only: no body may cross the tank in one
+        // sub-step (and an enormous step overflows the positions to NaN).
+        let tank = self.tank.length.min(self.tank.width);
+        if travel > tank {
+            return Err(SimError::OutOfRange {
+                what: "physics.max_speed * physics.dt (at most the tank's width)",
+                value: travel,
+                min: 0.0,
+                max: tank,
+            });
+        }
         let ratio = p.control_period / p.dt;
         if ratio.round() > f64::from(MAX_SUBSTEPS) {
             return Err(SimError::OutOfRange {
@@ -575,9 +590,36 @@ impl WorldConfig {
         let d = &self.disturbance;
         non_negative("disturbance.current_std", d.current_std)?;
         non_negative("disturbance.yaw_current_std", d.yaw_current_std)?;
+        // No body can follow a current beyond the speed caps, and huge ones overflow the drag to NaN.
+        in_range(
+            "disturbance.current_std (at most physics.max_speed)",
+            d.current_std,
+            0.0,
+            self.physics.max_speed,
+        )?;
+        in_range(
+            "disturbance.yaw_current_std (at most the 10 rad/s yaw-rate cap)",
+            d.yaw_current_std,
+            0.0,
+            MAX_YAW_RATE,
+        )?;
         positive("disturbance.correlation_time", d.correlation_time)?;
         non_negative("disturbance.vision_position_noise", d.vision_position_noise)?;
         non_negative("disturbance.vision_heading_noise", d.vision_heading_noise)?;
+        // The uniform noise needs a finite range (near f64::MAX the draw panics); noise wider than
+        // the tank or than half a turn carries no information anyway.
+        in_range(
+            "disturbance.vision_position_noise (at most the tank's longer side)",
+            d.vision_position_noise,
+            0.0,
+            self.tank.length.max(self.tank.width),
+        )?;
+        in_range(
+            "disturbance.vision_heading_noise",
+            d.vision_heading_noise,
+            0.0,
+            PI,
+        )?;
         Ok(())
     }
 
@@ -595,6 +637,8 @@ impl WorldConfig {
             region.area.validate("start region")?;
             finite("start heading", region.heading)?;
             non_negative("start heading_spread", region.heading_spread)?;
+            // Headings wrap at half a turn; near f64::MAX the uniform draw would panic.
+            in_range("start heading_spread", region.heading_spread, 0.0, PI)?;
             if !inside(&region.area) {
                 return Err(SimError::StartRegionOutsideTank { what });
             }

@@ -15,6 +15,21 @@ pub(crate) fn standard_normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
+/// Bound on `|standard_normal|`: `1 - U >= 2^-53`, so `sqrt(-2 ln(1 - U)) <= sqrt(106 ln 2) = 8.5717`.
+const MAX_NORMAL: f64 = 8.572;
+
+/// Largest magnitude (with a margin for rounding) an OU component of stationary standard deviation
+/// `std` and step coefficients `(decay, kick)` can reach from a stationary start: the fixed point of
+/// `x -> decay x + kick MAX_NORMAL`, itself at least the largest stationary sample `std MAX_NORMAL`.
+pub(crate) fn ou_reach(std: f64, (decay, kick): (f64, f64)) -> f64 {
+    let fixed_point = if decay < 1.0 {
+        MAX_NORMAL * kick / (1.0 - decay)
+    } else {
+        f64::INFINITY
+    };
+    fixed_point.max(MAX_NORMAL * std) * (1.0 + 1e-6)
+}
+
 /// Exact discretisation of an Ornstein-Uhlenbeck process over `period` (s): decay factor and the
 /// standard deviation of the innovation, for stationary standard deviation `std`.
 pub(crate) fn ou_coefficients(std: f64, correlation_time: f64, period: f64) -> (f64, f64) {

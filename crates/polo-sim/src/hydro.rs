@@ -83,8 +83,9 @@ impl FishCoefficients {
     /// Derives and calibrates the coefficients for `config` with its gait `table`.
     ///
     /// # Errors
-    /// [`SimError::Calibration`] when the thrust at `f_max` cannot reach `max_speed` against the
-    /// linear drag alone, or when no turning gain gives the `min_turning_radius`.
+    /// [`SimError::Calibration`] when a derived mass, inertia or drag overflows, when the thrust at
+    /// `f_max` cannot reach `max_speed` against the linear drag alone, or when no turning gain gives
+    /// the `min_turning_radius`.
     pub fn calibrate(config: &WorldConfig, table: &fishbody::GaitTable) -> Result<Self, SimError> {
         let spec = &config.robot;
         let h = &config.hydro;
@@ -107,6 +108,23 @@ impl FishCoefficients {
             turn_gain: 0.0,
             water_density: rho,
         };
+        // Masses or drag coefficients near f64::MAX are finite but their products are not, and an
+        // infinite coefficient turns the first sub-step into NaN.
+        if ![
+            c.m11,
+            c.m22,
+            c.i33,
+            c.sway_quadratic,
+            c.yaw_quadratic,
+            c.turn_arm,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+        {
+            return Err(SimError::Calibration {
+                reason: "a mass, inertia or drag derived from the configuration overflows",
+            });
+        }
         let top = table.speed_levels() - 1;
         let u_max = spec.max_speed;
         let thrust_top = table.mean_thrust(top, u_max, rho);

@@ -12,7 +12,7 @@ use crate::narrowphase::{FishCollider, Scene, clear_beyond_slop, wall_escape};
 
 /// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
 /// bounds how far a tail tip can move in one sub-step.
-const MAX_YAW_RATE: f64 = 10.0;
+pub(crate) const MAX_YAW_RATE: f64 = 10.0;
 
 /// Tail of each fish at the end of the sub-step, worked out before the contacts (which use the tail's
 /// own velocity) and stored by [`move_fish`].

@@ -11,7 +11,7 @@ use crate::command::FishCommand;
 use crate::config::WorldConfig;
 use crate::contact::{ContactSolver, DISK};
 use crate::disk::DiskBody;
-use crate::disturbance::{observe, ou_stationary, ou_step};
+use crate::disturbance::{observe, ou_reach, ou_stationary, ou_step};
 use crate::error::SimError;
 use crate::event::{Event, EventFlags};
 use crate::fish::{FishBody, FishGeometry};
@@ -21,6 +21,7 @@ use crate::model::{Model, stream_seed};
 use crate::narrowphase::FishCollider;
 use crate::state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
 use crate::substep;
+use crate::substep::MAX_YAW_RATE;
 
 /// What one control step produced (Gym terms).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -187,8 +188,11 @@ impl World {
                 step: self.state.step,
             };
         }
-        let max_speed = (self.model.table.speed_levels() - 1) as u8;
-        let max_turn = (self.model.table.turn_levels() - 1) as u8;
+        // A table of more than 256 levels has last levels beyond u8: `as` would wrap them (257
+        // levels would clamp every command to level 0).
+        let last = |levels: usize| u8::try_from(levels - 1).unwrap_or(u8::MAX);
+        let max_speed = last(self.model.table.speed_levels());
+        let max_turn = last(self.model.table.turn_levels());
         for (fish, command) in self.state.fish.iter_mut().zip(commands) {
             fish.command = FishCommand::new(
                 command.speed_level.min(max_speed),
@@ -431,11 +435,7 @@ impl World {
     /// Rebuilds a world from its configuration and saved dynamic state.
     fn from_parts(config: WorldConfig, state: WorldState) -> Result<World, SimError> {
         let mut world = World::new(config)?;
-        check_state(
-            &state,
-            world.model.table.speed_levels(),
-            world.model.table.turn_levels(),
-        )?;
+        check_state(&state, &world.model)?;
         if !state
             .fish
             .iter()
@@ -457,12 +457,10 @@ impl World {
     }
 }
 
-/// Rejects a deserialised state with non-finite values or levels beyond the table.
-fn check_state(
-    state: &WorldState,
-    speed_levels: usize,
-    turn_levels: usize,
-) -> Result<(), SimError> {
+/// Rejects a deserialised state with non-finite values, levels beyond the table, or speeds and
+/// currents the simulation cannot produce (huge finite ones would turn the next sub-step into NaN).
+fn check_state(state: &WorldState, model: &Model) -> Result<(), SimError> {
+    let (speed_levels, turn_levels) = (model.table.speed_levels(), model.table.turn_levels());
     let finite_vec = |v: Vec2| v.x.is_finite() && v.y.is_finite();
     for f in &state.fish {
         let ok = finite_vec(f.position)
@@ -491,6 +489,39 @@ fn check_state(
     if !(finite_vec(d.position) && finite_vec(d.velocity) && finite_vec(d.current)) {
         return Err(SimError::CorruptState {
             reason: "non-finite disk state",
+        });
+    }
+    let o = &state.observed;
+    if !(finite_vec(o.disk)
+        && o.fish
+            .iter()
+            .all(|p| finite_vec(p.position) && p.heading.is_finite()))
+    {
+        return Err(SimError::CorruptState {
+            reason: "non-finite observation",
+        });
+    }
+    // Velocities are capped at every sub-step; the tolerance covers the rounding of the cap.
+    let speed_limit = model.config.physics.max_speed * (1.0 + 1e-9);
+    let d = &model.config.disturbance;
+    let current_limit = ou_reach(d.current_std, model.current_ou);
+    let yaw_current_limit = ou_reach(d.yaw_current_std, model.yaw_current_ou);
+    let within = |v: Vec2, limit: f64| v.x.abs() <= limit && v.y.abs() <= limit;
+    for f in &state.fish {
+        let reachable = f.velocity.length() <= speed_limit
+            && f.yaw_rate.abs() <= MAX_YAW_RATE
+            && within(f.current, current_limit)
+            && f.yaw_current.abs() <= yaw_current_limit;
+        if !reachable {
+            return Err(SimError::CorruptState {
+                reason: "fish speed, yaw rate or water current beyond what the simulation reaches",
+            });
+        }
+    }
+    let disk = &state.disk;
+    if !(disk.velocity.length() <= speed_limit && within(disk.current, current_limit)) {
+        return Err(SimError::CorruptState {
+            reason: "disk speed or water current beyond what the simulation reaches",
         });
     }
     Ok(())

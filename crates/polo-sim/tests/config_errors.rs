@@ -227,3 +227,97 @@ fn sub_step_bounds_and_rounding_tolerant_comparisons() {
         SimError::OutOfRange { what, .. } if what.starts_with("contact.speculative_margin")
     ));
 }
+
+#[test]
+fn noise_spreads_and_currents_beyond_their_ranges_are_errors_not_panics() {
+    let out_of_range = |tweak: fn(&mut WorldConfig)| {
+        let mut c = WorldConfig::default();
+        tweak(&mut c);
+        let result = World::new(c).map(|_| ());
+        assert!(
+            matches!(result, Err(SimError::OutOfRange { .. })),
+            "{result:?}"
+        );
+    };
+    // Uniform draws over a range near f64::MAX used to panic inside `rand`.
+    out_of_range(|c| c.disturbance.vision_position_noise = 1e308);
+    out_of_range(|c| c.disturbance.vision_heading_noise = 1e308);
+    out_of_range(|c| c.start.attacker.heading_spread = f64::MAX);
+    // Huge currents used to turn the first step into NaN.
+    out_of_range(|c| c.disturbance.current_std = 1e308);
+    out_of_range(|c| c.disturbance.yaw_current_std = 1e308);
+    // So did a sub-step that carries a body across the tank many times over.
+    out_of_range(|c| {
+        c.physics.dt = 1e300;
+        c.physics.control_period = 1e300;
+        c.contact.speculative_margin = 1e301;
+    });
+}
+
+#[test]
+fn coefficients_that_overflow_are_a_calibration_error() {
+    for tweak in [
+        (|c: &mut WorldConfig| c.robot.mass = 1e308) as fn(&mut WorldConfig),
+        |c| c.hydro.yaw_drag_coefficient = 1e308,
+        |c| c.hydro.sway_drag_coefficient = 1e308,
+    ] {
+        let mut c = WorldConfig::calm();
+        tweak(&mut c);
+        let result = World::new(c).map(|_| ());
+        assert!(
+            matches!(result, Err(SimError::Calibration { .. })),
+            "{result:?}"
+        );
+    }
+}
+
+#[test]
+fn tables_of_more_than_256_levels_clamp_commands_to_u8_max() {
+    let mut c = WorldConfig::calm();
+    c.gait.speed_levels = 257;
+    let mut world = World::new(c).unwrap();
+    world.reset(2);
+    let mut twin = world.clone();
+    // Level 256 is beyond u8: the clamp is 255, not the wrapped level 0 (a still tail).
+    for _ in 0..10 {
+        world.step(&[polo_sim::FishCommand::straight(255); 3]);
+        twin.step(&[polo_sim::FishCommand::straight(254); 3]);
+    }
+    let speed = world.snapshot().fish[0].velocity.length();
+    assert!(speed > 0.1, "{speed}");
+    assert_ne!(world.snapshot(), twin.snapshot());
+}
+
+#[test]
+fn restored_states_the_simulation_cannot_reach_are_corrupt() {
+    let std = bincode::config::standard();
+    let mut world = World::new(WorldConfig::default()).unwrap();
+    world.reset(4);
+    for _ in 0..20 {
+        world.step(&[polo_sim::FishCommand::new(15, 3); 3]);
+    }
+    let bytes = bincode::serde::encode_to_vec(&world, std).unwrap();
+    let snapshot = world.snapshot();
+    let replace = |old: f64, new: f64| {
+        let pattern = old.to_le_bytes();
+        let at = bytes
+            .windows(8)
+            .position(|w| w == pattern)
+            .expect("value in the save");
+        let mut damaged = bytes.clone();
+        damaged[at..at + 8].copy_from_slice(&new.to_le_bytes());
+        bincode::serde::decode_from_slice::<World, _>(&damaged, std).map(|(w, _)| w)
+    };
+    // A finite but enormous speed made the next step NaN.
+    let error = replace(snapshot.fish[0].velocity.x, 3e307).unwrap_err();
+    assert!(
+        error.to_string().contains("beyond what the simulation"),
+        "{error}"
+    );
+    // A NaN observation was handed out by `snapshot` until the next step.
+    let error = replace(snapshot.observed.fish[1].position.y, f64::NAN).unwrap_err();
+    assert!(
+        error.to_string().contains("non-finite observation"),
+        "{error}"
+    );
+}

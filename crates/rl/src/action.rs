@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::activation::Activation;
 use crate::error::{Result, RlError};
+use crate::q_table::check_shape;
 use crate::selection::greedy_index;
 
 /// An action returned by [`Learner::act`](crate::Learner::act) and passed back in a
@@ -38,9 +39,12 @@ impl Action {
     /// vector.
     ///
     /// # Errors
+    /// [`RlError::InvalidShape`] if `actions` is 0 or above [`MAX_TABLE_ENTRIES`](crate::MAX_TABLE_ENTRIES),
     /// [`RlError::ActionOutOfRange`], [`RlError::ActionMismatch`] if a local action list does not have
     /// one entry per active state.
     pub fn action_weights(&self, state: &Activation, actions: usize) -> Result<Vec<f64>> {
+        // The vector has `actions` entries: an absurd count must not abort the process on allocation.
+        check_shape(1, actions)?;
         let mut weights = vec![0.0; actions];
         let check = |a: usize| {
             if a < actions {

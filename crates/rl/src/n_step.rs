@@ -27,11 +27,55 @@ struct Pending {
     duration: u32,
 }
 
+/// Decisions room is made for up front; a larger `n` (up to a whole episode) grows the buffer as
+/// decisions arrive instead of reserving `n` slots at once.
+const PREALLOCATED: usize = 64;
+
 /// The last `n` decisions of an episode, turned into n-step transitions.
+///
+/// Deserialisation checks the buffer as [`NStepBuffer::new`] and [`NStepBuffer::push`] would, and
+/// rejects anything else with [`RlError::Corrupt`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "NStepBufferData")]
 pub struct NStepBuffer {
     n: usize,
     pending: VecDeque<Pending>,
+}
+
+/// The serialised form of an [`NStepBuffer`], validated on the way back in.
+#[derive(Deserialize)]
+struct NStepBufferData {
+    n: usize,
+    pending: VecDeque<Pending>,
+}
+
+impl TryFrom<NStepBufferData> for NStepBuffer {
+    type Error = RlError;
+
+    fn try_from(data: NStepBufferData) -> Result<Self> {
+        // `push` emits once `n` decisions wait, so at rest fewer than `n` do.
+        if data.n == 0 || data.pending.len() >= data.n {
+            return Err(RlError::Corrupt(format!(
+                "n-step buffer of n = {} holding {} decisions",
+                data.n,
+                data.pending.len()
+            )));
+        }
+        if let Some(p) = data
+            .pending
+            .iter()
+            .find(|p| !p.reward.is_finite() || p.duration == 0)
+        {
+            return Err(RlError::Corrupt(format!(
+                "n-step decision with reward {} and duration {}",
+                p.reward, p.duration
+            )));
+        }
+        Ok(Self {
+            n: data.n,
+            pending: data.pending,
+        })
+    }
 }
 
 impl NStepBuffer {
@@ -49,7 +93,7 @@ impl NStepBuffer {
         }
         Ok(Self {
             n,
-            pending: VecDeque::with_capacity(n),
+            pending: VecDeque::with_capacity(n.min(PREALLOCATED)),
         })
     }
 
@@ -73,7 +117,8 @@ impl NStepBuffer {
     /// per-step discount. A `terminal` next state flushes the whole buffer: use [`Self::flush`] then.
     ///
     /// # Errors
-    /// [`RlError::InvalidParameter`] for a non-finite reward, a zero duration or gamma outside `[0, 1]`.
+    /// [`RlError::InvalidParameter`] for a non-finite reward, a zero duration or gamma outside `[0, 1]`;
+    /// [`RlError::NonFiniteUpdate`] if the n-step return overflows. On error nothing changes.
     pub fn push(
         &mut self,
         state: Activation,
@@ -94,27 +139,33 @@ impl NStepBuffer {
         if self.pending.len() < self.n {
             return Ok(None);
         }
-        let transition = self.oldest_return(next_state, false, gamma)?;
-        self.pending.pop_front();
-        Ok(Some(transition))
+        match self.return_from(0, next_state, false, gamma) {
+            Ok(transition) => {
+                self.pending.pop_front();
+                Ok(Some(transition))
+            }
+            Err(e) => {
+                self.pending.pop_back();
+                Err(e)
+            }
+        }
     }
 
     /// Ends the episode at `last_state`: the transitions of every waiting decision, oldest first, each
     /// with the return up to the end (terminal when `terminal`, else bootstrapping on `last_state`).
     ///
     /// # Errors
-    /// As [`Self::push`].
+    /// As [`Self::push`]. On error nothing changes.
     pub fn flush(
         &mut self,
         last_state: &Activation,
         terminal: bool,
         gamma: f64,
     ) -> Result<Vec<Transition>> {
-        let mut out = Vec::with_capacity(self.pending.len());
-        while !self.pending.is_empty() {
-            out.push(self.oldest_return(last_state, terminal, gamma)?);
-            self.pending.pop_front();
-        }
+        let out = (0..self.pending.len())
+            .map(|start| self.return_from(start, last_state, terminal, gamma))
+            .collect::<Result<Vec<_>>>()?;
+        self.pending.clear();
         Ok(out)
     }
 
@@ -123,8 +174,10 @@ impl NStepBuffer {
         self.pending.clear();
     }
 
-    fn oldest_return(
+    /// The transition of waiting decision `start` with the return over it and every later one.
+    fn return_from(
         &self,
+        start: usize,
         next_state: &Activation,
         terminal: bool,
         gamma: f64,
@@ -132,12 +185,16 @@ impl NStepBuffer {
         let mut reward = 0.0;
         let mut discount = 1.0;
         let mut duration: u32 = 0;
-        for p in &self.pending {
+        for p in self.pending.range(start..) {
             reward += discount * p.reward;
             discount *= discount_over(gamma, p.duration)?;
             duration = duration.saturating_add(p.duration);
         }
-        let oldest = &self.pending[0];
+        // Finite rewards can still sum past f64::MAX; the learner would refuse the transition.
+        if !reward.is_finite() {
+            return Err(RlError::NonFiniteUpdate { td_error: reward });
+        }
+        let oldest = &self.pending[start];
         Ok(Transition::new(
             oldest.state.clone(),
             oldest.action.clone(),

@@ -43,7 +43,8 @@ struct Snapshot {
 /// Writes `learner` to `path` atomically (temporary file in the same directory, then rename).
 ///
 /// # Errors
-/// [`RlError::Io`] if the file cannot be written, [`RlError::Encode`] if encoding fails.
+/// [`RlError::Io`] if the file cannot be written, [`RlError::Encode`] if encoding fails (see
+/// [`to_bytes`]).
 pub fn save(learner: &Learner, path: impl AsRef<Path>) -> Result<()> {
     checked::write_atomic(path.as_ref(), &to_bytes(learner)?)
 }
@@ -80,8 +81,14 @@ pub fn load_expecting(path: impl AsRef<Path>, states: usize, actions: usize) -> 
 /// The file image of `learner` (header and payload), as [`save`] writes it.
 ///
 /// # Errors
-/// [`RlError::Encode`].
+/// [`RlError::Encode`], also when the learner's statistics have overflowed (TD errors or returns
+/// near f64::MAX): [`from_bytes`] refuses non-finite statistics, so such a file could not be read back.
 pub fn to_bytes(learner: &Learner) -> Result<Vec<u8>> {
+    if !learner.stats.is_finite() {
+        return Err(RlError::Encode(
+            "non-finite learner statistics (overflowing TD errors or returns)".into(),
+        ));
+    }
     let snapshot = Snapshot {
         config: learner.config,
         q: learner.q.clone(),

@@ -32,8 +32,8 @@ impl PairedGain {
     /// The paired gain of `candidate` over `reference`, scenario by scenario.
     ///
     /// # Errors
-    /// [`RlError::InvalidParameter`] for no scenarios, scores of different lengths, or a non-finite
-    /// score.
+    /// [`RlError::InvalidParameter`] for no scenarios, scores of different lengths, a non-finite
+    /// score, or scores so large that their differences or the standard error overflow.
     pub fn new(reference: &[f64], candidate: &[f64]) -> Result<Self> {
         check_scores(reference, candidate.len())?;
         check_scores(candidate, reference.len())?;
@@ -46,6 +46,17 @@ impl PairedGain {
         } else {
             0.0
         };
+        // Finite scores near f64::MAX can still give an infinite (or NaN) mean or spread, which would
+        // silently decide `exceeds`.
+        for value in [mean, standard_error] {
+            if !value.is_finite() {
+                return Err(RlError::InvalidParameter {
+                    name: "paired gain",
+                    value,
+                    reason: "scores too large: their paired differences overflow",
+                });
+            }
+        }
         Ok(Self {
             mean,
             standard_error,
@@ -75,7 +86,7 @@ pub struct PairedSelection {
 ///
 /// # Errors
 /// [`RlError::InvalidParameter`] for a negative or non-finite `z`, no scenarios, slices of different
-/// lengths, or a non-finite score.
+/// lengths, a non-finite score, or overflowing paired differences ([`PairedGain::new`]).
 pub fn select_paired(reference: &[f64], candidates: &[&[f64]], z: f64) -> Result<PairedSelection> {
     if !(z.is_finite() && z >= 0.0) {
         return Err(RlError::InvalidParameter {

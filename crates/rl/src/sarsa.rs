@@ -1,5 +1,6 @@
 //! On-policy one-step rules: SARSA(0) and expected SARSA.
 
+use crate::activation::WEIGHT_SUM_TOLERANCE;
 use crate::error::{Result, RlError};
 use crate::q_learning::{check_transition, checked_delta, update_entry};
 use crate::q_table::QTable;
@@ -49,7 +50,8 @@ pub fn sarsa_update(
 ///
 /// # Errors
 /// As [`sarsa_td_error`], plus [`RlError::ActionMismatch`] if the policy has the wrong length and
-/// [`RlError::InvalidParameter`] if a probability is negative or not finite.
+/// [`RlError::InvalidParameter`] if a probability is outside `[0, 1]` or not finite, or the
+/// probabilities do not sum to 1 (within [`WEIGHT_SUM_TOLERANCE`] per action).
 pub fn expected_sarsa_td_error(
     q: &QTable,
     state: usize,
@@ -71,6 +73,15 @@ pub fn expected_sarsa_td_error(
             }
             for &p in policy {
                 crate::error::check_range("probability", p, 0.0, 1.0, "must be in [0, 1]")?;
+            }
+            // A policy that is not a distribution would give a plausible but wrong expectation.
+            let total: f64 = policy.iter().sum();
+            if (total - 1.0).abs() > WEIGHT_SUM_TOLERANCE * policy.len() as f64 {
+                return Err(RlError::InvalidParameter {
+                    name: "policy",
+                    value: total,
+                    reason: "probabilities must sum to 1",
+                });
             }
             row.iter().zip(policy).map(|(v, p)| v * p).sum()
         }

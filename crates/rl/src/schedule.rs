@@ -195,7 +195,7 @@ impl Schedule {
     }
 
     /// Checks the parameters: all finite, `decay` in `(0, 1]`, `slope`, `exponent`, `rate` `>= 0`,
-    /// `duration > 0`, `floor <= initial`.
+    /// `duration > 0`, `floor <= initial`, `target - initial` finite.
     ///
     /// # Errors
     /// [`RlError::InvalidParameter`](crate::RlError::InvalidParameter) naming the first bad parameter.
@@ -245,6 +245,7 @@ impl Schedule {
             } => {
                 any("initial", initial)?;
                 any("target", target)?;
+                span(initial, target)?;
                 check_range(
                     "duration",
                     duration,
@@ -261,6 +262,7 @@ impl Schedule {
             } => {
                 any("initial", initial)?;
                 any("target", target)?;
+                span(initial, target)?;
                 non_negative("rate", rate)
             }
         }
@@ -281,6 +283,20 @@ impl Schedule {
         let (low, high) = self.bounds();
         crate::error::check_range(name, low, min, max, reason)?;
         crate::error::check_range(name, high, min, max, reason)
+    }
+}
+
+/// `target - initial` enters the ramp and the approach: ends of opposite signs near f64::MAX would
+/// make it infinite, and the value `inf * 0 = NaN` at the ends of the schedule.
+fn span(initial: f64, target: f64) -> Result<()> {
+    if (target - initial).is_finite() {
+        Ok(())
+    } else {
+        Err(crate::RlError::InvalidParameter {
+            name: "target",
+            value: target,
+            reason: "target - initial must be finite",
+        })
     }
 }
 

@@ -76,14 +76,14 @@ pub fn select_boltzmann<R: Rng + ?Sized>(
         let weights = &mut weights[..values.len()];
         let mut sum = 0.0;
         for (w, &v) in weights.iter_mut().zip(values) {
-            *w = ((v - max) / temperature).exp();
+            *w = boltzmann_weight(v, max, temperature);
             sum += *w;
         }
         Ok(pick_from_weights(weights, sum, rng))
     } else {
         let weights: Vec<f64> = values
             .iter()
-            .map(|&v| ((v - max) / temperature).exp())
+            .map(|&v| boltzmann_weight(v, max, temperature))
             .collect();
         let sum = weights.iter().sum();
         Ok(pick_from_weights(&weights, sum, rng))
@@ -102,7 +102,7 @@ pub fn boltzmann_probabilities(values: &[f64], temperature: f64, out: &mut [f64]
     check_out_len(values, out)?;
     let mut sum = 0.0;
     for (p, &v) in out.iter_mut().zip(values) {
-        *p = ((v - max) / temperature).exp();
+        *p = boltzmann_weight(v, max, temperature);
         sum += *p;
     }
     // sum >= 1: the maximal entry contributes exp(0) = 1.
@@ -137,6 +137,19 @@ pub fn greedy_probabilities(values: &[f64], out: &mut [f64]) -> Result<()> {
     out.fill(0.0);
     out[greedy_index(values)] = 1.0;
     Ok(())
+}
+
+/// `exp((v - max) / temperature)`, the unnormalised Boltzmann weight of `v` (`<= max`, both finite).
+#[inline]
+fn boltzmann_weight(v: f64, max: f64, temperature: f64) -> f64 {
+    let gap = v - max;
+    if gap.is_finite() {
+        (gap / temperature).exp()
+    } else {
+        // The gap of values of opposite signs near f64::MAX overflows to -inf, and -inf / inf would be
+        // NaN; dividing first keeps both terms finite (and gives 0 - 0 at an infinite temperature).
+        (v / temperature - max / temperature).exp()
+    }
 }
 
 fn pick_from_weights<R: Rng + ?Sized>(weights: &[f64], sum: f64, rng: &mut R) -> usize {

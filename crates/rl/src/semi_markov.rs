@@ -12,11 +12,41 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, RlError, check_range};
 
 /// The discounted reward of one held decision, accumulated step by step.
+///
+/// Deserialisation rejects a non-finite sum or a discount outside `[0, 1]` with [`RlError::Corrupt`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "HoldReturnData")]
 pub struct HoldReturn {
     sum: f64,
     discount: f64,
     steps: u32,
+}
+
+/// The serialised form of a [`HoldReturn`], validated on the way back in.
+#[derive(Deserialize)]
+struct HoldReturnData {
+    sum: f64,
+    discount: f64,
+    steps: u32,
+}
+
+impl TryFrom<HoldReturnData> for HoldReturn {
+    type Error = RlError;
+
+    fn try_from(data: HoldReturnData) -> Result<Self> {
+        // `push` keeps the sum finite and the discount a product of gammas in [0, 1].
+        if !data.sum.is_finite() || !(0.0..=1.0).contains(&data.discount) {
+            return Err(RlError::Corrupt(format!(
+                "hold return with sum {} and discount {}",
+                data.sum, data.discount
+            )));
+        }
+        Ok(Self {
+            sum: data.sum,
+            discount: data.discount,
+            steps: data.steps,
+        })
+    }
 }
 
 impl Default for HoldReturn {

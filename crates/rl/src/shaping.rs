@@ -14,7 +14,8 @@ use crate::error::{Result, check_range};
 /// terminal.
 ///
 /// # Errors
-/// [`crate::RlError::InvalidParameter`] for a non-finite potential or gamma outside `[0, 1]`.
+/// [`crate::RlError::InvalidParameter`] for a non-finite potential, gamma outside `[0, 1]`, or
+/// potentials so large that the shaping reward overflows.
 pub fn potential_shaping(
     gamma: f64,
     potential: f64,
@@ -35,5 +36,14 @@ pub fn potential_shaping(
     } else {
         next_potential
     };
-    Ok(gamma * next - potential)
+    let shaping = gamma * next - potential;
+    // Finite potentials of opposite signs near f64::MAX give an infinite reward the learner refuses.
+    if !shaping.is_finite() {
+        return Err(crate::RlError::InvalidParameter {
+            name: "potential",
+            value: potential,
+            reason: "gamma * next_potential - potential must be finite",
+        });
+    }
+    Ok(shaping)
 }

@@ -60,7 +60,7 @@ impl TdErrorStats {
         self.last
     }
 
-    /// `true` if every accumulator is finite (always, unless read back from a damaged file).
+    /// `true` if every accumulator is finite (false only after TD errors near f64::MAX).
     pub(crate) fn is_finite(&self) -> bool {
         [self.mean, self.m2, self.mean_abs, self.max_abs, self.last]
             .iter()
@@ -93,7 +93,7 @@ pub struct LearnerStats {
 }
 
 impl LearnerStats {
-    /// `true` if every accumulator is finite (always, unless read back from a damaged file).
+    /// `true` if every accumulator is finite (false only after rewards or TD errors near f64::MAX).
     pub(crate) fn is_finite(&self) -> bool {
         self.episode_return.is_finite()
             && self.last_episode_return.is_finite()

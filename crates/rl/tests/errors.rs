@@ -3,9 +3,10 @@
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use rl::{
-    Action, Activation, Algorithm, Clock, Exploration, Learner, LearnerConfig, QTable, RlError,
-    Schedule, Transition, VTable, boltzmann_probabilities, q_learning_update, select_boltzmann,
-    select_epsilon_greedy, td0_update,
+    Action, Activation, Algorithm, Clock, Exploration, HoldReturn, Learner, LearnerConfig,
+    NStepBuffer, PairedGain, QTable, RlError, Schedule, Transition, VTable,
+    boltzmann_probabilities, expected_sarsa_td_error, potential_shaping, q_learning_update,
+    select_boltzmann, select_epsilon_greedy, select_paired, td0_update,
 };
 
 fn small(algorithm: Algorithm) -> LearnerConfig {
@@ -429,4 +430,192 @@ fn exploration_parameter_follows_state_visits_over_both_double_q_tables() {
         assert_eq!(learner.exploration_now(1).unwrap(), Some(1.0));
         assert!(learner.exploration_now(4).is_err());
     }
+}
+
+#[test]
+fn boltzmann_stays_finite_when_the_value_gap_overflows() {
+    // Values of opposite signs near f64::MAX: their gap is -inf, and -inf / inf was NaN.
+    let values = [f64::MAX, -f64::MAX];
+    let mut out = [0.0; 2];
+    boltzmann_probabilities(&values, f64::INFINITY, &mut out).unwrap();
+    assert_eq!(out, [0.5, 0.5]);
+    // A finite temperature: exp(-2) against exp(0), not the 0 of an overflowed gap.
+    let values = [1e308, 0.0, -1e308];
+    let mut out = [0.0; 3];
+    boltzmann_probabilities(&values, 1e308, &mut out).unwrap();
+    let expected = [1.0, (-1.0f64).exp(), (-2.0f64).exp()];
+    let sum: f64 = expected.iter().sum();
+    for (p, e) in out.iter().zip(expected) {
+        assert!((p - e / sum).abs() < 1e-12, "{out:?}");
+    }
+    // Infinite temperature is uniform: every action gets drawn.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+    let mut seen = [false; 3];
+    for _ in 0..200 {
+        seen[select_boltzmann(&[-1e308, 1e308, -1e308], f64::INFINITY, &mut rng).unwrap()] = true;
+    }
+    assert_eq!(seen, [true; 3]);
+}
+
+#[test]
+fn schedules_whose_span_overflows_are_rejected() {
+    for schedule in [
+        Schedule::LinearRamp {
+            initial: -1e308,
+            target: 1e308,
+            duration: 1.0,
+            clock: Clock::Episode,
+        },
+        Schedule::ExponentialApproach {
+            initial: 1e308,
+            target: -1e308,
+            rate: 1.0,
+            clock: Clock::Episode,
+        },
+    ] {
+        assert!(
+            matches!(
+                schedule.validate(),
+                Err(RlError::InvalidParameter { name: "target", .. })
+            ),
+            "{schedule:?}"
+        );
+    }
+}
+
+#[test]
+fn huge_action_counts_and_n_step_lengths_are_errors_not_aborts() {
+    let x = Activation::crisp(0);
+    for actions in [0, usize::MAX, 1 << 50] {
+        assert!(matches!(
+            Action::Local(vec![0]).action_weights(&x, actions),
+            Err(RlError::InvalidShape { .. })
+        ));
+        assert!(matches!(
+            Action::Local(vec![0]).dominant(&x, actions),
+            Err(RlError::InvalidShape { .. })
+        ));
+    }
+    // A whole-episode buffer is legitimate; it only must not reserve n slots up front.
+    for n in [usize::MAX, 1 << 40] {
+        let mut buffer = NStepBuffer::new(n).unwrap();
+        assert_eq!(buffer.n(), n);
+        let emitted = buffer.push(x.clone(), Action::Crisp(0), 1.0, 1, &x, 0.5);
+        assert_eq!(emitted.unwrap(), None);
+        assert_eq!(buffer.flush(&x, true, 0.5).unwrap().len(), 1);
+    }
+}
+
+#[test]
+fn overflowing_returns_and_gains_are_errors() {
+    let x = Activation::crisp(0);
+    let mut buffer = NStepBuffer::new(2).unwrap();
+    buffer
+        .push(x.clone(), Action::Crisp(0), 1e308, 1, &x, 1.0)
+        .unwrap();
+    assert!(matches!(
+        buffer.push(x.clone(), Action::Crisp(0), 1e308, 1, &x, 1.0),
+        Err(RlError::NonFiniteUpdate { .. })
+    ));
+    assert_eq!(buffer.len(), 1, "a refused decision is not kept");
+    // Only the shorter return of the second decision overflows; flush refuses all and keeps all.
+    let mut buffer = NStepBuffer::new(4).unwrap();
+    for reward in [-1e308, 1e308, 1e308] {
+        buffer
+            .push(x.clone(), Action::Crisp(0), reward, 1, &x, 1.0)
+            .unwrap();
+    }
+    assert!(matches!(
+        buffer.flush(&x, true, 1.0),
+        Err(RlError::NonFiniteUpdate { .. })
+    ));
+    assert_eq!(buffer.len(), 3);
+
+    assert!(matches!(
+        potential_shaping(1.0, -1e308, 1e308, false),
+        Err(RlError::InvalidParameter {
+            name: "potential",
+            ..
+        })
+    ));
+    for (reference, candidate) in [
+        (vec![-1e308], vec![1e308]),
+        (vec![0.0, 0.0], vec![1e308, -1e308]),
+        (vec![0.0; 3], vec![1e308; 3]),
+    ] {
+        assert!(matches!(
+            PairedGain::new(&reference, &candidate),
+            Err(RlError::InvalidParameter {
+                name: "paired gain",
+                ..
+            })
+        ));
+        assert!(select_paired(&reference, &[&candidate], 1.0).is_err());
+    }
+}
+
+#[test]
+fn expected_sarsa_needs_a_distribution() {
+    let q = QTable::new(2, 2).unwrap();
+    for policy in [[1.0, 1.0], [0.3, 0.3], [0.0, 0.0]] {
+        assert!(matches!(
+            expected_sarsa_td_error(&q, 0, 0, 1.0, Some((1, &policy)), 0.5),
+            Err(RlError::InvalidParameter { name: "policy", .. })
+        ));
+    }
+    assert!(expected_sarsa_td_error(&q, 0, 0, 1.0, Some((1, &[0.25, 0.75])), 0.5).is_ok());
+}
+
+#[test]
+fn deserialised_buffers_are_validated() {
+    let decode = |bytes: &[u8]| -> Result<NStepBuffer, String> {
+        bincode::serde::decode_from_slice(bytes, bincode::config::standard())
+            .map(|(b, _)| b)
+            .map_err(|e| e.to_string())
+    };
+    let x = Activation::crisp(0);
+    let mut buffer = NStepBuffer::new(3).unwrap();
+    buffer
+        .push(x.clone(), Action::Crisp(0), 0.5, 1, &x, 0.9)
+        .unwrap();
+    let bytes = bincode::serde::encode_to_vec(&buffer, bincode::config::standard()).unwrap();
+    assert_eq!(decode(&bytes).unwrap(), buffer);
+    // n is the first varint: 0 (no return at all) and 1 (fewer waiting decisions than n) are corrupt.
+    for n in [0u8, 1] {
+        let mut bad = bytes.clone();
+        bad[0] = n;
+        assert!(decode(&bad).unwrap_err().contains("corrupt"), "n = {n}");
+    }
+
+    let hold = |sum: f64, discount: f64| {
+        let bytes =
+            bincode::serde::encode_to_vec((sum, discount, 1u32), bincode::config::standard())
+                .unwrap();
+        bincode::serde::decode_from_slice::<HoldReturn, _>(&bytes, bincode::config::standard())
+            .map(|(h, _)| h)
+    };
+    assert!(hold(0.5, 0.9).is_ok());
+    for (sum, discount) in [
+        (f64::NAN, 0.9),
+        (f64::INFINITY, 0.9),
+        (0.5, 1.5),
+        (0.5, f64::NAN),
+    ] {
+        assert!(hold(sum, discount).is_err(), "{sum} {discount}");
+    }
+}
+
+#[test]
+fn a_learner_whose_statistics_overflowed_is_not_saved_unreadable() {
+    let mut learner = Learner::new(small(Algorithm::QLearning)).unwrap();
+    let x = Activation::crisp(0);
+    for _ in 0..3 {
+        let t = Transition::new(x.clone(), Action::Crisp(0), 1e200, x.clone(), true);
+        learner.learn(&t).unwrap();
+    }
+    assert!(learner.stats().td_error.variance().is_infinite());
+    assert!(matches!(
+        rl::persist::to_bytes(&learner),
+        Err(RlError::Encode(_))
+    ));
 }
