@@ -13,7 +13,7 @@ use strategies::game::BLOCKER;
 use strategies::{BlockerBrain, Match, MatchStep};
 
 use crate::error::{to_py, value_error};
-use crate::game::{blocker_kind, game_config, heading_config};
+use crate::game::{blocker_kind, check_policy_use, game_config, heading_config};
 use crate::policy::LearnedPolicy;
 
 /// Control kind codes shared with the Python side.
@@ -63,28 +63,30 @@ pub fn control(kind: u8, a: i64, b: i64, value: f64) -> PyResult<Control> {
     }
 }
 
-/// A brain for the blocker's hand-coded strategy: a Rust baseline or a learned policy.
+/// A brain for the blocker's hand-coded strategy: a Rust baseline or a learned policy (`blocker`
+/// `learned`, which needs `policy`; a policy with any other blocker raises).
 pub fn strategy_brain(
     blocker: &str,
     policy: Option<&LearnedPolicy>,
 ) -> PyResult<Box<dyn BlockerBrain + Send>> {
-    if let Some(p) = policy {
-        return Ok(Box::new(p.brain().map_err(to_py)?));
-    }
     use strategies::blocker::{
         BlockerKind, IdleBlocker, InterceptorBlocker, InterceptorConfig, RandomBlocker,
     };
-    Ok(match blocker_kind(blocker)? {
-        BlockerKind::None => Box::new(IdleBlocker),
-        BlockerKind::Random => {
+    let kind = blocker_kind(blocker)?;
+    check_policy_use(kind, policy.is_some())?;
+    Ok(match (kind, policy) {
+        (BlockerKind::Learned, Some(p)) => Box::new(p.brain().map_err(to_py)?),
+        (BlockerKind::None, _) => Box::new(IdleBlocker),
+        (BlockerKind::Random, _) => {
             Box::new(RandomBlocker::new(HeadingActionConfig::default()).map_err(to_py)?)
         }
-        BlockerKind::HandCoded => {
+        (BlockerKind::HandCoded, _) => {
             Box::new(InterceptorBlocker::new(InterceptorConfig::default()).map_err(to_py)?)
         }
-        kind @ (BlockerKind::Learned | BlockerKind::Forward | BlockerKind::Shuffled) => {
+        (kind, _) => {
             return Err(value_error(format!(
-                "blocker `{kind}` needs a policy (fishpolo.load_policy)"
+                "blocker `{kind}` is a control of fishpolo.run_trial and fishpolo.evaluate; \
+                 the environments play a policy as `learned`"
             )));
         }
     })

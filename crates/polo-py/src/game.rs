@@ -90,6 +90,29 @@ pub fn blocker_kind(name: &str) -> PyResult<BlockerKind> {
     name.parse().map_err(to_py)
 }
 
+/// Checks that a policy is given exactly when the blocker `kind` plays one (`learned`, `forward`,
+/// `shuffled`): a policy next to a baseline would be ignored without a word.
+pub fn check_policy_use(kind: BlockerKind, has_policy: bool) -> PyResult<()> {
+    let plays_policy = matches!(
+        kind,
+        BlockerKind::Learned | BlockerKind::Forward | BlockerKind::Shuffled
+    );
+    match (plays_policy, has_policy) {
+        (true, false) => Err(value_error(format!(
+            "blocker `{kind}` needs a policy (fishpolo.load_policy)"
+        ))),
+        (false, true) => Err(value_error(format!(
+            "blocker `{kind}` plays no policy: give the policy with blocker=\"learned\""
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// The cores this process may use.
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// Plays one trial of the Rust game (`strategies::run_trial`) and returns a dict: `steps`, `goal`,
 /// `rewards` (numpy float64, one per step), `total_reward` and `observed` (numpy float64 of shape
 /// (steps, 3, 3): each step's observed x, y (m) and heading (rad) of the three fish in the world frame,
@@ -116,6 +139,11 @@ pub fn run_trial<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = game_config(max_steps, noise, defender, reward.as_ref())?;
     let heading = heading_config(heading_reference)?;
+    if policy.is_some() && (actions.is_some() || changes.is_some()) {
+        return Err(value_error(
+            "a scripted blocker (actions or changes) plays no policy: give one or the other",
+        ));
+    }
     let scripted = match (actions, changes) {
         (Some(_), Some(_)) => return Err(value_error("give either actions or changes, not both")),
         (Some(a), None) => {
@@ -138,6 +166,7 @@ pub fn run_trial<'py>(
         }
         None => {
             let kind = blocker_kind(blocker)?;
+            check_policy_use(kind, policy.is_some())?;
             let policy = policy.as_ref().map(|p| p.policy().clone());
             let mut brain = make_brain(kind, policy.as_ref()).map_err(to_py)?;
             let (report, rewards) = metered_trial(&cfg, brain.as_mut(), seed).map_err(to_py)?;
@@ -166,7 +195,8 @@ pub fn run_trial<'py>(
 /// The offence's win rate with a Rust blocker over `trials` seeds from `first_seed` (the held-out seeds
 /// from 1 000 000 by default), by `strategies::evaluation::play`: a dict with `blocker`, `trials`,
 /// `wins`, `win_rate`, `ci95` (Wilson), `mean_steps_to_goal`, `mean_total_reward`, and per trial
-/// `seeds` (uint64) and `goals` (bool: the offence scored), for paired comparisons.
+/// `seeds` (uint64) and `goals` (bool: the offence scored), for paired comparisons. `threads`: 0 for
+/// every core, and at most the cores are used. A policy goes with `learned` (`forward`, `shuffled`).
 #[pyfunction]
 #[pyo3(signature = (blocker, trials, first_seed = strategies::evaluation::HELD_OUT_SEED_BASE,
     policy = None, max_steps = 3000, noise = true, threads = 0))]
@@ -183,14 +213,17 @@ pub fn evaluate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = game_config(max_steps, noise, true, None)?;
     let kind = blocker_kind(blocker)?;
+    check_policy_use(kind, policy.is_some())?;
     let policy = policy.as_ref().map(|p| p.policy().clone());
     let end = first_seed
         .checked_add(trials)
         .ok_or_else(|| value_error("first_seed + trials overflows"))?;
+    // Every core for 0, and never more threads than cores: the results do not depend on the thread
+    // count, and the threads the system refused to start would abort the evaluation.
     let threads = if threads == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
+        cores()
     } else {
-        threads
+        threads.min(cores())
     };
     let results = py
         .detach(|| {

@@ -119,10 +119,12 @@ impl LearnedPolicy {
 }
 
 /// Reads a policy file written by `cargo xtask train` (`runs/<name>/policy.bin`). Missing files
-/// raise `OSError`; truncated, corrupt or wrong-version files `ValueError`.
+/// raise `OSError`; truncated, corrupt or wrong-version files `ValueError`, and so does a policy
+/// learned for another tank or gate than the game of the Python environments (the default one): it
+/// would steer against the wrong goal.
 #[pyfunction]
 pub fn load_policy(path: PathBuf) -> PyResult<LearnedPolicy> {
-    let policy = Policy::load(&path).map_err(to_py)?;
+    let policy = Policy::load_for(&path, &GameConfig::default()).map_err(to_py)?;
     let brain = ControllerBlocker::new(&policy).map_err(to_py)?;
     Ok(LearnedPolicy {
         policy,

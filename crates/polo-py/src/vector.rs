@@ -12,7 +12,7 @@ use strategies::{Match, StrategyError};
 
 use crate::core::{COMMAND, DISCRETE, DISCRETE_PUSH, HEADING, control};
 use crate::error::{to_py, value_error};
-use crate::game::{game_config, heading_config};
+use crate::game::{cores, game_config, heading_config};
 
 /// Most worlds one vector environment holds. Each world takes about 10 KB, so the cap is about
 /// 0.7 GB: far more than two cores can step at a useful rate, and a mistyped count fails with a
@@ -95,11 +95,7 @@ impl VectorCore {
             // Clones share the calibrated model (the blocker is always driven by the actions).
             games.push(first.clone());
         }
-        let threads = if threads == 0 {
-            std::thread::available_parallelism().map_or(1, |n| n.get())
-        } else {
-            threads
-        };
+        let threads = if threads == 0 { cores() } else { threads };
         let mut core = Self {
             games,
             base_seed: 0,
@@ -112,7 +108,14 @@ impl VectorCore {
     }
 
     /// Resets world i to the trial of seed `seed + i`; returns the observations, shape (N, OBSERVATION_LEN).
+    /// The seeds must not pass 2**64 - 1 (later trials' seeds wrap modulo 2**64).
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let last = self.games.len().saturating_sub(1) as u64;
+        if seed.checked_add(last).is_none() {
+            return Err(value_error(format!(
+                "seed {seed} + {last} (the last world's) passes 2**64 - 1"
+            )));
+        }
         self.base_seed = seed;
         self.episodes.fill(0);
         let mut obs = vec![0.0; self.games.len() * OBSERVATION_LEN];
@@ -185,7 +188,7 @@ impl VectorCore {
         self.games.len()
     }
 
-    /// Threads a step may use.
+    /// Threads a step may use (fewer when the system refuses to start some).
     #[getter]
     fn threads(&self) -> usize {
         self.threads
@@ -429,7 +432,11 @@ fn step_all(
         failed
     };
     let failed = std::thread::scope(|scope| {
-        let spawned: Vec<_> = (1..plan.threads).map(|_| scope.spawn(work)).collect();
+        // A thread the system refuses (too many threads, no memory for a stack) is one fewer worker:
+        // the others empty the queue.
+        let spawned: Vec<_> = (1..plan.threads)
+            .map_while(|_| std::thread::Builder::new().spawn_scoped(scope, work).ok())
+            .collect();
         let mut failed = work();
         for handle in spawned {
             let joined = handle.join().unwrap_or_else(|_| {

@@ -181,6 +181,18 @@ def test_the_push_action_pushes_and_the_heading_actions_are_the_discrete_ones():
         ("command", np.array([-1, 7])),
         ("command", np.array([3.0, 7.0])),
         ("command", np.array([3, 7, 1])),
+        # Beyond the native int64 range: ValueError like any out-of-range action, not OverflowError.
+        ("discrete", 2**70),
+        ("discrete", np.uint64(2**64 - 1)),
+        ("discrete", np.array([[2]])),  # a discrete action is a scalar or shape (1,)
+        ("command", np.array([2**64 - 1, 7], dtype=np.uint64)),
+        # A heading change is a real number, not a string, a boolean or a complex number (whose
+        # imaginary part numpy would drop).
+        ("continuous", "0.5"),
+        ("continuous", True),
+        ("continuous", np.array([0.5 + 0.5j])),
+        ("continuous", np.array([0.5], dtype=object)),
+        ("continuous", None),
     ],
 )
 def test_bad_actions_raise_value_error_and_change_nothing(action_type, bad):
@@ -216,6 +228,36 @@ def test_bad_settings_raise():
     for bad in (float("nan"), float("inf"), 10.0):
         with pytest.raises(ValueError):
             fishpolo.run_trial(1, changes=[0.0, bad], max_steps=SHORT)
+
+
+def test_integer_settings_seeds_and_reward_values_are_checked():
+    # Out of range, booleans and floats raise ValueError naming the setting (no OverflowError, no
+    # silent True == 1).
+    for bad in (-1, 0, 2**32, True, 2.5, None):
+        with pytest.raises(ValueError, match="max_steps"):
+            fishpolo.BlockerEnv(max_steps=bad)
+    for bad in (-1, 0, 2**32, True, 1.5):
+        with pytest.raises(ValueError, match="action_repeat"):
+            fishpolo.BlockerEnv(action_repeat=bad)
+    with pytest.raises(ValueError, match="goal"):
+        fishpolo.BlockerEnv(reward={"goal": True})
+    env = fishpolo.BlockerEnv(max_steps=SHORT)
+    for bad in (-1, 2**64, True, 1.5, "3"):
+        with pytest.raises(ValueError, match="seed"):
+            env.reset(seed=bad)
+    # numpy integers and the whole u64 range are seeds.
+    assert env.reset(seed=np.int64(3))[0].tobytes() == env.reset(seed=3)[0].tobytes()
+    assert env.reset(seed=2**64 - 1)[1]["seed"] == 2**64 - 1
+
+
+def test_render_before_reset_needs_reset():
+    # Before the first reset there is no trial to draw (the native game sits on a trial never asked for).
+    for mode in ("rgb_array", "html"):
+        env = fishpolo.BlockerEnv(render_mode=mode, width=32, height=32)
+        with pytest.raises(ResetNeeded):
+            env.render()
+        env.reset(seed=0)
+        assert env.render() is not None
 
 
 def test_reward_overrides_change_the_reward():

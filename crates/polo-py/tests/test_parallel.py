@@ -1,5 +1,6 @@
 """The PettingZoo parallel environment."""
 
+import pathlib
 import warnings
 
 import numpy as np
@@ -7,6 +8,8 @@ import pytest
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
 import fishpolo
+
+SHIPPED = pathlib.Path(__file__).resolve().parents[2] / "strategies" / "policies" / "default-blocker.bin"
 
 
 def test_parallel_api_all_command_agents():
@@ -132,3 +135,57 @@ def test_bad_parallel_actions():
         fishpolo.parallel_env(agents=["goalie"])
     with pytest.raises(ValueError):
         fishpolo.parallel_env(action_types={"blocker": "joystick"})
+
+
+def test_parallel_actions_must_be_a_dict_and_role_actions_in_range():
+    env = fishpolo.parallel_env(action_types={"attacker": "role"}, max_steps=50)
+    env.reset(seed=0)
+    for bad in ([np.array([8, 7])] * 3, None, "attacker"):
+        with pytest.raises(ValueError, match="dict"):
+            env.step(bad)
+    with pytest.raises(ValueError):  # used to be OverflowError
+        env.step({"attacker": 2**70, "blocker": np.array([8, 7]), "defender": np.array([8, 7])})
+    env.step({"attacker": 1, "blocker": np.array([8, 7]), "defender": np.array([8, 7])})
+
+
+def test_parallel_settings_seeds_and_spaces_are_checked():
+    for bad in (-1, 0, True, 2.5):
+        with pytest.raises(ValueError, match="max_steps"):
+            fishpolo.parallel_env(max_steps=bad)
+    for team_reward in ((True, 1.0), (1.0,), ("a", "b")):
+        with pytest.raises(ValueError, match="team_reward"):
+            fishpolo.parallel_env(team_reward=team_reward)
+    with pytest.raises(ValueError, match="goal"):
+        fishpolo.parallel_env(reward={"goal": True})
+    env = fishpolo.parallel_env(max_steps=50)
+    # Seeds are integers in [0, 2**64 - 1]; 1.5 and "3" used to play trials 1 and 3.
+    for bad in (-1, 2**64, 1.5, "3", True, np.float64(3.0)):
+        with pytest.raises(ValueError, match="seed"):
+            env.reset(seed=bad)
+    assert env.reset(seed=np.int64(3))[1]["attacker"]["seed"] == 3
+    with pytest.raises(KeyError):
+        env.observation_space("ghost")
+    with pytest.raises(KeyError):
+        env.action_space("ghost")
+
+
+def test_parallel_render_and_state_need_a_reset():
+    env = fishpolo.parallel_env(render_mode="rgb_array", width=32, height=32, max_steps=20)
+    with pytest.raises(RuntimeError, match="reset"):
+        env.render()
+    with pytest.raises(RuntimeError, match="reset"):
+        env.state()
+    env.reset(seed=1)
+    assert env.render().shape == (32, 32, 3) and env.state().shape == (fishpolo.OBSERVATION_LEN,)
+
+
+def test_parallel_policy_must_be_a_learned_blocker_of_the_learned_blocker():
+    with pytest.raises(TypeError, match="LearnedBlocker"):
+        fishpolo.parallel_env(agents=["attacker"], policy="runs/x/policy.bin")
+    policy = fishpolo.load_policy(SHIPPED)
+    # A policy next to another blocker used to win silently over it.
+    for blocker in ("none", "random", "handcoded"):
+        with pytest.raises(ValueError, match="no policy"):
+            fishpolo.parallel_env(agents=["attacker"], policy=policy, blocker=blocker)
+    fishpolo.parallel_env(agents=["attacker"], policy=policy, blocker="learned")
+    fishpolo.parallel_env(agents=["attacker"], policy=policy)

@@ -1,9 +1,11 @@
 """The learned fuzzy blocker from Python, and the Rust evaluation."""
 
 import pathlib
+import struct
 
 import numpy as np
 import pytest
+from gymnasium.error import ClosedEnvironmentError, ResetNeeded
 
 import fishpolo
 
@@ -151,3 +153,119 @@ def test_bad_agent_evaluations_raise():
         fishpolo.evaluate_agent(lambda obs: 7, trials=1, max_steps=10)
     with pytest.raises(ValueError):
         fishpolo._core.wilson_interval(5, 4)
+
+
+def fnv1a64(data):
+    """The checksum of the checked-file header (rl::checked)."""
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def forged_policy(path, old, new):
+    """The shipped policy with the payload bytes `old` (once) replaced by `new`, re-checksummed."""
+    data = SHIPPED_POLICY.read_bytes()
+    header, payload = data[:28], data[28:]
+    assert payload.count(old) == 1
+    payload = payload.replace(old, new)
+    path.write_bytes(header[:20] + struct.pack("<Q", fnv1a64(payload)) + payload)
+    return path
+
+
+def test_a_policy_learned_for_another_gate_is_refused(tmp_path):
+    # The default tank's gate mouth is at (1.5, 0) m; a policy whose gate is mirrored would steer the
+    # blocker against the wrong goal, and used to load without a word.
+    gate = struct.pack("<dd", 1.5, 0.0)
+    same = forged_policy(tmp_path / "same.bin", gate, gate)
+    assert fishpolo.load_policy(same).rules == fishpolo.load_policy(SHIPPED_POLICY).rules
+    mirrored = forged_policy(tmp_path / "mirrored.bin", gate, struct.pack("<dd", -1.5, 0.0))
+    with pytest.raises(ValueError, match="gate"):
+        fishpolo.load_policy(mirrored)
+
+
+def test_policy_paths_must_be_paths(tmp_path, monkeypatch):
+    with pytest.raises(TypeError):
+        fishpolo.load_policy(None)  # used to look for a file named "None"
+    with pytest.raises(TypeError):
+        fishpolo.load_policy(123)
+    assert fishpolo.load_policy(bytes(SHIPPED_POLICY)).rules > 0  # used to read the path "b'...'"
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(TypeError):
+        fishpolo.train_policy(None, trials=1, max_steps=10)  # used to train and write ./None
+    assert not (tmp_path / "None").exists()
+    # Where the policy cannot be written is found before training (it used to be a plain OSError after).
+    with pytest.raises(IsADirectoryError):
+        fishpolo.train_policy(tmp_path, trials=2, max_steps=50)
+    with pytest.raises(FileNotFoundError):
+        fishpolo.train_policy(tmp_path / "no" / "such" / "policy.bin", trials=2, max_steps=50)
+    for kwargs in ({"trials": 1.5}, {"trials": True}, {"trials": 1, "seed": -1}, {"trials": 1, "seed": 1.5},
+                   {"trials": 1, "max_steps": 0}, {"trials": 1, "max_steps": 2**32}):
+        with pytest.raises(ValueError):
+            fishpolo.train_policy(tmp_path / "p.bin", **kwargs)
+
+
+def test_a_policy_is_played_by_the_learned_blocker_only():
+    policy = fishpolo.load_policy(SHIPPED_POLICY)
+    learned = fishpolo.run_trial(2_000_000, blocker="learned", policy=policy, max_steps=300)
+    # A policy alone means the learned blocker (it used to play the hand-coded one, ignoring it).
+    assert fishpolo.run_trial(2_000_000, policy=policy, max_steps=300)["rewards"].tobytes() == \
+        learned["rewards"].tobytes()
+    for blocker in ("handcoded", "none", "random"):
+        with pytest.raises(ValueError, match="no policy"):
+            fishpolo.run_trial(1, blocker=blocker, policy=policy, max_steps=10)
+        with pytest.raises(ValueError, match="no policy"):
+            fishpolo.evaluate(blocker, 2, policy=policy, max_steps=10)
+    with pytest.raises(ValueError):
+        fishpolo.run_trial(1, policy=policy, actions=[2, 2], max_steps=10)
+    with pytest.raises(ValueError):
+        fishpolo.run_trial(1, blocker="none", changes=[0.0], max_steps=10)
+    for call in (fishpolo.run_trial, lambda s, **kw: fishpolo.evaluate("learned", 2, first_seed=s, **kw)):
+        with pytest.raises(TypeError, match="LearnedBlocker"):
+            call(1, policy="policy.bin", max_steps=10)
+
+
+def test_run_trial_and_evaluate_check_their_numbers():
+    for seed in (-1, 2**64, 1.5, "3", True):
+        with pytest.raises(ValueError, match="seed"):
+            fishpolo.run_trial(seed, max_steps=10)
+    for actions in ([1.9], [True], ["2"], [2**70]):
+        with pytest.raises(ValueError):
+            fishpolo.run_trial(1, actions=actions, max_steps=10)
+    for changes in (["0.1"], [True], [0.1j]):
+        with pytest.raises(ValueError):
+            fishpolo.run_trial(1, changes=changes, max_steps=10)
+    for kwargs in ({"trials": 2.5}, {"trials": True}, {"trials": fishpolo._core.MAX_TRIALS + 1},
+                   {"trials": 2, "first_seed": 2.5}, {"trials": 2, "first_seed": -1},
+                   {"trials": 2, "threads": True}, {"trials": 2, "threads": -1}, {"trials": 2, "max_steps": -1}):
+        with pytest.raises(ValueError):
+            fishpolo.evaluate("handcoded", **kwargs)
+    with pytest.raises(ValueError, match="trials"):  # used to try to allocate the seeds (MemoryError)
+        fishpolo.evaluate_agent(lambda obs: 2, trials=10**12)
+
+
+def test_compare_checks_one_bool_goal_per_seed():
+    for first in ({"seeds": [1, 2, 3], "goals": [True]},  # used to compare one seed out of three
+                  {"seeds": [1, 2], "goals": [2, 0]},
+                  {"seeds": [1, 2], "goals": [float("nan"), 0.0]},
+                  {"seeds": [[1, 2]], "goals": [[True, False]]},
+                  {"seeds": [1.5, 2.5], "goals": [True, False]}):
+        second = {"seeds": first["seeds"], "goals": [False] * len(first["goals"])}
+        with pytest.raises(ValueError):
+            fishpolo.compare(first, second)
+    ok = fishpolo.compare({"seeds": [1, 2], "goals": [True, False]}, {"seeds": [1, 2], "goals": [False, False]})
+    assert ok["first_only"] == 1
+
+
+def test_the_learned_blocker_acts_in_a_trial_in_play():
+    policy = fishpolo.load_policy(SHIPPED_POLICY)
+    env = fishpolo.BlockerEnv(action_type="command", max_steps=1)
+    with pytest.raises(ResetNeeded):
+        policy.act(env)
+    env.reset(seed=1)
+    env.step(policy.act(env))
+    with pytest.raises(ResetNeeded):  # the trial ended
+        policy.act(env)
+    env.close()
+    with pytest.raises(ClosedEnvironmentError):
+        policy.act(env)

@@ -1,8 +1,13 @@
 """VectorBlockerEnv: same trials as single environments, autoreset seeds, bad actions."""
 
+import subprocess
+import sys
+import textwrap
+
 import gymnasium
 import numpy as np
 import pytest
+from gymnasium.error import ClosedEnvironmentError
 
 import fishpolo
 
@@ -133,3 +138,53 @@ def test_bad_vector_settings():
         vec.reset(seed=[1, 2])
     with pytest.raises(ValueError):
         vec.reset(seed=-1)
+
+
+def test_vector_seeds_must_not_wrap_and_settings_are_integers():
+    vec = fishpolo.VectorBlockerEnv(3, max_steps=20)
+    # World i plays seed + i: the last world's seed must not pass 2**64 - 1 (it wrapped to 0 and 1).
+    for seed in (2**64 - 1, 2**64 - 2, 2**64, True):
+        with pytest.raises(ValueError):
+            vec.reset(seed=seed)
+    _, info = vec.reset(seed=2**64 - 3)
+    assert info["seed"].tolist() == [2**64 - 3, 2**64 - 2, 2**64 - 1]
+    with pytest.raises(ValueError, match="passes"):
+        fishpolo._core.VectorCore(3).reset(2**64 - 1)
+    for bad in (-1, 0, 2**32, True, 2.5):
+        with pytest.raises(ValueError, match="max_steps"):
+            fishpolo.VectorBlockerEnv(2, max_steps=bad)
+
+
+def test_a_closed_vector_env_refuses_to_step_or_reset():
+    vec = fishpolo.VectorBlockerEnv(2, max_steps=20)
+    vec.reset(seed=0)
+    vec.close()
+    vec.close()
+    with pytest.raises(ClosedEnvironmentError):
+        vec.step(np.array([0, 1]))
+    with pytest.raises(ClosedEnvironmentError):
+        vec.reset(seed=0)
+
+
+def test_threads_the_system_refuses_to_start_do_not_panic():
+    # More threads than the address space has room for stacks (2 MB each): the vector step goes on
+    # with the threads that started and the evaluation with at most one per core, where both used to
+    # panic ("failed to spawn thread").
+    script = textwrap.dedent("""
+        import resource
+        import numpy as np
+        import fishpolo
+
+        n = 16 * 2000
+        vec = fishpolo.VectorBlockerEnv(n, threads=2000, max_steps=5)
+        vec.reset(seed=3)
+        size_kb = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmSize"))
+        limit = (size_kb + 512 * 1024) * 1024
+        resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
+        obs, *_ = vec.step(np.full(n, 2, dtype=np.int64))
+        row = fishpolo.evaluate("none", 2000, threads=2000, max_steps=1)
+        print(obs.shape[0], row["trials"])
+    """)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["32000", "2000"]

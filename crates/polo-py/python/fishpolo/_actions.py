@@ -25,26 +25,79 @@ def setting(value, what, low=None, high=None):
     return value
 
 
+# The integer range of the native controls; an action beyond it raises like any out-of-range action.
+INT64 = (-(2**63), 2**63 - 1)
+MAX_SEED = 2**64 - 1
+MAX_STEPS = 2**32 - 1
+
+
+def seed(value, what="seed"):
+    """A trial seed: an integer (not a bool) in [0, 2**64 - 1]."""
+    return setting(value, what, 0, MAX_SEED)
+
+
+def max_steps(value):
+    """The step limit: an integer (not a bool) in [1, 2**32 - 1] control steps."""
+    return setting(value, "max_steps", 1, MAX_STEPS)
+
+
+def real(value, what):
+    """A Python float from a real number (int, float or numpy real scalar; not a bool, str or complex)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.integer, np.floating)):
+        raise ValueError(f"{what} must be a real number, got {value!r}")
+    return float(value)
+
+
+def reward_overrides(reward):
+    """``None`` or a dict of reward term names (str) to real numbers (not bools)."""
+    if reward is None:
+        return None
+    if not isinstance(reward, dict):
+        raise ValueError(f"reward must be a dict of term name to value, got {reward!r}")
+    return {name: real(value, f"reward term {name!r}") for name, value in reward.items()}
+
+
+def native_policy(policy):
+    """The native policy of a :class:`fishpolo.LearnedBlocker`, or ``None``."""
+    from .policy import LearnedBlocker
+
+    if policy is None:
+        return None
+    if not isinstance(policy, LearnedBlocker):
+        raise TypeError(f"policy must be a fishpolo.LearnedBlocker (fishpolo.load_policy), got {policy!r}")
+    return policy._native
+
+
+def _in_int64(value, what):
+    if not INT64[0] <= value <= INT64[1]:
+        raise ValueError(f"{what} {value} is out of range")
+    return value
+
+
 def integer(action, what):
-    """A Python int from an int, a numpy integer or a 0-d / one-element integer array."""
+    """A Python int from an int, a numpy integer or an integer array of shape () or (1,)."""
     if isinstance(action, (bool, np.bool_)):
         raise ValueError(f"{what} must be an integer, got the boolean {action!r}")
     if isinstance(action, numbers.Integral):
-        return int(action)
+        return _in_int64(int(action), what)
     array = np.asarray(action)
     if array.dtype.kind not in "iu":
         raise ValueError(f"{what} must be an integer, got {action!r} of dtype {array.dtype}")
-    if array.size != 1:
-        raise ValueError(f"{what} must be a single integer, got shape {array.shape}")
-    return int(array.reshape(()))
+    if array.size != 1 or array.ndim > 1:
+        raise ValueError(f"{what} must be a single integer (shape () or (1,)), got shape {array.shape}")
+    return _in_int64(int(array.reshape(())), what)
 
 
 def heading(action):
     """The heading change (rad) of a continuous action in [-1, 1] (times 3 pi / 4), shape (1,) or ()."""
-    array = np.asarray(action, dtype=np.float64) if not isinstance(action, float) else None
-    if array is None:
-        value = action
+    if isinstance(action, (bool, np.bool_)):
+        raise ValueError(f"a continuous action must be a real number, got the boolean {action!r}")
+    if isinstance(action, (float, int)):
+        value = float(action)
     else:
+        array = np.asarray(action)
+        if array.dtype.kind not in "fiu":
+            raise ValueError(f"a continuous action must be real numbers, got {action!r} of dtype {array.dtype}")
         if array.size != 1 or array.ndim > 1:
             raise ValueError(f"a continuous action has shape (1,), got shape {array.shape}")
         value = float(array.reshape(()))
@@ -60,7 +113,7 @@ def command(action):
         raise ValueError(f"a command action is [speed_level, turn_level] of shape (2,), got shape {array.shape}")
     if array.dtype.kind not in "iu":
         raise ValueError(f"a command action must be integers, got dtype {array.dtype}")
-    return int(array[0]), int(array[1])
+    return _in_int64(int(array[0]), "speed level"), _in_int64(int(array[1]), "turn level")
 
 
 def blocker_control(action_type, action):

@@ -88,15 +88,16 @@ class BlockerEnv(gym.Env):
         self.render_mode = render_mode
         self.width, self.height = _render.frame_size(width, height)
         self._core = _core.Core(
-            max_steps=max_steps,
+            max_steps=_actions.max_steps(max_steps),
             noise=noise,
             defender=defender,
-            reward=reward,
+            reward=_actions.reward_overrides(reward),
             blocker="none",
-            repeat=action_repeat,
+            repeat=_actions.setting(action_repeat, "action_repeat", 1, _actions.MAX_STEPS),
             heading_reference=heading_reference,
         )
         self._needs_reset = True
+        self._never_reset = True
         self._closed = False
 
     @property
@@ -108,14 +109,15 @@ class BlockerEnv(gym.Env):
         if self._closed:
             raise ClosedEnvironmentError("reset() on a closed BlockerEnv")
         if seed is not None:
-            super().reset(seed=seed)
-            trial_seed = int(seed)
+            trial_seed = _actions.seed(seed)
+            super().reset(seed=trial_seed)
         else:
             if self._np_random is None:
                 super().reset(seed=0)
             trial_seed = int(self.np_random.integers(0, 2**63 - 1))
         obs = self._core.reset(trial_seed, record=self.render_mode == "html")
         self._needs_reset = False
+        self._never_reset = False
         return obs, {"seed": trial_seed}
 
     def step(self, action):
@@ -133,6 +135,8 @@ class BlockerEnv(gym.Env):
         return obs, reward, terminated, truncated, info
 
     def render(self):
+        if self._never_reset and self.render_mode is not None:
+            raise ResetNeeded("call reset() before render()")
         return _render.render(self._core, self.render_mode, self.width, self.height)
 
     def close(self):

@@ -31,7 +31,9 @@ class FishPoloParallelEnv(ParallelEnv):
 
     ``agents``: the roles controlled from Python (default all three: ``"attacker"``, ``"blocker"``,
     ``"defender"``); the others play their hand-coded Rust strategies (the blocker's is ``blocker``:
-    ``"handcoded"`` interceptor, ``"none"``, ``"random"``, or a :func:`fishpolo.load_policy` policy).
+    ``"handcoded"`` interceptor (the default), ``"none"``, ``"random"``, or ``"learned"`` with a
+    :func:`fishpolo.load_policy` ``policy``, the default when a policy is given). A policy with
+    another ``blocker`` raises ``ValueError``.
 
     ``action_types``: per role, ``"command"`` (default: ``MultiDiscrete([16, 15])``, the fish's own
     speed and turn levels) or ``"role"``: for the blocker ``Discrete(5)``, the paper's five heading
@@ -57,7 +59,7 @@ class FishPoloParallelEnv(ParallelEnv):
         self,
         agents=ROLES,
         action_types=None,
-        blocker="handcoded",
+        blocker=None,
         policy=None,
         max_steps=3000,
         noise=True,
@@ -91,16 +93,22 @@ class FishPoloParallelEnv(ParallelEnv):
         self._action_spaces = {a: self._make_action_space(a) for a in self.possible_agents}
         self.render_mode = render_mode
         self.width, self.height = _render.frame_size(width, height)
-        native_policy = policy._native if policy is not None else None
+        native_policy = _actions.native_policy(policy)
+        if blocker is None:
+            blocker = "handcoded" if policy is None else "learned"
+        team_reward = tuple(team_reward)
+        if len(team_reward) != 2:
+            raise ValueError(f"team_reward is (goal, disk progress per m), got {team_reward!r}")
         self._core = _core.Core(
-            max_steps=max_steps,
+            max_steps=_actions.max_steps(max_steps),
             noise=noise,
-            reward=reward,
-            team_reward=tuple(team_reward),
-            blocker=blocker if policy is None else "learned",
+            reward=_actions.reward_overrides(reward),
+            team_reward=tuple(_actions.real(v, "team_reward") for v in team_reward),
+            blocker=blocker,
             policy=native_policy,
         )
         self._rng = None
+        self._never_reset = True
         self._closed = False
 
     def _make_action_space(self, agent):
@@ -113,23 +121,28 @@ class FishPoloParallelEnv(ParallelEnv):
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent):
+        if agent not in self.possible_agents:
+            raise KeyError(f"{agent!r} is not one of the agents {self.possible_agents}")
         return self._obs_space
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent):
+        if agent not in self.possible_agents:
+            raise KeyError(f"{agent!r} is not one of the agents {self.possible_agents}")
         return self._action_spaces[agent]
 
     def reset(self, seed=None, options=None):
         if self._closed:
             raise RuntimeError("reset() on a closed fishpolo parallel env")
         if seed is not None:
-            self._rng = np.random.default_rng(int(seed))
-            trial_seed = int(seed)
+            trial_seed = _actions.seed(seed)
+            self._rng = np.random.default_rng(trial_seed)
         else:
             if self._rng is None:
                 self._rng = np.random.default_rng(0)
             trial_seed = int(self._rng.integers(0, 2**63 - 1))
         self._core.reset(trial_seed, record=self.render_mode == "html")
+        self._never_reset = False
         self.agents = list(self.possible_agents)
         obs = self._core.observe_all()
         observations = {a: obs[ROLES.index(a)] for a in self.agents}
@@ -150,6 +163,8 @@ class FishPoloParallelEnv(ParallelEnv):
             raise RuntimeError("step() on a closed fishpolo parallel env")
         if not self.agents:
             raise RuntimeError("the trial is over: call reset()")
+        if not isinstance(actions, dict):
+            raise ValueError(f"actions must be a dict of agent name to action, got {type(actions).__name__}")
         missing = [a for a in self.agents if a not in actions]
         if missing:
             raise ValueError(f"no action for {missing}")
@@ -172,10 +187,14 @@ class FishPoloParallelEnv(ParallelEnv):
         return observations, reward, terminations, truncations, infos
 
     def render(self):
+        if self._never_reset and self.render_mode is not None:
+            raise RuntimeError("call reset() before render()")
         return _render.render(self._core, self.render_mode, self.width, self.height)
 
     def state(self):
         """The blocker's observation vector (the whole scene in the disk frame)."""
+        if self._never_reset:
+            raise RuntimeError("call reset() before state()")
         return self._core.observe(1)
 
     def close(self):

@@ -1,8 +1,10 @@
 """The learned fuzzy blocker and the Rust game's own trials and evaluation."""
 
+import os
+
 import numpy as np
 
-from . import _core
+from . import _actions, _core
 from ._actions import setting
 
 
@@ -19,9 +21,15 @@ class LearnedBlocker:
         self._native = native
 
     def act(self, env):
+        from gymnasium.error import ClosedEnvironmentError, ResetNeeded
+
         env = getattr(env, "unwrapped", env)
         if getattr(env, "action_type", None) != "command":
             raise ValueError("the learned blocker acts through fish commands: use BlockerEnv(action_type='command')")
+        if getattr(env, "_closed", False):
+            raise ClosedEnvironmentError("act() on a closed BlockerEnv")
+        if getattr(env, "_needs_reset", False):
+            raise ResetNeeded("act() needs a trial in play: call reset() first, and after a trial ended")
         speed, turn = self._native.act(env.core)
         return np.array([speed, turn], dtype=np.int64)
 
@@ -49,37 +57,73 @@ class LearnedBlocker:
         return repr(self._native)
 
 
+def _path(path, what="path"):
+    """A file path (str, bytes or ``os.PathLike``) as a str; anything else raises ``TypeError``."""
+    try:
+        return os.fsdecode(os.fspath(path))
+    except TypeError:
+        raise TypeError(f"{what} must be a file path (str, bytes or os.PathLike), got {path!r}") from None
+
+
 def load_policy(path):
-    """Reads a policy file written by ``cargo xtask train``; ``OSError`` if missing, ``ValueError`` if corrupt."""
-    return LearnedBlocker(_core.load_policy(str(path)))
+    """Reads a policy file written by ``cargo xtask train``; ``OSError`` if missing, ``ValueError`` if
+    corrupt or learned for another tank or gate than the environments' game."""
+    return LearnedBlocker(_core.load_policy(_path(path)))
 
 
 def train_policy(path, trials, seed=1, max_steps=3000, variant="paper"):
-    """Trains the fuzzy Q-learning blocker in Rust (one replica of ``cargo xtask train``) and writes its policy to ``path``; returns its rule count."""
-    return _core.train_policy(str(path), int(trials), seed=int(seed), max_steps=int(max_steps), variant=variant)
+    """Trains the fuzzy Q-learning blocker in Rust (one replica of ``cargo xtask train``) and writes its
+    policy to ``path``; returns its rule count. ``path`` is checked before training: a directory raises
+    ``IsADirectoryError``, a missing folder ``FileNotFoundError``."""
+    path = _path(path)
+    trials = setting(trials, "trials", 1)
+    seed = _actions.seed(seed)
+    max_steps = _actions.max_steps(max_steps)
+    if os.path.isdir(path):
+        raise IsADirectoryError(f"cannot write the policy to {path}: it is a directory")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise FileNotFoundError(f"cannot write the policy to {path}: no folder {folder}")
+    return _core.train_policy(path, trials, seed=seed, max_steps=max_steps, variant=variant)
 
 
-def run_trial(seed, blocker="handcoded", policy=None, actions=None, changes=None, max_steps=3000, noise=True,
+def run_trial(seed, blocker=None, policy=None, actions=None, changes=None, max_steps=3000, noise=True,
               defender=True, reward=None, heading_reference="blocking_point"):
     """One trial of the Rust game (``strategies::run_trial``): a dict with ``steps``, ``goal``, ``rewards``,
     ``total_reward`` and, for a blocker scripted by ``actions`` (indices 0..5) or ``changes`` (rad), the
-    ``observed`` world-frame poses (steps, 3, 3) the blocker saw."""
-    native = policy._native if policy is not None else None
-    return _core.run_trial(int(seed), blocker=blocker, policy=native,
-                           actions=None if actions is None else [int(a) for a in actions],
-                           changes=None if changes is None else [float(c) for c in changes],
-                           max_steps=max_steps, noise=noise, defender=defender, reward=reward,
-                           heading_reference=heading_reference)
+    ``observed`` world-frame poses (steps, 3, 3) the blocker saw.
+
+    ``blocker`` defaults to ``"learned"`` with a ``policy`` and to ``"handcoded"`` without; a scripted
+    blocker takes neither, and a policy with a blocker that plays none raises ``ValueError``."""
+    native = _actions.native_policy(policy)
+    if actions is not None or changes is not None:
+        if blocker is not None:
+            raise ValueError("a scripted blocker (actions or changes) takes no blocker name")
+    if blocker is None:
+        blocker = "handcoded" if policy is None else "learned"
+    if actions is not None:
+        actions = [_actions.integer(a, "a scripted blocker action") for a in actions]
+    if changes is not None:
+        changes = [_actions.real(c, "a scripted heading change (rad)") for c in changes]
+    return _core.run_trial(_actions.seed(seed), blocker=blocker, policy=native, actions=actions, changes=changes,
+                           max_steps=_actions.max_steps(max_steps), noise=noise, defender=defender,
+                           reward=_actions.reward_overrides(reward), heading_reference=heading_reference)
 
 
 def evaluate(blocker, trials, first_seed=_core.HELD_OUT_SEED_BASE, policy=None, max_steps=3000, noise=True, threads=0):
     """The offence's win rate with a Rust blocker (``none``, ``random``, ``handcoded``, ``learned`` with
     ``policy``) on ``trials`` seeds from ``first_seed`` (the held-out evaluation seeds by default): a dict
     with ``blocker``, ``trials``, ``wins``, ``win_rate``, ``ci95`` (Wilson), ``mean_steps_to_goal``,
-    ``mean_total_reward`` and, per trial, ``seeds`` and ``goals`` (for :func:`compare`)."""
-    native = policy._native if policy is not None else None
-    return _core.evaluate(blocker, int(trials), first_seed=int(first_seed), policy=native,
-                          max_steps=max_steps, noise=noise, threads=threads)
+    ``mean_total_reward`` and, per trial, ``seeds`` and ``goals`` (for :func:`compare`).
+
+    ``trials`` is an integer in [1, ``fishpolo.MAX_TRIALS``], ``threads`` one >= 0 (0: every core; at
+    most the cores are used, and the results do not depend on it)."""
+    native = _actions.native_policy(policy)
+    trials = setting(trials, "trials", 1, _core.MAX_TRIALS)
+    first_seed = _actions.seed(first_seed, "first_seed")
+    threads = setting(threads, "threads (0 = every core)", 0)
+    return _core.evaluate(blocker, trials, first_seed=first_seed, policy=native,
+                          max_steps=_actions.max_steps(max_steps), noise=noise, threads=threads)
 
 
 def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="agent", **env_kwargs):
@@ -95,7 +139,7 @@ def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="age
     """
     from .blocker_env import BlockerEnv
 
-    trials = setting(trials, "trials", 1)
+    trials = setting(trials, "trials", 1, _core.MAX_TRIALS)
     first_seed = setting(first_seed, "first_seed", 0)
     if first_seed + trials > 2**64:
         raise ValueError("first_seed + trials overflows the seed range")
@@ -151,6 +195,11 @@ def compare(first, second):
     for which, result in (("first", first), ("second", second)):
         if not isinstance(result, dict) or "goals" not in result or "seeds" not in result:
             raise ValueError(f"{which} must be a result of fishpolo.evaluate or evaluate_agent")
+        seeds, goals = np.asarray(result["seeds"]), np.asarray(result["goals"])
+        if seeds.ndim != 1 or (seeds.size and seeds.dtype.kind not in "iu"):
+            raise ValueError(f"{which}['seeds'] must be a 1-D list of integer seeds, got {result['seeds']!r}")
+        if goals.shape != seeds.shape or (goals.size and goals.dtype != bool):
+            raise ValueError(f"{which}['goals'] must be one bool per seed (shape {seeds.shape}), got {result['goals']!r}")
     seeds_a, seeds_b = np.asarray(first["seeds"]), np.asarray(second["seeds"])
     if seeds_a.shape != seeds_b.shape or not np.array_equal(seeds_a, seeds_b):
         raise ValueError("a paired comparison needs both blockers played on the same seeds")

@@ -1,6 +1,7 @@
 """``VectorBlockerEnv``: N blocker games stepped together in Rust, the GIL released."""
 
 import numpy as np
+from gymnasium.error import ClosedEnvironmentError
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
@@ -20,10 +21,13 @@ class VectorBlockerEnv(VectorEnv):
     Autoreset is same-step (``AutoresetMode.SAME_STEP``): a world whose trial ends is reset within the
     step; the returned observation is the new trial's first, ``infos["final_obs"]`` holds the ended
     trial's last (masked by ``infos["_final_obs"]``). Trial k of world i after ``reset(seed=s)`` is the
-    Rust game's trial of seed ``s + i + k * N`` (``s`` = 0 without a seed).
+    Rust game's trial of seed ``s + i + k * N`` modulo 2**64 (``s`` = 0 without a seed; ``s + N - 1``
+    must not pass 2**64 - 1).
 
     ``num_envs`` is an integer in [1, ``fishpolo.MAX_VECTOR_WORLDS``] (65 536; a world takes about
-    10 KB), ``threads`` an integer >= 0; anything else raises ``ValueError``.
+    10 KB), ``threads`` an integer >= 0 (threads the system refuses to start leave their worlds to the
+    others: the results do not depend on the thread count); anything else raises ``ValueError``. After ``close()``, ``reset``
+    and ``step`` raise ``ClosedEnvironmentError``.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
@@ -49,7 +53,7 @@ class VectorBlockerEnv(VectorEnv):
         self._core = _core.VectorCore(
             self.num_envs,
             action_type=action_type,
-            max_steps=max_steps,
+            max_steps=_actions.max_steps(max_steps),
             noise=noise,
             defender=defender,
             threads=threads,
@@ -58,15 +62,19 @@ class VectorBlockerEnv(VectorEnv):
         self._closed = False
 
     def reset(self, *, seed=None, options=None):
-        if seed is not None and not isinstance(seed, (int, np.integer)):
+        if self._closed:
+            raise ClosedEnvironmentError("reset() on a closed VectorBlockerEnv")
+        if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
             raise ValueError("VectorBlockerEnv.reset takes one integer seed (world i plays seed + i)")
-        seed = 0 if seed is None else int(seed)
-        if seed < 0:
-            raise ValueError(f"seed must be >= 0, got {seed}")
+        seed = _actions.seed(0 if seed is None else seed, "seed (world i plays seed + i)")
+        if seed + self.num_envs - 1 > _actions.MAX_SEED:
+            raise ValueError(f"seed + num_envs - 1 must not pass 2**64 - 1 (world i plays seed + i), got seed {seed}")
         obs = self._core.reset(seed)
         return obs, {"seed": np.array(self._core.seeds(), dtype=np.uint64)}
 
     def step(self, actions):
+        if self._closed:
+            raise ClosedEnvironmentError("step() on a closed VectorBlockerEnv")
         actions = self._checked(actions)
         obs, rewards, terminated, truncated, finals = self._core.step(actions)
         done = terminated | truncated
@@ -95,4 +103,5 @@ class VectorBlockerEnv(VectorEnv):
         return np.ascontiguousarray(array, dtype=np.int64)
 
     def close(self, **kwargs):
+        """Closes the environment (idempotent); later ``reset``/``step`` raise ``ClosedEnvironmentError``."""
         self._closed = True
