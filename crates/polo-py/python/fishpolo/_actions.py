@@ -1,11 +1,20 @@
 """Action checks shared by the environments: every bad action raises ValueError with the reason."""
 
+from __future__ import annotations
+
 import math
 import numbers
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import _core
+
+if TYPE_CHECKING:
+    from ._core import LearnedPolicy
+
+# A native control: (kind, a, b, value), as `Core.step_blocker` and `Core.step_all` take it.
+Control = tuple[int, int, int, float]
 
 STRATEGY, COMMAND, HEADING, DISCRETE, PRIMITIVE, DISCRETE_PUSH = 0, 1, 2, 3, 4, 5
 MAX_CHANGE = _core.HEADING_CHANGE_RANGE[1]
@@ -14,7 +23,7 @@ ACTION_TYPES = ("discrete", "discrete_push", "continuous", "command")
 PUSH_ACTION = _core.BLOCKER_ACTIONS
 
 
-def setting(value, what, low=None, high=None):
+def setting(value: object, what: str, low: int | None = None, high: int | None = None) -> int:
     """A setting that must be an integer (an int or numpy integer, not a bool) in [low, high]."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         raise ValueError(f"{what} must be an integer, got {value!r}")
@@ -31,24 +40,24 @@ MAX_SEED = 2**64 - 1
 MAX_STEPS = 2**32 - 1
 
 
-def seed(value, what="seed"):
+def seed(value: object, what: str = "seed") -> int:
     """A trial seed: an integer (not a bool) in [0, 2**64 - 1]."""
     return setting(value, what, 0, MAX_SEED)
 
 
-def max_steps(value):
+def max_steps(value: object) -> int:
     """The step limit: an integer (not a bool) in [1, 2**32 - 1] control steps."""
     return setting(value, "max_steps", 1, MAX_STEPS)
 
 
-def real(value, what):
+def real(value: object, what: str) -> float:
     """A Python float from a real number (int, float or numpy real scalar; not a bool, str or complex)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.integer, np.floating)):
         raise ValueError(f"{what} must be a real number, got {value!r}")
     return float(value)
 
 
-def reward_overrides(reward):
+def reward_overrides(reward: object) -> dict[str, float] | None:
     """``None`` or a dict of reward term names (str) to real numbers (not bools)."""
     if reward is None:
         return None
@@ -57,7 +66,7 @@ def reward_overrides(reward):
     return {name: real(value, f"reward term {name!r}") for name, value in reward.items()}
 
 
-def native_policy(policy):
+def native_policy(policy: object) -> LearnedPolicy | None:
     """The native policy of a :class:`fishpolo.LearnedBlocker`, or ``None``."""
     from .policy import LearnedBlocker
 
@@ -68,13 +77,13 @@ def native_policy(policy):
     return policy._native
 
 
-def _in_int64(value, what):
+def _in_int64(value: int, what: str) -> int:
     if not INT64[0] <= value <= INT64[1]:
         raise ValueError(f"{what} {value} is out of range")
     return value
 
 
-def integer(action, what):
+def integer(action: object, what: str) -> int:
     """A Python int from an int, a numpy integer or an integer array of shape () or (1,)."""
     if isinstance(action, (bool, np.bool_)):
         raise ValueError(f"{what} must be an integer, got the boolean {action!r}")
@@ -88,7 +97,7 @@ def integer(action, what):
     return _in_int64(int(array.reshape(())), what)
 
 
-def heading(action):
+def heading(action: object) -> float:
     """The heading change (rad) of a continuous action in [-1, 1] (times 3 pi / 4), shape (1,) or ()."""
     if isinstance(action, (bool, np.bool_)):
         raise ValueError(f"a continuous action must be a real number, got the boolean {action!r}")
@@ -106,7 +115,7 @@ def heading(action):
     return value * MAX_CHANGE
 
 
-def command(action):
+def command(action: object) -> tuple[int, int]:
     """(speed level, turn level) of a command action of shape (2,)."""
     array = np.asarray(action)
     if array.shape != (2,):
@@ -116,7 +125,7 @@ def command(action):
     return _in_int64(int(array[0]), "speed level"), _in_int64(int(array[1]), "turn level")
 
 
-def blocker_control(action_type, action):
+def blocker_control(action_type: str, action: object) -> Control:
     """The (kind, a, b, value) control of a blocker action."""
     if action_type == "discrete":
         return DISCRETE, integer(action, "a discrete blocker action"), 0, 0.0

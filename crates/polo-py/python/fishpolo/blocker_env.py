@@ -1,19 +1,26 @@
 """``BlockerEnv``: the blocker as a Gymnasium agent; the attacker and defender play their hand-coded strategies."""
 
+from __future__ import annotations
+
+from typing import Any, cast
+
 import gymnasium as gym
 import numpy as np
+import numpy.typing as npt
 from gymnasium import spaces
 from gymnasium.error import ClosedEnvironmentError, ResetNeeded
 
 from . import _actions, _core, _render
 
+Observation = npt.NDArray[np.float64]
 
-def observation_space():
+
+def observation_space() -> spaces.Space[Observation]:
     low, high = _core.observation_bounds()
-    return spaces.Box(low=low, high=high, dtype=np.float64)
+    return cast("spaces.Space[Observation]", spaces.Box(low=low, high=high, dtype=np.float64))
 
 
-def blocker_action_space(action_type):
+def blocker_action_space(action_type: str) -> spaces.Space[Any]:
     if action_type == "discrete":
         return spaces.Discrete(_core.BLOCKER_ACTIONS)
     if action_type == "discrete_push":
@@ -25,7 +32,7 @@ def blocker_action_space(action_type):
     raise ValueError(f"action_type must be one of {_actions.ACTION_TYPES}, got {action_type!r}")
 
 
-class BlockerEnv(gym.Env):
+class BlockerEnv(gym.Env[Observation, Any]):
     """Water polo 2 vs 1 with the blocker as the agent (the paper's learned role).
 
     **Observation** (``Box`` of 29 float64, names in ``fishpolo.OBSERVATION_NAMES``), in the offence's
@@ -70,17 +77,17 @@ class BlockerEnv(gym.Env):
 
     def __init__(
         self,
-        action_type="discrete",
-        max_steps=3000,
-        noise=True,
-        defender=True,
-        reward=None,
-        action_repeat=1,
-        heading_reference="blocking_point",
-        render_mode=None,
-        width=480,
-        height=320,
-    ):
+        action_type: str = "discrete",
+        max_steps: int = 3000,
+        noise: bool = True,
+        defender: bool = True,
+        reward: dict[str, float] | None = None,
+        action_repeat: int = 1,
+        heading_reference: str = "blocking_point",
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 320,
+    ) -> None:
         _render.check_mode(render_mode)
         self.action_type = action_type
         self.action_space = blocker_action_space(action_type)
@@ -101,11 +108,13 @@ class BlockerEnv(gym.Env):
         self._closed = False
 
     @property
-    def core(self):
+    def core(self) -> _core.Core:
         """The native game (``fishpolo._core.Core``)."""
         return self._core
 
-    def reset(self, *, seed=None, options=None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Observation, dict[str, Any]]:
         if self._closed:
             raise ClosedEnvironmentError("reset() on a closed BlockerEnv")
         if seed is not None:
@@ -120,25 +129,24 @@ class BlockerEnv(gym.Env):
         self._never_reset = False
         return obs, {"seed": trial_seed}
 
-    def step(self, action):
+    def step(self, action: Any) -> tuple[Observation, float, bool, bool, dict[str, Any]]:
         if self._closed:
             raise ClosedEnvironmentError("step() on a closed BlockerEnv")
         if self._needs_reset:
             raise ResetNeeded("call reset() before step(), and after a trial terminated or was truncated")
         kind, a, b, value = _actions.blocker_control(self.action_type, action)
         obs, reward, terminated, truncated = self._core.step_blocker(kind, a, b, value)
+        info: dict[str, Any] = {}
         if terminated or truncated:
             self._needs_reset = True
             info = {"steps": self._core.steps, "goal": terminated, "seed": self._core.seed}
-        else:
-            info = {}
         return obs, reward, terminated, truncated, info
 
-    def render(self):
+    def render(self) -> Any:
         if self._never_reset and self.render_mode is not None:
             raise ResetNeeded("call reset() before render()")
         return _render.render(self._core, self.render_mode, self.width, self.height)
 
-    def close(self):
+    def close(self) -> None:
         """Closes the environment (idempotent); later ``reset``/``step`` raise ``ClosedEnvironmentError``."""
         self._closed = True

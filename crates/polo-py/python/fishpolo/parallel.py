@@ -1,23 +1,32 @@
 """``parallel_env()``: the three fish as PettingZoo agents."""
 
+from __future__ import annotations
+
 import functools
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from . import _actions, _core, _render
-from .blocker_env import observation_space
+from .blocker_env import Observation, observation_space
+
+if TYPE_CHECKING:
+    from pettingzoo.utils.env import AECEnv
+
+    from .policy import LearnedBlocker
 
 ROLES = ("attacker", "blocker", "defender")
 
 
-def parallel_env(**kwargs):
+def parallel_env(**kwargs: Any) -> FishPoloParallelEnv:
     """A :class:`FishPoloParallelEnv` (PettingZoo ``ParallelEnv``); see its keywords."""
     return FishPoloParallelEnv(**kwargs)
 
 
-def aec_env(**kwargs):
+def aec_env(**kwargs: Any) -> AECEnv[str, Observation, Any]:
     """The same game as PettingZoo's turn-based ``AECEnv`` (``parallel_to_aec`` of
     :func:`parallel_env` with ``kwargs``): the agents act in turn, ``attacker``, ``blocker``,
     ``defender``, and the world steps once all live agents have acted."""
@@ -26,7 +35,7 @@ def aec_env(**kwargs):
     return parallel_to_aec(FishPoloParallelEnv(**kwargs))
 
 
-class FishPoloParallelEnv(ParallelEnv):
+class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
     """Water polo 2 vs 1 with any of the three fish as agents.
 
     ``agents``: the roles controlled from Python (default all three: ``"attacker"``, ``"blocker"``,
@@ -57,18 +66,18 @@ class FishPoloParallelEnv(ParallelEnv):
 
     def __init__(
         self,
-        agents=ROLES,
-        action_types=None,
-        blocker=None,
-        policy=None,
-        max_steps=3000,
-        noise=True,
-        reward=None,
-        team_reward=(5.0, 1.0),
-        render_mode=None,
-        width=480,
-        height=320,
-    ):
+        agents: Iterable[str] = ROLES,
+        action_types: Mapping[str, str] | None = None,
+        blocker: str | None = None,
+        policy: LearnedBlocker | None = None,
+        max_steps: int = 3000,
+        noise: bool = True,
+        reward: dict[str, float] | None = None,
+        team_reward: Iterable[float] = (5.0, 1.0),
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 320,
+    ) -> None:
         _render.check_mode(render_mode)
         agents = list(agents)
         if not agents:
@@ -80,7 +89,7 @@ class FishPoloParallelEnv(ParallelEnv):
         if len(set(agents)) != len(agents):
             raise ValueError(f"agents {agents} repeat a role")
         self.possible_agents = [r for r in ROLES if r in agents]
-        self.agents = []
+        self.agents: list[str] = []
         types = dict(action_types or {})
         for role in types:
             if role not in self.possible_agents:
@@ -96,22 +105,22 @@ class FishPoloParallelEnv(ParallelEnv):
         native_policy = _actions.native_policy(policy)
         if blocker is None:
             blocker = "handcoded" if policy is None else "learned"
-        team_reward = tuple(team_reward)
-        if len(team_reward) != 2:
-            raise ValueError(f"team_reward is (goal, disk progress per m), got {team_reward!r}")
+        team = tuple(team_reward)
+        if len(team) != 2:
+            raise ValueError(f"team_reward is (goal, disk progress per m), got {team!r}")
         self._core = _core.Core(
             max_steps=_actions.max_steps(max_steps),
             noise=noise,
             reward=_actions.reward_overrides(reward),
-            team_reward=tuple(_actions.real(v, "team_reward") for v in team_reward),
+            team_reward=(_actions.real(team[0], "team_reward"), _actions.real(team[1], "team_reward")),
             blocker=blocker,
             policy=native_policy,
         )
-        self._rng = None
+        self._rng: np.random.Generator | None = None
         self._never_reset = True
         self._closed = False
 
-    def _make_action_space(self, agent):
+    def _make_action_space(self, agent: str) -> spaces.Space[Any]:
         if self.action_types[agent] == "command":
             return spaces.MultiDiscrete(np.array([16, 15], dtype=np.int64), dtype=np.int64)
         if agent == "blocker":
@@ -120,18 +129,20 @@ class FishPoloParallelEnv(ParallelEnv):
         return spaces.Discrete(_core.PRIMITIVE_ACTIONS)
 
     @functools.lru_cache(maxsize=None)
-    def observation_space(self, agent):
+    def observation_space(self, agent: str) -> spaces.Space[Any]:
         if agent not in self.possible_agents:
             raise KeyError(f"{agent!r} is not one of the agents {self.possible_agents}")
         return self._obs_space
 
     @functools.lru_cache(maxsize=None)
-    def action_space(self, agent):
+    def action_space(self, agent: str) -> spaces.Space[Any]:
         if agent not in self.possible_agents:
             raise KeyError(f"{agent!r} is not one of the agents {self.possible_agents}")
         return self._action_spaces[agent]
 
-    def reset(self, seed=None, options=None):
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Observation], dict[str, dict[str, Any]]]:
         if self._closed:
             raise RuntimeError("reset() on a closed fishpolo parallel env")
         if seed is not None:
@@ -149,7 +160,7 @@ class FishPoloParallelEnv(ParallelEnv):
         infos = {a: {"seed": trial_seed} for a in self.agents}
         return observations, infos
 
-    def _control(self, agent, action):
+    def _control(self, agent: str, action: object) -> _actions.Control:
         if self.action_types[agent] == "command":
             speed, turn = _actions.command(action)
             return _actions.COMMAND, speed, turn, 0.0
@@ -158,7 +169,13 @@ class FishPoloParallelEnv(ParallelEnv):
             return kind, _actions.integer(action, "the blocker's role action"), 0, 0.0
         return _actions.PRIMITIVE, _actions.integer(action, f"the {agent}'s role action"), 0, 0.0
 
-    def step(self, actions):
+    def step(self, actions: dict[str, Any]) -> tuple[
+        dict[str, Observation],
+        dict[str, float],
+        dict[str, bool],
+        dict[str, bool],
+        dict[str, dict[str, Any]],
+    ]:
         if self._closed:
             raise RuntimeError("step() on a closed fishpolo parallel env")
         if not self.agents:
@@ -181,21 +198,21 @@ class FishPoloParallelEnv(ParallelEnv):
         reward = {a: rewards[ROLES.index(a)] for a in agents}
         terminations = {a: terminated for a in agents}
         truncations = {a: truncated for a in agents}
-        infos = {a: {} for a in agents}
+        infos: dict[str, dict[str, Any]] = {a: {} for a in agents}
         if terminated or truncated:
             self.agents = []
         return observations, reward, terminations, truncations, infos
 
-    def render(self):
+    def render(self) -> Any:
         if self._never_reset and self.render_mode is not None:
             raise RuntimeError("call reset() before render()")
         return _render.render(self._core, self.render_mode, self.width, self.height)
 
-    def state(self):
+    def state(self) -> Observation:
         """The blocker's observation vector (the whole scene in the disk frame)."""
         if self._never_reset:
             raise RuntimeError("call reset() before state()")
         return self._core.observe(1)
 
-    def close(self):
+    def close(self) -> None:
         self._closed = True

@@ -1,11 +1,24 @@
 """The learned fuzzy blocker and the Rust game's own trials and evaluation."""
 
+from __future__ import annotations
+
 import os
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _actions, _core
 from ._actions import setting
+
+if TYPE_CHECKING:
+    from .blocker_env import BlockerEnv
+
+# What `load_policy` and `train_policy` take as a file path.
+Path = Union[str, bytes, "os.PathLike[str]", "os.PathLike[bytes]"]
+# What `evaluate`, `evaluate_agent` and `compare` return and take.
+Result = dict[str, Any]
 
 
 class LearnedBlocker:
@@ -17,10 +30,10 @@ class LearnedBlocker:
     to the end, this is the Rust game's learned trial of seed ``s``, bit for bit.
     """
 
-    def __init__(self, native):
+    def __init__(self, native: _core.LearnedPolicy) -> None:
         self._native = native
 
-    def act(self, env):
+    def act(self, env: Any) -> npt.NDArray[np.int64]:
         from gymnasium.error import ClosedEnvironmentError, ResetNeeded
 
         env = getattr(env, "unwrapped", env)
@@ -34,30 +47,30 @@ class LearnedBlocker:
         return np.array([speed, turn], dtype=np.int64)
 
     @property
-    def rules(self):
+    def rules(self) -> int:
         """Joint states with a rule."""
         return self._native.rules
 
     @property
-    def hold_steps(self):
+    def hold_steps(self) -> int:
         """Control steps each decision is held."""
         return self._native.hold_steps
 
     @property
-    def push_beyond(self):
+    def push_beyond(self) -> float | None:
         """Defender-to-disk distance (m) beyond which the blocker pushes the disk, or ``None`` if it never does."""
         return self._native.push_beyond
 
     @property
-    def block_lateral(self):
+    def block_lateral(self) -> float:
         """Shift (m) of the blocking point toward the disk's side of the defender's heading line (0: the interceptor's point)."""
         return self._native.block_lateral
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return repr(self._native)
 
 
-def _path(path, what="path"):
+def _path(path: Any, what: str = "path") -> str:
     """A file path (str, bytes or ``os.PathLike``) as a str; anything else raises ``TypeError``."""
     try:
         return os.fsdecode(os.fspath(path))
@@ -65,13 +78,13 @@ def _path(path, what="path"):
         raise TypeError(f"{what} must be a file path (str, bytes or os.PathLike), got {path!r}") from None
 
 
-def load_policy(path):
+def load_policy(path: Path) -> LearnedBlocker:
     """Reads a policy file written by ``cargo xtask train``; ``OSError`` if missing, ``ValueError`` if
     corrupt or learned for another tank or gate than the environments' game."""
     return LearnedBlocker(_core.load_policy(_path(path)))
 
 
-def train_policy(path, trials, seed=1, max_steps=3000, variant="paper"):
+def train_policy(path: Path, trials: int, seed: int = 1, max_steps: int = 3000, variant: str = "paper") -> int:
     """Trains the fuzzy Q-learning blocker in Rust (one replica of ``cargo xtask train``) and writes its
     policy to ``path``; returns its rule count. ``path`` is checked before training: a directory raises
     ``IsADirectoryError``, a missing folder ``FileNotFoundError``."""
@@ -87,8 +100,18 @@ def train_policy(path, trials, seed=1, max_steps=3000, variant="paper"):
     return _core.train_policy(path, trials, seed=seed, max_steps=max_steps, variant=variant)
 
 
-def run_trial(seed, blocker=None, policy=None, actions=None, changes=None, max_steps=3000, noise=True,
-              defender=True, reward=None, heading_reference="blocking_point"):
+def run_trial(
+    seed: int,
+    blocker: str | None = None,
+    policy: LearnedBlocker | None = None,
+    actions: Iterable[int] | None = None,
+    changes: Iterable[float] | None = None,
+    max_steps: int = 3000,
+    noise: bool = True,
+    defender: bool = True,
+    reward: dict[str, float] | None = None,
+    heading_reference: str = "blocking_point",
+) -> Result:
     """One trial of the Rust game (``strategies::run_trial``): a dict with ``steps``, ``goal``, ``rewards``,
     ``total_reward`` and, for a blocker scripted by ``actions`` (indices 0..5) or ``changes`` (rad), the
     ``observed`` world-frame poses (steps, 3, 3) the blocker saw.
@@ -110,7 +133,15 @@ def run_trial(seed, blocker=None, policy=None, actions=None, changes=None, max_s
                            reward=_actions.reward_overrides(reward), heading_reference=heading_reference)
 
 
-def evaluate(blocker, trials, first_seed=_core.HELD_OUT_SEED_BASE, policy=None, max_steps=3000, noise=True, threads=0):
+def evaluate(
+    blocker: str,
+    trials: int,
+    first_seed: int = _core.HELD_OUT_SEED_BASE,
+    policy: LearnedBlocker | None = None,
+    max_steps: int = 3000,
+    noise: bool = True,
+    threads: int = 0,
+) -> Result:
     """The offence's win rate with a Rust blocker (``none``, ``random``, ``handcoded``, ``learned`` with
     ``policy``) on ``trials`` seeds from ``first_seed`` (the held-out evaluation seeds by default): a dict
     with ``blocker``, ``trials``, ``wins``, ``win_rate``, ``ci95`` (Wilson), ``mean_steps_to_goal``,
@@ -126,7 +157,13 @@ def evaluate(blocker, trials, first_seed=_core.HELD_OUT_SEED_BASE, policy=None, 
                           max_steps=_actions.max_steps(max_steps), noise=noise, threads=threads)
 
 
-def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="agent", **env_kwargs):
+def evaluate_agent(
+    agent: Callable[[Any], Any] | LearnedBlocker,
+    trials: int,
+    first_seed: int = _core.HELD_OUT_SEED_BASE,
+    name: str = "agent",
+    **env_kwargs: Any,
+) -> Result:
     """The offence's win rate with a Python blocker on ``trials`` seeds from ``first_seed``: the same
     seeds, and the same dict (``seeds`` and ``goals`` included), as :func:`evaluate` gives for a Rust
     blocker, so the two compare seed by seed with :func:`compare`.
@@ -147,17 +184,18 @@ def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="age
         env_kwargs.setdefault("action_type", "command")
         policy = agent
 
-        def act(_obs, env):
+        def act(obs: Any, env: BlockerEnv) -> Any:
             return policy.act(env)
     elif callable(agent):
-        def act(obs, _env):
+        def act(obs: Any, env: BlockerEnv) -> Any:
             return agent(obs)
     else:
         raise ValueError(f"agent must be callable (observation -> action) or a LearnedBlocker, got {agent!r}")
     env = BlockerEnv(**env_kwargs)
     seeds = np.arange(first_seed, first_seed + trials, dtype=np.uint64)
     goals = np.zeros(len(seeds), dtype=bool)
-    goal_steps, totals = [], []
+    goal_steps: list[int] = []
+    totals: list[float] = []
     for i, seed in enumerate(seeds):
         obs, _ = env.reset(seed=int(seed))
         total = 0.0
@@ -185,7 +223,7 @@ def evaluate_agent(agent, trials, first_seed=_core.HELD_OUT_SEED_BASE, name="age
     }
 
 
-def compare(first, second):
+def compare(first: Result, second: Result) -> Result:
     """Paired comparison of two blockers on shared seeds: ``first`` and ``second`` are dicts of
     :func:`evaluate` or :func:`evaluate_agent` (their ``seeds`` must agree). Returns a dict with the
     offence's win-rate ``difference`` (first minus second), its paired ``ci95``, the exact two-sided

@@ -1,6 +1,11 @@
 """``VectorBlockerEnv``: N blocker games stepped together in Rust, the GIL released."""
 
+from __future__ import annotations
+
+from typing import Any
+
 import numpy as np
+import numpy.typing as npt
 from gymnasium.error import ClosedEnvironmentError
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
@@ -8,8 +13,10 @@ from gymnasium.vector.utils import batch_space
 from . import _actions, _core
 from .blocker_env import blocker_action_space, observation_space
 
+Array = npt.NDArray[Any]
 
-class VectorBlockerEnv(VectorEnv):
+
+class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
     """``num_envs`` :class:`BlockerEnv` games in one native object (Gymnasium's vector API).
 
     ``step(actions)`` takes a numpy array (int64 of shape (N,) for ``"discrete"`` and
@@ -34,14 +41,14 @@ class VectorBlockerEnv(VectorEnv):
 
     def __init__(
         self,
-        num_envs,
-        action_type="discrete",
-        max_steps=3000,
-        noise=True,
-        defender=True,
-        threads=0,
-        heading_reference="blocking_point",
-    ):
+        num_envs: int,
+        action_type: str = "discrete",
+        max_steps: int = 3000,
+        noise: bool = True,
+        defender: bool = True,
+        threads: int = 0,
+        heading_reference: str = "blocking_point",
+    ) -> None:
         # Checked before any space is batched: a mistyped count must not allocate.
         self.num_envs = _actions.setting(num_envs, "num_envs", 1, _core.MAX_VECTOR_WORLDS)
         threads = _actions.setting(threads, "threads (0 = every core)", 0)
@@ -61,7 +68,9 @@ class VectorBlockerEnv(VectorEnv):
         )
         self._closed = False
 
-    def reset(self, *, seed=None, options=None):
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[npt.NDArray[np.float64], dict[str, Any]]:
         if self._closed:
             raise ClosedEnvironmentError("reset() on a closed VectorBlockerEnv")
         if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
@@ -72,13 +81,13 @@ class VectorBlockerEnv(VectorEnv):
         obs = self._core.reset(seed)
         return obs, {"seed": np.array(self._core.seeds(), dtype=np.uint64)}
 
-    def step(self, actions):
+    def step(self, actions: Array) -> tuple[npt.NDArray[np.float64], Array, Array, Array, dict[str, Any]]:
         if self._closed:
             raise ClosedEnvironmentError("step() on a closed VectorBlockerEnv")
         actions = self._checked(actions)
         obs, rewards, terminated, truncated, finals = self._core.step(actions)
         done = terminated | truncated
-        infos = {}
+        infos: dict[str, Any] = {}
         if done.any():
             final_obs = np.empty(self.num_envs, dtype=object)
             for i in np.flatnonzero(done):
@@ -86,7 +95,7 @@ class VectorBlockerEnv(VectorEnv):
             infos = {"final_obs": final_obs, "_final_obs": done, "final_info": {}, "_final_info": done}
         return obs, rewards, terminated, truncated, infos
 
-    def _checked(self, actions):
+    def _checked(self, actions: npt.ArrayLike) -> Array:
         array = np.asarray(actions)
         if self.action_type == "continuous":
             if array.dtype.kind != "f":
@@ -102,6 +111,6 @@ class VectorBlockerEnv(VectorEnv):
             raise ValueError(f"{self.action_type} actions must be integers, got dtype {array.dtype}")
         return np.ascontiguousarray(array, dtype=np.int64)
 
-    def close(self, **kwargs):
+    def close(self, **kwargs: Any) -> None:
         """Closes the environment (idempotent); later ``reset``/``step`` raise ``ClosedEnvironmentError``."""
         self._closed = True
