@@ -314,3 +314,92 @@ fn activation_parameter_counts_are_fuzzylites() {
         }
     }
 }
+
+/// Parsing, checking, evaluating and dropping a rule recurse once per level of its antecedent: deeper
+/// rules than `MAX_ANTECEDENT_DEPTH` are a typed error (they used to overflow the stack and abort).
+#[test]
+fn too_deep_rules_are_a_typed_error_not_a_stack_overflow() {
+    use fuzzy::engine::{Antecedent, Engine, MAX_ANTECEDENT_DEPTH, RuleBlock};
+    let good = one_term("Triangle 1 4 8", "Centroid", "100");
+    let with_rule = |rule: &str| good.replace("rule: if a is up then y is t", rule);
+    let n = MAX_ANTECEDENT_DEPTH;
+    // At the limit: n nested parentheses, a chain of n propositions.
+    for rule in [
+        format!(
+            "rule: if {}a is up{} then y is t",
+            "(".repeat(n),
+            ")".repeat(n)
+        ),
+        format!(
+            "rule: if a is up{} then y is t",
+            " or a is up".repeat(n - 1)
+        ),
+    ] {
+        let e = engine(&with_rule(&rule), IntegralMode::Exact);
+        assert!(e.evaluate(&[0.5]).unwrap()[0].is_some());
+    }
+    // One past it, and far past it. The rule starts at column 3, its text at 9.
+    for k in [n + 1, 100_000] {
+        let rule = format!(
+            "rule: if {}a is up{} then y is t",
+            "(".repeat(k),
+            ")".repeat(k)
+        );
+        let (line, col, msg) = error_at(&with_rule(&rule));
+        assert_eq!((line, col), (16, 12 + n), "{msg}"); // at the first parenthesis too many
+        assert!(msg.contains("parentheses nest deeper than 256"), "{msg}");
+        for op in ["and", "or"] {
+            let chain = format!(" {op} a is up").repeat(k - 1);
+            let (line, col, msg) =
+                error_at(&with_rule(&format!("rule: if a is up{chain} then y is t")));
+            // At the operator adding level n + 1, the n-th (`a is up` ends at column 18).
+            let link = op.len() + 9;
+            assert_eq!((line, col), (16, 20 + (n - 1) * link), "{msg}");
+            assert!(msg.contains("nests deeper than 256"), "{msg}");
+        }
+    }
+    // Rules built in code are checked by `Engine::new` without recursing.
+    let chain = format!(
+        "rule: if a is up{} then y is t",
+        " and a is up".repeat(n - 1)
+    );
+    let e = engine(&with_rule(&chain), IntegralMode::Exact);
+    let mut blocks: Vec<RuleBlock> = e.blocks().to_vec();
+    let rule = &mut blocks[0].rules[0];
+    let leaf = match &rule.antecedent {
+        Antecedent::And(_, leaf) => leaf.clone(),
+        other => panic!("{other:?}"),
+    };
+    let deeper = Antecedent::And(Box::new(rule.antecedent.clone()), leaf);
+    assert_eq!(deeper.depth(), n + 1);
+    rule.antecedent = deeper;
+    match Engine::new("e", e.inputs().to_vec(), e.outputs().to_vec(), blocks) {
+        Err(FuzzyError::InvalidParameters { reason, .. }) => {
+            assert!(reason.contains("257 levels deep"), "{reason}");
+        }
+        other => panic!("expected InvalidParameters, got {other:?}"),
+    }
+}
+
+/// A rule of 200 001 conclusions imports, and an error at its very end names the right column. Columns
+/// are counted in one pass over the line (counting from the line's start for every word took minutes
+/// here); the test asserts the results, not the time.
+#[test]
+fn long_rules_import_and_report_columns_at_their_end() {
+    let good = one_term("Triangle 1 4 8", "Centroid", "100");
+    let rule = format!(
+        "rule: if a is up then y is t{}",
+        " and y is t".repeat(200_000)
+    );
+    let e = engine(
+        &good.replace("rule: if a is up then y is t", &rule),
+        IntegralMode::Exact,
+    );
+    assert_eq!(e.blocks()[0].rules[0].conclusions.len(), 200_001);
+    let (line, col, msg) = error_at(&good.replace(
+        "rule: if a is up then y is t",
+        &format!("{rule} and y is q"),
+    ));
+    assert_eq!((line, col), (16, 30 + 200_001 * 11), "{msg}");
+    assert!(msg.contains("no term `q`"), "{msg}");
+}

@@ -431,3 +431,17 @@ fn fis_codes_read_as_fuzzylite_writes_them() {
     assert_eq!(any[0].weight, 0.5);
     assert_eq!(any[1].weight, 1.0);
 }
+
+/// The rule depth limit of the FLL rule parser holds in FCL rules too, as an FCL error.
+#[test]
+fn too_deep_fcl_rules_are_a_typed_error() {
+    let n = fuzzy::engine::MAX_ANTECEDENT_DEPTH + 1;
+    let deep = format!("if {}x is a{} then", "(".repeat(n), ")".repeat(n));
+    let (line, col, msg) = fcl_error(&FCL.replacen("if x is a then", &deep, 1));
+    assert_eq!((line, col), (21, 15 + n - 1), "{msg}");
+    assert!(msg.contains("parentheses nest deeper"), "{msg}");
+    let chain = format!("if x is a{} then", " or x is a".repeat(n - 1));
+    let (line, _, msg) = fcl_error(&FCL.replacen("if x is a then", &chain, 1));
+    assert_eq!(line, 21, "{msg}");
+    assert!(msg.contains("antecedent nests deeper"), "{msg}");
+}

@@ -29,7 +29,9 @@ pub use activation::{Activation, Comparison};
 pub use defuzzify::IntegralMode;
 pub use function::{Formula, FormulaError, FuzzyliteOps, Source};
 pub use quadrature::{MAX_INTERVALS, REL_TOL};
-pub use rule::{Antecedent, Conclusion, EngineRule, Hedge, Proposition, VariableRef};
+pub use rule::{
+    Antecedent, Conclusion, EngineRule, Hedge, MAX_ANTECEDENT_DEPTH, Proposition, VariableRef,
+};
 pub use shape::{Context, EngineTerm, Shape};
 pub use variable::{EngineDefuzzifier, EngineInput, EngineOutput, WeightedType};
 

@@ -98,6 +98,12 @@ pub struct Proposition {
     pub term: Option<usize>,
 }
 
+/// The deepest antecedent [`Engine::new`](super::Engine::new) and the rule parsers accept: one proposition
+/// is depth 1, `A and B` one more than its deeper side, and parentheses nest up to this many levels.
+/// Evaluating, comparing and dropping an antecedent recurse once per level, so a deeper tree (a rule
+/// with thousands of propositions in a row or of nested parentheses) would overflow the stack.
+pub const MAX_ANTECEDENT_DEPTH: usize = 256;
+
 /// An antecedent: propositions combined by `and` (the block's conjunction) and `or` (its disjunction).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Antecedent {
@@ -119,6 +125,21 @@ impl Antecedent {
                 b.for_each_proposition(f);
             }
         }
+    }
+
+    /// The depth of the tree (1 for a proposition), without recursion: it checks trees too deep to recurse
+    /// over.
+    pub fn depth(&self) -> usize {
+        let mut deepest = 0;
+        let mut stack = vec![(self, 1)];
+        while let Some((a, d)) = stack.pop() {
+            deepest = deepest.max(d);
+            if let Self::And(l, r) | Self::Or(l, r) = a {
+                stack.push((l, d + 1));
+                stack.push((r, d + 1));
+            }
+        }
+        deepest
     }
 
     /// True when some node is an `and` (`or`), which then needs the block's conjunction (disjunction).

@@ -4,7 +4,7 @@
 use crate::error::FuzzyError;
 
 use super::RuleBlock;
-use super::rule::{Antecedent, EngineRule, VariableRef};
+use super::rule::{Antecedent, EngineRule, MAX_ANTECEDENT_DEPTH, VariableRef};
 use super::shape::EngineTerm;
 use super::variable::{EngineInput, EngineOutput, check_engine_range};
 
@@ -77,6 +77,14 @@ fn rule_refs(
     crate::error::finite(what, "weight", rule.weight)?;
     if rule.conclusions.is_empty() {
         return Err(FuzzyError::too_few(&format!("{what} conclusions"), 1, 0));
+    }
+    // Before anything recurses over the tree.
+    let depth = rule.antecedent.depth();
+    if depth > MAX_ANTECEDENT_DEPTH {
+        return Err(FuzzyError::invalid(
+            what,
+            format!("the antecedent is {depth} levels deep, more than {MAX_ANTECEDENT_DEPTH}"),
+        ));
     }
     let mut result = Ok(());
     rule.antecedent.for_each_proposition(&mut |p| {

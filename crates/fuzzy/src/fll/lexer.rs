@@ -21,24 +21,23 @@ pub(crate) fn err(line: usize, column: usize, message: impl Into<String>) -> Fuz
 
 pub(crate) fn tokens(s: &str, offset: usize) -> Vec<Tok<'_>> {
     let mut out = Vec::new();
+    // Byte and column of the word being read; columns count characters as they go (counting each
+    // word's prefix again would take quadratic time on a long line).
     let mut start = None;
-    for (i, c) in s.char_indices() {
+    for (n, (i, c)) in s.char_indices().enumerate() {
         if c.is_whitespace() {
-            if let Some(b) = start.take() {
+            if let Some((b, col)) = start.take() {
                 out.push(Tok {
                     text: &s[b..i],
-                    col: offset + s[..b].chars().count() + 1,
+                    col,
                 });
             }
         } else if start.is_none() {
-            start = Some(i);
+            start = Some((i, offset + n + 1));
         }
     }
-    if let Some(b) = start {
-        out.push(Tok {
-            text: &s[b..],
-            col: offset + s[..b].chars().count() + 1,
-        });
+    if let Some((b, col)) = start {
+        out.push(Tok { text: &s[b..], col });
     }
     out
 }

@@ -1,7 +1,9 @@
 //! Engine rule text: `if A then B [with w]` where `A` combines propositions with `and` (binding tighter),
 //! `or` and parentheses, and propositions carry hedges, as fuzzylite reads them.
 
-use crate::engine::{Antecedent, Conclusion, EngineRule, Hedge, Proposition, VariableRef};
+use crate::engine::{
+    Antecedent, Conclusion, EngineRule, Hedge, MAX_ANTECEDENT_DEPTH, Proposition, VariableRef,
+};
 use crate::error::FuzzyError;
 
 use super::lexer::Tok;
@@ -27,30 +29,31 @@ impl Names<'_> {
 /// Words of a rule with parentheses split off, each with its column.
 fn words(text: &str, col: usize) -> Vec<Tok<'_>> {
     let mut out = Vec::new();
-    let mut start: Option<usize> = None;
-    let column = |b: usize| col + text[..b].chars().count();
-    for (i, c) in text.char_indices() {
+    // Byte and column of the word being read; columns count characters as they go (counting each
+    // word's prefix again would take quadratic time on a long rule).
+    let mut start: Option<(usize, usize)> = None;
+    for (n, (i, c)) in text.char_indices().enumerate() {
         if c.is_whitespace() || c == '(' || c == ')' {
-            if let Some(b) = start.take() {
+            if let Some((b, word_col)) = start.take() {
                 out.push(Tok {
                     text: &text[b..i],
-                    col: column(b),
+                    col: word_col,
                 });
             }
-            if c != ' ' && !c.is_whitespace() {
+            if !c.is_whitespace() {
                 out.push(Tok {
                     text: &text[i..i + 1],
-                    col: column(i),
+                    col: col + n,
                 });
             }
         } else if start.is_none() {
-            start = Some(i);
+            start = Some((i, col + n));
         }
     }
-    if let Some(b) = start {
+    if let Some((b, word_col)) = start {
         out.push(Tok {
             text: &text[b..],
-            col: column(b),
+            col: word_col,
         });
     }
     out
@@ -59,40 +62,73 @@ fn words(text: &str, col: usize) -> Vec<Tok<'_>> {
 struct Cursor<'t, 'n> {
     w: RuleWords<'t>,
     names: &'n Names<'n>,
+    /// Parentheses open at the read position.
+    open: usize,
 }
 
+/// An antecedent and its [depth](Antecedent::depth).
+type Deep = (Antecedent, usize);
+
 impl Cursor<'_, '_> {
-    fn disjunction(&mut self) -> Result<Antecedent, FuzzyError> {
-        let mut left = self.conjunction()?;
+    /// The depth of a node over children of depth `children`, or an error at the operator in column `col`
+    /// once that passes [`MAX_ANTECEDENT_DEPTH`] (the tree would overflow the stack when used).
+    fn node_depth(&self, children: usize, col: usize) -> Result<usize, FuzzyError> {
+        if children >= MAX_ANTECEDENT_DEPTH {
+            return Err(self.w.error(
+                col,
+                format!("the antecedent nests deeper than {MAX_ANTECEDENT_DEPTH} levels"),
+            ));
+        }
+        Ok(children + 1)
+    }
+
+    fn disjunction(&mut self) -> Result<Deep, FuzzyError> {
+        let (mut left, mut depth) = self.conjunction()?;
         while self.w.peek() == Some("or") {
+            let col = self.w.col_at(self.w.position());
             self.w.skip();
-            left = Antecedent::Or(Box::new(left), Box::new(self.conjunction()?));
+            let (right, d) = self.conjunction()?;
+            depth = self.node_depth(depth.max(d), col)?;
+            left = Antecedent::Or(Box::new(left), Box::new(right));
         }
-        Ok(left)
+        Ok((left, depth))
     }
 
-    fn conjunction(&mut self) -> Result<Antecedent, FuzzyError> {
-        let mut left = self.operand()?;
+    fn conjunction(&mut self) -> Result<Deep, FuzzyError> {
+        let (mut left, mut depth) = self.operand()?;
         while self.w.peek() == Some("and") {
+            let col = self.w.col_at(self.w.position());
             self.w.skip();
-            left = Antecedent::And(Box::new(left), Box::new(self.operand()?));
+            let (right, d) = self.operand()?;
+            depth = self.node_depth(depth.max(d), col)?;
+            left = Antecedent::And(Box::new(left), Box::new(right));
         }
-        Ok(left)
+        Ok((left, depth))
     }
 
-    fn operand(&mut self) -> Result<Antecedent, FuzzyError> {
+    fn operand(&mut self) -> Result<Deep, FuzzyError> {
         if self.w.peek() == Some("(") {
+            // Parsing recurses once per parenthesis, before any node is built.
+            if self.open == MAX_ANTECEDENT_DEPTH {
+                return Err(self.w.error(
+                    self.w.col_at(self.w.position()),
+                    format!("parentheses nest deeper than {MAX_ANTECEDENT_DEPTH} levels"),
+                ));
+            }
+            self.open += 1;
             self.w.skip();
             let inner = self.disjunction()?;
             self.w.expect(")")?;
+            self.open -= 1;
             return Ok(inner);
         }
         let (variable, hedges, term) = self.proposition(false)?;
-        Ok(Antecedent::Proposition(Proposition {
+        let p = Antecedent::Proposition(Proposition {
             variable,
             hedges,
             term,
-        }))
+        });
+        Ok((p, 1))
     }
 
     /// `VAR is HEDGE* TERM`, or `VAR is HEDGE* any`; consequents need an output and a term.
@@ -158,9 +194,10 @@ pub(super) fn parse_engine_rule(
     let mut c = Cursor {
         w: RuleWords::new(words(text, col), line, col + text.chars().count()),
         names,
+        open: 0,
     };
     c.w.expect("if")?;
-    let antecedent = c.disjunction()?;
+    let (antecedent, _) = c.disjunction()?;
     c.w.expect("then")?;
     let conclusions = c.conclusions()?;
     let (weight, _) = c.w.weight_tail()?;
