@@ -242,6 +242,13 @@ pub enum StrategyError {
     /// A trend line through points that all share one x value.
     #[error("trend line needs at least two distinct x values")]
     NoSpread,
+    /// A computation on finite inputs left the range of `f64` (values near `f64::MAX`), so its result
+    /// would be infinite or NaN.
+    #[error("{what} overflows: the values are too large for f64 arithmetic")]
+    Overflow {
+        /// What was being computed (`trend line fit`, ...).
+        what: &'static str,
+    },
 
     // --- policies and brains ---------------------------------------------------------------------
     /// A blocker kind that plays a policy was asked for without one.

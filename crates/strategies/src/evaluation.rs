@@ -291,7 +291,7 @@ impl EvalRow {
     /// The row of a blocker named `name` from its trials.
     ///
     /// # Errors
-    /// No trials.
+    /// No trials, or a trial whose total reward is NaN or infinite.
     pub fn from_results(name: &str, results: &[TrialResult]) -> Result<Self, StrategyError> {
         let first_seed = results
             .first()
@@ -299,6 +299,9 @@ impl EvalRow {
             .ok_or_else(|| StrategyError::Empty {
                 what: "an evaluation row's trial list",
             })?;
+        if let Some(r) = results.iter().find(|r| !r.total_reward.is_finite()) {
+            return Err(StrategyError::non_finite("trial total reward", r));
+        }
         let trials = results.len() as u64;
         let mut steps: Vec<u32> = results.iter().filter_map(|r| r.goal_step).collect();
         let wins = steps.len() as u64;
@@ -366,7 +369,7 @@ impl PairedComparison {
     /// Compares `first` with `second`, trial by trial.
     ///
     /// # Errors
-    /// Empty or unequal seed lists.
+    /// Empty or unequal seed lists, seeds that differ, or more than [`MAX_TRIALS`] trials.
     pub fn new(
         first_name: &str,
         first: &[TrialResult],
@@ -390,7 +393,8 @@ impl PairedComparison {
     /// Python agent's.
     ///
     /// # Errors
-    /// Empty or unequal lists.
+    /// Empty or unequal lists, or lists longer than [`MAX_TRIALS`]
+    /// ([`StrategyError::TooManyTrials`]).
     pub fn from_wins(
         first_name: &str,
         first: &[bool],
@@ -398,6 +402,13 @@ impl PairedComparison {
         second: &[bool],
     ) -> Result<Self, StrategyError> {
         check_paired(first.len(), second.len())?;
+        if first.len() as u64 > MAX_TRIALS {
+            return Err(StrategyError::TooManyTrials {
+                what: "paired comparison",
+                trials: first.len() as u64,
+                max: MAX_TRIALS,
+            });
+        }
         let count = |f: fn(bool, bool) -> bool| {
             first.iter().zip(second).filter(|&(&a, &b)| f(a, b)).count() as u64
         };
@@ -414,7 +425,7 @@ impl PairedComparison {
             second_only,
             difference: (first_only as f64 - second_only as f64) / trials as f64,
             ci95: paired_difference_interval(first_only, second_only, trials, Z_95),
-            mcnemar_p: mcnemar_exact_p(first_only, second_only),
+            mcnemar_p: mcnemar_exact_p(first_only, second_only)?,
         })
     }
 
@@ -425,23 +436,29 @@ impl PairedComparison {
 
     /// The smallest win-rate difference this comparison could have shown at `p < alpha`, given its
     /// number of discordant seeds ([`detectable_difference`]).
+    ///
+    /// `None` also for counts no comparison makes (discordant seeds overflowing `u64` or more than the
+    /// trials, as a hand-edited or corrupt serialised comparison may hold).
     pub fn detectable_difference(&self, alpha: f64) -> Option<f64> {
-        detectable_difference(self.first_only + self.second_only, self.trials, alpha)
+        let discordant = self.first_only.checked_add(self.second_only)?;
+        detectable_difference(discordant, self.trials, alpha)
     }
 }
 
 /// The smallest win-rate difference `(b - c) / trials` that the exact McNemar test declares
 /// significant (`p < alpha`) when `b + c = discordant` of the `trials` seeds are discordant; `None`
-/// when not even `b = discordant, c = 0` is, or when `discordant > trials`.
+/// when not even `b = discordant, c = 0` is, or when `discordant > trials` or `trials` exceeds
+/// [`MAX_TRIALS`] (counts no comparison of this crate makes).
 ///
 /// This is the resolution of a paired comparison: two blockers whose outcomes differ on 44% of 1000
 /// seeds (as any two different blockers of this game do, `docs/blocker.md`) cannot be told apart below
 /// a difference of about 0.04, however the seeds are chosen.
 pub fn detectable_difference(discordant: u64, trials: u64, alpha: f64) -> Option<f64> {
-    if discordant > trials || trials == 0 {
+    if discordant > trials || trials == 0 || trials > MAX_TRIALS {
         return None;
     }
-    let significant = |b: u64| mcnemar_exact_p(b, discordant - b) < alpha;
+    // `discordant <= MAX_TRIALS` here, so the test always has its p-value.
+    let significant = |b: u64| mcnemar_exact_p(b, discordant - b).is_ok_and(|p| p < alpha);
     if !significant(discordant) {
         return None;
     }
@@ -473,24 +490,39 @@ pub fn paired_difference_interval(b: u64, c: u64, n: u64, z: f64) -> (f64, f64) 
 
 /// Exact two-sided McNemar p-value for discordant counts `b` and `c`: `min(1, 2 P(X <= min(b, c)))`
 /// with `X ~ Binomial(b + c, 1/2)`, summed in log space so large counts neither underflow nor overflow.
-pub fn mcnemar_exact_p(b: u64, c: u64) -> f64 {
-    let n = b + c;
+///
+/// The sum takes `min(b, c)` terms, so at most [`MAX_TRIALS`] discordant pairs are accepted.
+///
+/// # Errors
+/// [`StrategyError::TooManyTrials`] when `b + c` exceeds [`MAX_TRIALS`] (or overflows `u64`): such
+/// counts would take hours to sum.
+pub fn mcnemar_exact_p(b: u64, c: u64) -> Result<f64, StrategyError> {
+    let n = b
+        .checked_add(c)
+        .filter(|&n| n <= MAX_TRIALS)
+        .ok_or_else(|| StrategyError::TooManyTrials {
+            what: "McNemar test (discordant pairs)",
+            trials: b.saturating_add(c),
+            max: MAX_TRIALS,
+        })?;
     if n == 0 {
-        return 1.0;
+        return Ok(1.0);
     }
     let k = b.min(c);
     let nf = n as f64;
-    // ln C(n, i) + n ln(1/2), term by term: C(n, i) = C(n, i - 1) (n - i + 1) / i.
-    let mut log_term = -nf * std::f64::consts::LN_2;
-    let mut log_terms = Vec::with_capacity(k as usize + 1);
-    log_terms.push(log_term);
-    for i in 1..=k {
-        log_term += ((n - i + 1) as f64).ln() - (i as f64).ln();
-        log_terms.push(log_term);
-    }
-    let largest = log_terms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let tail = largest.exp() * log_terms.iter().map(|t| (t - largest).exp()).sum::<f64>();
-    (2.0 * tail).min(1.0)
+    // ln C(n, i) + n ln(1/2), term by term: C(n, i) = C(n, i - 1) (n - i + 1) / i. The terms are
+    // computed twice, the same way (no list of them is kept): once for the largest, once to sum.
+    let log_terms = || {
+        (0..=k).scan(-nf * std::f64::consts::LN_2, move |log_term, i| {
+            if i > 0 {
+                *log_term += ((n - i + 1) as f64).ln() - (i as f64).ln();
+            }
+            Some(*log_term)
+        })
+    };
+    let largest = log_terms().fold(f64::NEG_INFINITY, f64::max);
+    let tail = largest.exp() * log_terms().map(|t| (t - largest).exp()).sum::<f64>();
+    Ok((2.0 * tail).min(1.0))
 }
 
 #[cfg(test)]
@@ -592,26 +624,73 @@ mod tests {
             };
             // d = (b - c) / trials with b + c = discordant: recover b and check both sides of the split.
             let b = ((d * trials as f64 + discordant as f64) / 2.0).round() as u64;
-            proptest::prop_assert!(mcnemar_exact_p(b, discordant - b) < 0.05);
-            proptest::prop_assert!(mcnemar_exact_p(b - 1, discordant - b + 1) >= 0.05);
+            proptest::prop_assert!(mcnemar_exact_p(b, discordant - b).unwrap() < 0.05);
+            proptest::prop_assert!(mcnemar_exact_p(b - 1, discordant - b + 1).unwrap() >= 0.05);
         }
     }
 
     #[test]
     fn mcnemar_matches_hand_computed_binomial_tails() {
         // b = 0, c = 5: 2 * 0.5^5.
-        assert!((mcnemar_exact_p(0, 5) - 0.0625).abs() < 1e-15);
+        assert!((mcnemar_exact_p(0, 5).unwrap() - 0.0625).abs() < 1e-15);
         // b = 2, c = 8: 2 * (1 + 10 + 45) / 1024.
-        assert!((mcnemar_exact_p(2, 8) - 112.0 / 1024.0).abs() < 1e-12);
-        assert_eq!(mcnemar_exact_p(8, 2), mcnemar_exact_p(2, 8));
-        assert_eq!(mcnemar_exact_p(5, 5), 1.0);
-        assert_eq!(mcnemar_exact_p(0, 0), 1.0);
+        assert!((mcnemar_exact_p(2, 8).unwrap() - 112.0 / 1024.0).abs() < 1e-12);
+        assert_eq!(
+            mcnemar_exact_p(8, 2).unwrap(),
+            mcnemar_exact_p(2, 8).unwrap()
+        );
+        assert_eq!(mcnemar_exact_p(5, 5).unwrap(), 1.0);
+        assert_eq!(mcnemar_exact_p(0, 0).unwrap(), 1.0);
         // Large counts stay finite and tiny: 0 vs 2000.
-        let p = mcnemar_exact_p(0, 2000);
+        let p = mcnemar_exact_p(0, 2000).unwrap();
         assert!(p.is_finite() && p < 1e-300 || p == 0.0);
         // 120 vs 80 of 200 discordant: z = 40 / sqrt(200) = 2.83, p ~ 0.0057 (normal approximation).
-        let p = mcnemar_exact_p(120, 80);
+        let p = mcnemar_exact_p(120, 80).unwrap();
         assert!(p > 0.004 && p < 0.008, "{p}");
+    }
+
+    #[test]
+    fn huge_mcnemar_counts_are_refused_not_summed() {
+        // u64::MAX + 1 used to overflow; 2^31 + 2^31 discordant pairs to allocate 16 GiB of terms
+        // and sum them for minutes.
+        for (b, c) in [(u64::MAX, 1), (1 << 31, 1 << 31), (MAX_TRIALS, 1)] {
+            let err = mcnemar_exact_p(b, c).unwrap_err();
+            assert!(
+                matches!(
+                    err,
+                    StrategyError::TooManyTrials {
+                        max: MAX_TRIALS,
+                        ..
+                    }
+                ),
+                "{err:?}"
+            );
+        }
+        let p = mcnemar_exact_p(MAX_TRIALS / 2, MAX_TRIALS / 2).unwrap();
+        assert_eq!(p, 1.0);
+        // A comparison with impossible counts (a corrupt serialised one) has no detectable difference
+        // instead of panicking or allocating terabytes.
+        let mut cmp =
+            PairedComparison::from_wins("a", &[true, false], "b", &[false, false]).unwrap();
+        cmp.first_only = u64::MAX;
+        cmp.second_only = 2;
+        assert_eq!(cmp.detectable_difference(0.05), None);
+        cmp.trials = u64::MAX;
+        cmp.first_only = 1 << 40;
+        cmp.second_only = 1 << 40;
+        assert_eq!(cmp.detectable_difference(0.05), None);
+        assert_eq!(detectable_difference(1 << 40, u64::MAX, 0.05), None);
+    }
+
+    #[test]
+    fn non_finite_trial_rewards_are_refused() {
+        let trial = TrialResult {
+            seed: 1,
+            goal_step: Some(3),
+            total_reward: f64::NAN,
+        };
+        let err = EvalRow::from_results("x", &[trial]).unwrap_err();
+        assert!(matches!(err, StrategyError::NonFinite { .. }), "{err:?}");
     }
 
     #[test]

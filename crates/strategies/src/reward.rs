@@ -27,6 +27,11 @@ use crate::blocker::blocking_point::{REWARD_BLOCK_AHEAD, blocking_point};
 use crate::error::{StrategyError, check_each};
 use crate::frame::wrap_angle;
 
+/// Largest magnitude of a reward weight (reward units, or reward per metre for the approach
+/// shaping): a trial's total reward is of order 10 with the defaults, so this is already absolute;
+/// weights near `f64::MAX` would overflow a trial's sum and the Q updates mid-run.
+pub const MAX_REWARD: f64 = 1e6;
+
 /// Magnitudes and geometric thresholds of the blocker's reward.
 ///
 /// Defaults are chosen so that a goal outweighs any single shaping term, while the shaping terms are
@@ -134,7 +139,8 @@ impl RewardConfig {
 
 impl RewardConfig {
     /// Checks that every field is finite, that the signs follow the paper (positive, positive, negative,
-    /// positive; zero switches a term off) and that the thresholds are positive.
+    /// positive; zero switches a term off), that no weight exceeds [`MAX_REWARD`] in magnitude and that
+    /// the thresholds are positive.
     pub fn validate(&self) -> Result<(), StrategyError> {
         let rewards = [
             ("reward.cross_between", self.cross_between),
@@ -148,6 +154,17 @@ impl RewardConfig {
             ("reward.blocker_touches_disk", self.blocker_touches_disk),
         ];
         check_each(&penalties, |v| v <= 0.0, "finite and <= 0")?;
+        if let Some(&(name, value)) = rewards
+            .iter()
+            .chain(&penalties)
+            .find(|(_, v)| v.abs() > MAX_REWARD)
+        {
+            return Err(StrategyError::TooLarge {
+                name,
+                value,
+                max: MAX_REWARD,
+            });
+        }
         let distances = [
             ("reward.force_radius", self.force_radius),
             ("reward.hold_distance", self.hold_distance),

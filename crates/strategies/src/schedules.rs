@@ -71,6 +71,20 @@ impl FromStr for ScheduleRange {
     }
 }
 
+impl ScheduleRange {
+    /// Checks that START and END are finite and positive (what parsing guarantees; a range built in
+    /// code may hold anything). `name` names the schedule in the error (`alpha`, `gamma`,
+    /// `temperature`).
+    pub fn validate(&self, name: &'static str) -> Result<(), StrategyError> {
+        for v in [self.start, self.end] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(StrategyError::parameter(name, v, "finite and > 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Exponential decay from `range.start` to `range.end` over `span` episodes (constant if equal).
 fn decay(range: ScheduleRange, span: f64) -> Schedule {
     if range.end >= range.start {
@@ -97,7 +111,12 @@ fn check_decays(name: &'static str, range: ScheduleRange) -> Result<(), Strategy
 }
 
 /// Learning rate decaying exponentially from START to END over a run of `trials`; both in (0, 1].
+///
+/// # Errors
+/// A bound that is not finite and positive ([`ScheduleRange::validate`]), above 1, or an END above
+/// START.
 pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+    range.validate("alpha")?;
     for v in [range.start, range.end] {
         if v > 1.0 {
             return Err(StrategyError::parameter("alpha", v, "at most 1"));
@@ -107,9 +126,13 @@ pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, Stra
     Ok(decay(range, trials.max(1) as f64))
 }
 
-/// Discount ramping linearly from START to END over the first half of a run of `trials`; both at
-/// most 1 (a falling ramp is allowed).
+/// Discount ramping linearly from START to END over the first half of a run of `trials`; both in
+/// (0, 1] (a falling ramp is allowed).
+///
+/// # Errors
+/// A bound that is not finite and positive ([`ScheduleRange::validate`]) or above 1.
 pub fn gamma_ramp(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+    range.validate("gamma")?;
     for v in [range.start, range.end] {
         if v > 1.0 {
             return Err(StrategyError::parameter("gamma", v, "at most 1"));
@@ -125,7 +148,11 @@ pub fn gamma_ramp(range: ScheduleRange, trials: usize) -> Result<Schedule, Strat
 
 /// Boltzmann temperature decaying exponentially from START to END over the first 80% of a run of
 /// `trials`.
+///
+/// # Errors
+/// A bound that is not finite and positive ([`ScheduleRange::validate`]), or an END above START.
 pub fn temperature_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+    range.validate("temperature")?;
     check_decays("temperature", range)?;
     Ok(decay(range, TEMPERATURE_SPAN * trials.max(1) as f64))
 }
@@ -255,6 +282,42 @@ mod tests {
         assert!(gamma_ramp(range("0.3:1.5").unwrap(), 100).is_err());
         assert!(alpha_decay(range("0.5:0.5").unwrap(), 100).is_ok());
         assert!(gamma_ramp(range("0.9:0.3").unwrap(), 100).is_ok());
+    }
+
+    #[test]
+    fn ranges_built_in_code_are_checked_like_parsed_ones() {
+        // NaN, zero, negative and infinite bounds used to give schedules that only the learner
+        // refused later (or, for `with_overrides`, an Ok with a NaN schedule).
+        for (start, end) in [
+            (f64::NAN, 0.1),
+            (0.5, f64::NAN),
+            (-1.0, -2.0),
+            (0.0, 0.0),
+            (f64::INFINITY, 0.5),
+        ] {
+            let r = ScheduleRange { start, end };
+            for result in [
+                alpha_decay(r, 100),
+                gamma_ramp(r, 100),
+                temperature_decay(r, 100),
+            ] {
+                assert!(
+                    matches!(result, Err(StrategyError::InvalidParameter { .. })),
+                    "{start}:{end} {result:?}"
+                );
+            }
+            let overrides = LearnerOverrides {
+                temperature: Some(r),
+                ..LearnerOverrides::default()
+            };
+            assert!(matches!(
+                LearnerSettings::with_overrides(100, &overrides),
+                Err(StrategyError::InvalidParameter {
+                    name: "temperature",
+                    ..
+                })
+            ));
+        }
     }
 
     #[test]

@@ -38,6 +38,12 @@ pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
     what: "trainer checkpoint",
 };
 
+/// Most trials one training run plays: a hundred million, years of play on two cores and gigabytes
+/// of history, far beyond the 2000 of the paper. Beyond it [`TrainConfig::validate`] fails with
+/// [`StrategyError::TooManyTrials`], so a mistyped count (a `-1` become `usize::MAX`) fails at once
+/// instead of overflowing the trial numbering of the policy selection's scenarios.
+pub const MAX_TRAINING_TRIALS: usize = 100_000_000;
+
 /// The learner's schedules and exploration (paper section IV-B items 1-3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LearnerSettings {
@@ -234,12 +240,19 @@ impl TrainConfig {
         config
     }
 
-    /// Checks every part of the configuration: the game (with its reward), the trial count, the
-    /// schedules and prior, the state encoding and the heading actions.
+    /// Checks every part of the configuration: the game (with its reward), the trial count (1 to
+    /// [`MAX_TRAINING_TRIALS`]), the schedules and prior, the state encoding and the heading actions.
     pub fn validate(&self) -> Result<(), StrategyError> {
         self.game.validate()?;
         if self.trials == 0 {
             return Err(StrategyError::ZeroCount { name: "trials" });
+        }
+        if self.trials > MAX_TRAINING_TRIALS {
+            return Err(StrategyError::TooManyTrials {
+                what: "training run",
+                trials: self.trials as u64,
+                max: MAX_TRAINING_TRIALS as u64,
+            });
         }
         self.learner.validate()?;
         self.learner_config().validate()?;
@@ -265,7 +278,8 @@ impl TrainConfig {
     /// [`HELD_OUT_SEED_BASE`], outside the evaluation ranges.
     pub fn search_scenarios(&self) -> Vec<u64> {
         let count = self.search.as_ref().map_or(0, |s| s.scenarios);
-        (self.trials..self.trials + count)
+        // Saturating: an unvalidated trial count near `usize::MAX` must not overflow here.
+        (self.trials..self.trials.saturating_add(count))
             .map(|trial| training_trial_seed(self.seed, trial))
             .collect()
     }
@@ -622,6 +636,37 @@ impl Trainer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A trial count near `usize::MAX` (a `-1` cast) is refused by `validate`, and the scenario seeds
+    /// of an unvalidated configuration no longer overflow the trial numbering.
+    #[test]
+    fn absurd_trial_counts_are_refused() {
+        let config = TrainConfig::new(GameConfig::default(), usize::MAX, 1, Variant::Paper);
+        assert!(matches!(
+            config.validate(),
+            Err(StrategyError::TooManyTrials {
+                what: "training run",
+                max,
+                ..
+            }) if max == MAX_TRAINING_TRIALS as u64
+        ));
+        assert!(matches!(
+            Trainer::new(config.clone()),
+            Err(StrategyError::TooManyTrials { .. })
+        ));
+        assert!(config.search_scenarios().is_empty());
+        let largest = TrainConfig::new(
+            GameConfig::default(),
+            MAX_TRAINING_TRIALS,
+            1,
+            Variant::Paper,
+        );
+        assert!(largest.validate().is_ok());
+        assert_eq!(
+            largest.search_scenarios().len(),
+            PolicySearch::default().scenarios
+        );
+    }
 
     /// A checkpoint that passes the file checks but whose history is out of order is refused as
     /// `Corrupt`, naming the file (a resumed run would otherwise renumber its trials).

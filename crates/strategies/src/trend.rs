@@ -18,7 +18,8 @@ impl TrendLine {
     /// Fits the line minimising the sum of squared vertical distances to `points` `(x, y)`.
     ///
     /// Errors on an empty set, a non-finite coordinate, or when every x is the same (the slope is undefined);
-    /// a single point is such a case.
+    /// a single point is such a case. Points so far apart that the sums overflow `f64` (coordinates near
+    /// `f64::MAX`) give [`StrategyError::Overflow`] rather than an infinite or NaN line.
     pub fn fit(points: &[(f64, f64)]) -> Result<Self, StrategyError> {
         if points.is_empty() {
             return Err(StrategyError::Empty {
@@ -51,6 +52,18 @@ impl TrendLine {
                 .sum();
             (ssr / (n - 2.0) / sxx).sqrt()
         });
+        // Finite points far apart (near f64::MAX) can overflow the sums: refuse the infinite or NaN
+        // line instead of returning it.
+        let finite = sxx.is_finite()
+            && sxy.is_finite()
+            && slope.is_finite()
+            && intercept.is_finite()
+            && slope_standard_error.is_none_or(f64::is_finite);
+        if !finite {
+            return Err(StrategyError::Overflow {
+                what: "trend line fit",
+            });
+        }
         Ok(Self {
             slope,
             intercept,
@@ -139,5 +152,15 @@ mod tests {
         assert!(TrendLine::fit(&[(1.0, 2.0), (1.0, 3.0)]).is_err());
         assert!(TrendLine::fit(&[(1.0, f64::NAN), (2.0, 3.0)]).is_err());
         assert!(TrendLine::fit(&[(f64::INFINITY, 1.0), (2.0, 3.0)]).is_err());
+    }
+
+    #[test]
+    fn overflowing_sums_are_an_error_not_a_nan_line() {
+        // Finite points whose squared spread overflows: the fit used to return slope NaN.
+        let err = TrendLine::fit(&[(-1e308, -1e308), (1e308, 1e308)]).unwrap_err();
+        assert!(matches!(err, StrategyError::Overflow { .. }), "{err:?}");
+        // A finite slope but an infinite standard error.
+        let err = TrendLine::fit(&[(0.0, -1e308), (1.0, 1e308), (2.0, 0.0)]).unwrap_err();
+        assert!(matches!(err, StrategyError::Overflow { .. }), "{err:?}");
     }
 }

@@ -151,6 +151,50 @@ fn invalid_configs_are_rejected() {
     }
 }
 
+/// Weights near `f64::MAX` are refused at once (training used to fail mid-run with a non-finite Q
+/// update, and evaluation to report an infinite mean reward).
+#[test]
+fn huge_reward_weights_are_refused() {
+    use strategies::StrategyError;
+    use strategies::reward::MAX_REWARD;
+    let huge = [
+        RewardConfig {
+            goal: 1e308,
+            ..RewardConfig::default()
+        },
+        RewardConfig {
+            cross_between: 2.0 * MAX_REWARD,
+            ..RewardConfig::default()
+        },
+        RewardConfig {
+            approach_defender: 1e300,
+            ..RewardConfig::default()
+        },
+        RewardConfig {
+            defender_holds_disk: -1e308,
+            ..RewardConfig::default()
+        },
+    ];
+    for cfg in huge {
+        assert!(
+            matches!(
+                cfg.validate(),
+                Err(StrategyError::TooLarge {
+                    max: MAX_REWARD,
+                    ..
+                })
+            ),
+            "{cfg:?}"
+        );
+    }
+    let largest = RewardConfig {
+        goal: MAX_REWARD,
+        defender_holds_disk: -MAX_REWARD,
+        ..RewardConfig::default()
+    };
+    assert!(largest.validate().is_ok());
+}
+
 #[test]
 fn the_approach_potential_is_highest_on_the_blocking_point_and_not_a_step_term() {
     let cfg = RewardConfig::default();
