@@ -94,6 +94,11 @@ pub struct TrainArgs {
     /// [default: the preset's].
     #[arg(long)]
     pub selection_midway: Option<MidwayArg>,
+    /// `on`: the learned rules with a support distance are adopted only if they also beat FORWARD
+    /// with the same distance and shift by a standard error; `off`: every candidate is compared
+    /// with the interceptor only [default: on].
+    #[arg(long, value_enum)]
+    pub selection_nested: Option<NestedArg>,
     /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
     /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
     #[arg(long)]
@@ -103,7 +108,7 @@ pub struct TrainArgs {
     #[arg(long)]
     pub gamma: Option<ScheduleRange>,
     /// Boltzmann temperature START:END (END <= START), exponential decay over 80% of the run
-    /// [default: 0.5:0.005].
+    /// [default: the preset's; 4:0.005 for `default`, 0.5:0.005 for the others].
     #[arg(long)]
     pub temperature: Option<ScheduleRange>,
     /// Extra initial Q of FORWARD in every state (reward units; 0 = off): start from the reference
@@ -209,6 +214,15 @@ pub enum SelectionArg {
     Off,
 }
 
+/// `--selection-nested` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum NestedArg {
+    /// Learned rules with a support mode must also beat FORWARD with it (the default).
+    On,
+    /// Every candidate is compared with the interceptor only.
+    Off,
+}
+
 /// `--blocker-frame` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FrameArg {
@@ -284,14 +298,19 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
         if let Some(MidwayArg(midway)) = args.selection_midway {
             search.midway = midway;
         }
+        if let Some(nested) = args.selection_nested {
+            search.nested = nested == NestedArg::On;
+        }
     } else if args.selection_scenarios.is_some()
         || args.selection_radii.is_some()
         || args.selection_laterals.is_some()
         || args.selection_midway.is_some()
+        || args.selection_nested.is_some()
     {
         return Err(
-            "--selection-scenarios, --selection-radii, --selection-laterals and --selection-midway \
-                    set the policy selection, which is off (--selection on turns it on)"
+            "--selection-scenarios, --selection-radii, --selection-laterals, --selection-midway and \
+                    --selection-nested set the policy selection, which is off (--selection on turns it \
+                    on)"
                 .into(),
         );
     }
@@ -614,6 +633,10 @@ mod tests {
         assert_eq!(midway("off").unwrap(), None);
         assert!(midway("1.0").is_err());
         assert!(midway("half").is_err());
+        let nested = |args: &[&str]| config_of(args).unwrap().search.unwrap().nested;
+        assert!(nested(&[]));
+        assert!(!nested(&["--selection-nested", "off"]));
+        assert!(config_of(&["--selection", "off", "--selection-nested", "on"]).is_err());
         // Out of range: refused before any run folder is touched.
         assert!(config_of(&["--selection-laterals", "1.5"]).is_err());
         assert!(config_of(&["--selection-radii", "-0.8"]).is_err());
@@ -644,7 +667,7 @@ mod tests {
             "--max-steps",
             "30",
             "--temperature",
-            "0.5:0.005",
+            "4:0.005",
         ])
         .unwrap();
         assert_eq!(cfg.trials, 10);

@@ -177,6 +177,14 @@ fn paired_selection(c: &mut Criterion) {
     c.bench_function("select_paired (5 candidates x 400 scenarios)", |b| {
         b.iter(|| rl::select_paired(black_box(&scores[0]), black_box(&candidates), 1.0).unwrap())
     });
+    // The blocker's nested form: two of the five refine another candidate.
+    let parents = [None, None, Some(1), None, Some(3)];
+    c.bench_function("select_paired_nested (5 candidates x 400 scenarios)", |b| {
+        b.iter(|| {
+            rl::select_paired_nested(black_box(&scores[0]), black_box(&candidates), &parents, 1.0)
+                .unwrap()
+        })
+    });
 }
 
 criterion_group!(

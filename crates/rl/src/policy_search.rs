@@ -12,7 +12,8 @@
 //! returns the candidate with the highest mean paired gain among those whose gain exceeds `z` standard
 //! errors; otherwise none, and the caller keeps the reference. Requiring evidence before departing from
 //! the reference is the same rule as conservative rule building: noise cannot pull a learned controller
-//! away from a known-good default.
+//! away from a known-good default. [`select_paired_nested`] applies the rule once more to candidates
+//! that refine one another: a refinement must also beat the simpler candidate it adds to.
 
 use serde::{Deserialize, Serialize};
 
@@ -88,6 +89,47 @@ pub struct PairedSelection {
 /// [`RlError::InvalidParameter`] for a negative or non-finite `z`, no scenarios, slices of different
 /// lengths, a non-finite score, or overflowing paired differences ([`PairedGain::new`]).
 pub fn select_paired(reference: &[f64], candidates: &[&[f64]], z: f64) -> Result<PairedSelection> {
+    select_paired_nested(reference, candidates, &vec![None; candidates.len()], z)
+}
+
+/// [`select_paired`] for candidates that refine one another: `parents[i] = Some(j)` says candidate
+/// `i` is candidate `j` with something added (learned rules on top of a hand-written controller, one
+/// more parameter, ...). Such a candidate qualifies only if its paired gain exceeds `z` standard
+/// errors over the reference *and* over candidate `j`, on the same scenarios; `None` compares it with
+/// the reference only. So an addition is adopted only where it shows its own evidence: a refinement
+/// that merely rides on its parent's gain, plus noise, loses to the parent. The parent itself need
+/// not qualify.
+///
+/// `reference`'s and the candidates' gains in [`PairedSelection::gains`] are over the reference, as
+/// with [`select_paired`], and ties still go to the lowest index.
+///
+/// # Errors
+/// Those of [`select_paired`], and [`RlError::InvalidParameter`] when `parents` does not hold one
+/// entry per candidate or names a candidate that does not exist or the candidate itself.
+pub fn select_paired_nested(
+    reference: &[f64],
+    candidates: &[&[f64]],
+    parents: &[Option<usize>],
+    z: f64,
+) -> Result<PairedSelection> {
+    if parents.len() != candidates.len() {
+        return Err(RlError::InvalidParameter {
+            name: "parents",
+            value: parents.len() as f64,
+            reason: "one entry (a parent or none) per candidate is needed",
+        });
+    }
+    for (i, parent) in parents.iter().enumerate() {
+        if let &Some(j) = parent
+            && (j >= candidates.len() || j == i)
+        {
+            return Err(RlError::InvalidParameter {
+                name: "parent",
+                value: j as f64,
+                reason: "must be the index of another candidate",
+            });
+        }
+    }
     if !(z.is_finite() && z >= 0.0) {
         return Err(RlError::InvalidParameter {
             name: "z",
@@ -103,11 +145,19 @@ pub fn select_paired(reference: &[f64], candidates: &[&[f64]], z: f64) -> Result
     let mut chosen: Option<usize> = None;
     for (i, gain) in gains.iter().enumerate() {
         let better = chosen.is_none_or(|best| gain.mean > gains[best].mean);
-        if gain.exceeds(z) && better {
+        if better && gain.exceeds(z) && beats_parent(candidates, i, parents[i], z)? {
             chosen = Some(i);
         }
     }
     Ok(PairedSelection { chosen, gains })
+}
+
+/// Whether candidate `i` beats its parent (if it has one) by `z` standard errors.
+fn beats_parent(candidates: &[&[f64]], i: usize, parent: Option<usize>, z: f64) -> Result<bool> {
+    match parent {
+        None => Ok(true),
+        Some(j) => Ok(PairedGain::new(candidates[j], candidates[i])?.exceeds(z)),
+    }
 }
 
 fn check_scores(scores: &[f64], expected: usize) -> Result<()> {

@@ -1,7 +1,7 @@
 //! Paired selection among candidate policies (`rl::select_paired`).
 
 use proptest::prelude::*;
-use rl::{RlError, select_paired};
+use rl::{RlError, select_paired, select_paired_nested};
 
 /// Win (1) / loss (0) scores of a policy that wins the scenarios `k` where `wins(k)` holds.
 fn outcomes(n: usize, wins: impl Fn(usize) -> bool) -> Vec<f64> {
@@ -45,6 +45,63 @@ fn equal_candidates_go_to_the_lowest_index() {
     let better = vec![1.0; 50];
     let picked = select_paired(&reference, &[&reference, &better, &better], 3.0).unwrap();
     assert_eq!(picked.chosen, Some(1));
+}
+
+/// A refinement that gains over the reference only through its parent's gain (plus a little noise)
+/// is refused in favour of the parent; one that clearly adds to its parent is taken.
+#[test]
+fn a_refinement_must_beat_the_candidate_it_refines() {
+    let reference = outcomes(400, |k| k % 2 == 0);
+    // The parent wins 80 more scenarios than the reference (about 9 standard errors).
+    let parent = outcomes(400, |k| k % 2 == 0 || k % 10 < 4);
+    // The parent with 4 scenarios more and 2 fewer: the highest gain over the reference, but 2 of
+    // 400 over the parent, within one standard error.
+    let rides = outcomes(400, |k| {
+        (parent[k] > 0.5 && k != 0 && k != 2) || matches!(k, 5 | 7 | 15 | 17)
+    });
+    let flat = select_paired(&reference, &[&parent, &rides], 1.0).unwrap();
+    assert_eq!(flat.chosen, Some(1), "without parents the rider wins");
+    let nested =
+        select_paired_nested(&reference, &[&parent, &rides], &[None, Some(0)], 1.0).unwrap();
+    assert_eq!(nested.chosen, Some(0));
+    assert_eq!(nested.gains, flat.gains, "gains stay over the reference");
+    // A refinement 40 scenarios above its parent qualifies.
+    let adds = outcomes(400, |k| parent[k] > 0.5 || k % 10 == 5);
+    let nested =
+        select_paired_nested(&reference, &[&parent, &adds], &[None, Some(0)], 1.0).unwrap();
+    assert_eq!(nested.chosen, Some(1));
+    // The parent need not qualify itself: a worse parent, a refinement beating both.
+    let nested =
+        select_paired_nested(&reference, &[&reference, &parent], &[None, Some(0)], 1.0).unwrap();
+    assert_eq!(nested.chosen, Some(1));
+}
+
+#[test]
+fn parents_must_name_other_candidates() {
+    let reference = [0.0, 1.0, 0.0];
+    let candidate = [1.0, 1.0, 0.0];
+    for parents in [&[][..], &[None, None][..], &[Some(0)][..], &[Some(1)][..]] {
+        let err = select_paired_nested(&reference, &[&candidate], parents, 1.0).unwrap_err();
+        assert!(
+            matches!(err, RlError::InvalidParameter { .. }),
+            "{parents:?}: {err}"
+        );
+    }
+}
+
+proptest! {
+    /// Without parents the nested selection is the flat one, bit for bit.
+    #[test]
+    fn no_parents_is_the_flat_selection(
+        scores in proptest::collection::vec(proptest::collection::vec(0u8..2, 30), 4)
+            .prop_map(|v| v.into_iter().map(|s| s.into_iter().map(f64::from).collect::<Vec<f64>>()).collect::<Vec<_>>()),
+        z in (0.0..3.0f64).prop_map(|z| z),
+    ) {
+        let candidates: Vec<&[f64]> = scores[1..].iter().map(Vec::as_slice).collect();
+        let flat = select_paired(&scores[0], &candidates, z).unwrap();
+        let nested = select_paired_nested(&scores[0], &candidates, &[None; 3], z).unwrap();
+        prop_assert_eq!(flat, nested);
+    }
 }
 
 #[test]

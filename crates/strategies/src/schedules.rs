@@ -12,9 +12,18 @@ use crate::training::LearnerSettings;
 /// anything near this is already absolute; larger values would overflow the Q updates mid-run.
 pub const MAX_FORWARD_PRIOR: f64 = 1e6;
 
-/// Default Boltzmann temperature range: near-uniform choice at first, near-greedy at the end.
+/// Boltzmann temperature range of [`LearnerSettings::for_trials`], hence of the `faithful` and
+/// `blocking-point` presets: near-uniform choice at first, near-greedy at the end.
 pub const DEFAULT_TEMPERATURE: ScheduleRange = ScheduleRange {
     start: 0.5,
+    end: 0.005,
+};
+/// Boltzmann temperature range of [`Preset::Default`](crate::training::Preset::Default): a hotter
+/// start than [`DEFAULT_TEMPERATURE`], so the early trials explore the five actions more evenly.
+/// Chosen on the tuning seeds (docs/blocker.md, "The learning curves"): the same adopted policies as
+/// with 0.5, and Fig. 15 falling beyond 2 standard errors in 5 of 5 replicas instead of 4 of 5.
+pub const DEFAULT_PRESET_TEMPERATURE: ScheduleRange = ScheduleRange {
+    start: 4.0,
     end: 0.005,
 };
 /// Default discount range.
@@ -229,7 +238,13 @@ impl LearnerSettings {
 
 /// The default schedules of a run of `trials` (see [`LearnerSettings::for_trials`]).
 pub(crate) fn default_temperature(trials: usize) -> Schedule {
-    decay(DEFAULT_TEMPERATURE, TEMPERATURE_SPAN * trials.max(1) as f64)
+    temperature_schedule(DEFAULT_TEMPERATURE, trials)
+}
+
+/// The temperature schedule of a run of `trials` for a range that needs no checks (a constant of
+/// this module).
+pub(crate) fn temperature_schedule(range: ScheduleRange, trials: usize) -> Schedule {
+    decay(range, TEMPERATURE_SPAN * trials.max(1) as f64)
 }
 
 /// The default discount ramp of a run of `trials`.

@@ -143,8 +143,9 @@ pub struct TrainConfig {
 pub enum Preset {
     /// The project's default, chosen by measurement on the tuning seeds: heading offsets from the
     /// defender's blocking point, semi-Markov credit with gamma per control step, Watkins's Q(lambda),
-    /// conservative rules that training also acts through, the paper's reward with potential-based
-    /// approach shaping, and the policy selection at the end.
+    /// conservative rules that training also acts through, a hotter start of the Boltzmann temperature
+    /// ([`DEFAULT_PRESET_TEMPERATURE`](crate::schedules::DEFAULT_PRESET_TEMPERATURE)), the paper's
+    /// reward with potential-based approach shaping, and the policy selection at the end.
     #[default]
     Default,
     /// The paper as written: offsets from the blocker's own heading, the paper's four reward terms
@@ -230,6 +231,12 @@ impl TrainConfig {
                 };
                 config.learner.rules = DEFAULT_RULES;
                 config.learner.act_through_rules = true;
+                config.learner.exploration = Exploration::Boltzmann {
+                    temperature: crate::schedules::temperature_schedule(
+                        crate::schedules::DEFAULT_PRESET_TEMPERATURE,
+                        trials,
+                    ),
+                };
             }
             Preset::Faithful => {
                 config.heading.reference = crate::blocker::ActionReference::OwnHeading;

@@ -346,6 +346,7 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
         scenarios: seeds.len(),
         z: 0.0,
         midway: None,
+        nested: false,
     };
     let one = select_policy(&search, &game, &learned, &seeds, 1).unwrap();
     let two = select_policy(&search, &game, &learned, &seeds, 2).unwrap();
@@ -392,6 +393,42 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
     let none = select_policy(&strict, &game, &learned, &seeds, 2).unwrap();
     assert_eq!(none.chosen, None);
     assert_eq!(none.adopted(), Candidate::INTERCEPTOR);
+    // Nested: the learned rules with a support mode qualify only with more wins than FORWARD with
+    // the same support mode and shift (at z = 0, any paired gain over it).
+    let nested_search = PolicySearch {
+        nested: true,
+        ..search.clone()
+    };
+    let nested = select_policy(&nested_search, &game, &learned, &seeds, 2).unwrap();
+    assert_eq!(
+        nested.gains, one.gains,
+        "the gains over the interceptor do not change"
+    );
+    let parents = nested_search.parents();
+    let twin_of = |i: usize| -> Option<usize> {
+        let c = nested.candidates[i];
+        (c.learned_rules && c.push_beyond.is_some()).then(|| {
+            nested
+                .candidates
+                .iter()
+                .position(|f| {
+                    !f.learned_rules
+                        && f.push_beyond == c.push_beyond
+                        && f.block_lateral == c.block_lateral
+                })
+                .unwrap()
+        })
+    };
+    let mut expected: Option<usize> = None;
+    for (i, g) in nested.gains.iter().enumerate() {
+        assert_eq!(parents[i], twin_of(i), "{}", nested.candidates[i]);
+        let beats_twin = twin_of(i).is_none_or(|t| nested.wins[i] > nested.wins[t]);
+        if g.mean > 0.0 && beats_twin && expected.is_none_or(|e| g.mean > nested.gains[e].mean) {
+            expected = Some(i);
+        }
+    }
+    assert_eq!(nested.chosen, expected);
+    assert!(search.parents().iter().all(Option::is_none));
 }
 
 #[test]
@@ -407,6 +444,7 @@ fn a_finished_run_carries_its_search_into_the_policy() {
         scenarios: 20,
         z: 0.0,
         midway: None,
+        nested: true,
     });
     let mut trainer = Trainer::new(config.clone()).unwrap();
     while !trainer.finished() {

@@ -118,6 +118,7 @@ fn midway_config(midway: Option<f64>) -> TrainConfig {
         scenarios: 12,
         z: 0.0,
         midway,
+        nested: true,
     });
     cfg
 }

@@ -5,15 +5,16 @@
 //! assumed. The reference is FORWARD everywhere without support, which is the hand-coded interceptor
 //! through the same controller. The candidates are the learned rules, and FORWARD or the learned rules
 //! with each support distance and lateral shift of the blocking point. Every policy plays the same
-//! scenarios (trial seeds after the run's last one, never learned from), and [`rl::select_paired`]
-//! adopts the candidate with the best paired gain among those above `z` standard errors, or none: the
-//! blocker then stays the interceptor. This is
+//! scenarios (trial seeds after the run's last one, never learned from), and
+//! [`rl::select_paired_nested`] adopts the candidate with the best paired gain among those above `z`
+//! standard errors (the learned rules with a support mode also above FORWARD with the same support
+//! mode, [`PolicySearch::nested`]), or none: the blocker then stays the interceptor. This is
 //! conservative rule building at the level of the whole policy, and a direct policy search (PEGASUS,
 //! Ng and Jordan 2000) over the one choice value learning could not make. Temporal-difference learning
 //! of the support choice with the win as reward did not find it: a trial holds hundreds of decisions
 //! and one binary outcome, and pushing changes the win rate by a few points.
 
-use rl::{PairedGain, select_paired};
+use rl::{PairedGain, select_paired_nested};
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::brains::ControllerBlocker;
@@ -111,6 +112,17 @@ pub struct PolicySearch {
     /// selection (a run configuration written without this field reads so).
     #[serde(default)]
     pub midway: Option<f64>,
+    /// True: a candidate with the learned rules and a support distance is adopted only if it also
+    /// beats the FORWARD candidate with the same distance and shift by `z` standard errors
+    /// ([`rl::select_paired_nested`]), so learned departures from FORWARD must show their own gain
+    /// rather than ride on the support mode's. False: every candidate is compared with the
+    /// interceptor only. Default true: with the default preset's temperature some replicas keep
+    /// departures, and without this check the selection adopted them in 4 of the 5 of 10 reporting
+    /// replicas that kept them, 3 of which then lost win rate against FORWARD with the same support
+    /// mode (docs/blocker.md, "Refinements must beat their parent"). A run configuration written
+    /// without this field reads as false.
+    #[serde(default)]
+    pub nested: bool,
 }
 
 impl Default for PolicySearch {
@@ -121,6 +133,7 @@ impl Default for PolicySearch {
             scenarios: 400,
             z: 1.0,
             midway: None,
+            nested: true,
         }
     }
 }
@@ -207,6 +220,26 @@ impl PolicySearch {
         }
         all
     }
+
+    /// For each of [`Self::candidates`], the candidate it refines when [`Self::nested`] is on: the
+    /// learned rules with a support distance and shift refine FORWARD with the same distance and
+    /// shift; the others (and every candidate when `nested` is off) refine none.
+    pub fn parents(&self) -> Vec<Option<usize>> {
+        let candidates = self.candidates();
+        candidates
+            .iter()
+            .map(|c| {
+                if !(self.nested && c.learned_rules && c.push_beyond.is_some()) {
+                    return None;
+                }
+                candidates.iter().position(|f| {
+                    !f.learned_rules
+                        && f.push_beyond == c.push_beyond
+                        && f.block_lateral == c.block_lateral
+                })
+            })
+            .collect()
+    }
 }
 
 /// What the selection measured and adopted.
@@ -255,7 +288,7 @@ impl std::fmt::Display for PolicySelection {
 
 /// Plays the interceptor and every candidate of `search` made of `learned` on `scenario_seeds`, on
 /// `threads` threads (the result does not depend on the count), and adopts the candidate
-/// [`rl::select_paired`] chooses.
+/// [`rl::select_paired_nested`] chooses with [`PolicySearch::parents`].
 ///
 /// # Errors
 /// Invalid settings or policy, no scenarios, or any error of the game.
@@ -328,7 +361,8 @@ pub(crate) fn select_policy_cached(
         .map(|p| played.get(p).map_or(&[][..], Vec::as_slice))
         .collect();
     let per_policy: Vec<&[f64]> = slots.iter().map(|&i| per_distinct[i]).collect();
-    let picked = select_paired(per_policy[0], &per_policy[1..], search.z)?;
+    let picked =
+        select_paired_nested(per_policy[0], &per_policy[1..], &search.parents(), search.z)?;
     let count = |scores: &[f64]| scores.iter().filter(|&&w| w > 0.5).count();
     Ok(PolicySelection {
         candidates,
