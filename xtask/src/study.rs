@@ -9,7 +9,7 @@ use polo_report::{
     TRIALS_CSV_FILE, parse_trials_csv, study_summary_markdown, study_table, write_atomic,
 };
 use strategies::blocker::Policy;
-use strategies::evaluation::{CONFIRMATION_SEEDS, REPORTING_SEEDS, TUNING_SEEDS};
+use strategies::evaluation::{CONFIRMATION_SEEDS, HOLDOUT_SEEDS, REPORTING_SEEDS, TUNING_SEEDS};
 use strategies::run_folder::{POLICY_FILE, RunManifest, replica_dir_name};
 use strategies::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
 
@@ -24,6 +24,8 @@ pub enum SeedRange {
     Reporting,
     /// The confirmation range: seeds no table or comparison looked at before the final one.
     Confirmation,
+    /// The holdout range: played once, for the final tables, after every setting was fixed.
+    Holdout,
 }
 
 /// The first `trials` seeds of `range`; errors unless `trials` is in 1..=the range's length.
@@ -32,6 +34,7 @@ pub fn seeds_of(range: SeedRange, trials: u64) -> TaskResult<std::ops::Range<u64
         SeedRange::Tuning => TUNING_SEEDS,
         SeedRange::Reporting => REPORTING_SEEDS,
         SeedRange::Confirmation => CONFIRMATION_SEEDS,
+        SeedRange::Holdout => HOLDOUT_SEEDS,
     };
     let available = range.end - range.start;
     if trials == 0 || trials > available {

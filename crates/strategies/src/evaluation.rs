@@ -13,6 +13,8 @@
 //! [`CONFIRMATION_SEEDS`] is a third range, kept for confirming a result after the reporting range has
 //! been looked at (`cargo xtask probe --range reporting` shows the reporting range's numbers for the
 //! interceptor's family, so a design built on that family is confirmed on seeds nothing has seen).
+//! [`HOLDOUT_SEEDS`] is a fourth, played once for the final tables of the default configuration after
+//! every setting and every table on the other ranges was fixed: the one range no decision has seen.
 
 use std::ops::{Range, RangeInclusive};
 
@@ -41,6 +43,9 @@ pub const REPORTING_SEEDS: Range<u64> = 2_000_000..2_001_000;
 /// Evaluation seeds for confirming a result on starts no comparison or table has looked at (1000
 /// trials).
 pub const CONFIRMATION_SEEDS: Range<u64> = 3_000_000..3_001_000;
+/// Evaluation seeds played once, after every setting was fixed, for the final tables of the default
+/// configuration (1000 trials).
+pub const HOLDOUT_SEEDS: Range<u64> = 4_000_000..4_001_000;
 /// Training-run seeds of the tuning comparisons.
 pub const TUNING_TRAINING_SEEDS: RangeInclusive<u64> = 101..=105;
 /// Training-run seeds of the reported study (ten replicas).
@@ -529,6 +534,25 @@ pub fn mcnemar_exact_p(b: u64, c: u64) -> Result<f64, StrategyError> {
 mod tests {
     use super::*;
     use proptest::strategy::Strategy;
+
+    #[test]
+    fn the_evaluation_ranges_are_disjoint_and_held_out() {
+        let ranges = [
+            TUNING_SEEDS,
+            REPORTING_SEEDS,
+            CONFIRMATION_SEEDS,
+            HOLDOUT_SEEDS,
+        ];
+        for (i, a) in ranges.iter().enumerate() {
+            assert!(
+                a.start >= HELD_OUT_SEED_BASE && a.end - a.start == 1000,
+                "{a:?}"
+            );
+            for b in &ranges[i + 1..] {
+                assert!(a.end <= b.start || b.end <= a.start, "{a:?} overlaps {b:?}");
+            }
+        }
+    }
 
     #[test]
     fn empty_and_oversized_seed_ranges_fail_before_any_play() {
