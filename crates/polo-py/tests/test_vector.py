@@ -1,5 +1,7 @@
 """VectorBlockerEnv: same trials as single environments, autoreset seeds, bad actions."""
 
+import json
+import os
 import subprocess
 import sys
 import textwrap
@@ -166,25 +168,42 @@ def test_a_closed_vector_env_refuses_to_step_or_reset():
         vec.reset(seed=0)
 
 
-def test_threads_the_system_refuses_to_start_do_not_panic():
-    # More threads than the address space has room for stacks (2 MB each): the vector step goes on
-    # with the threads that started and the evaluation with at most one per core, where both used to
-    # panic ("failed to spawn thread").
-    script = textwrap.dedent("""
-        import resource
-        import numpy as np
-        import fishpolo
+_REFUSED_THREADS_SCRIPT = textwrap.dedent("""
+    import json
+    import resource
+    import numpy as np
+    import fishpolo
 
-        n = 16 * 2000
-        vec = fishpolo.VectorBlockerEnv(n, threads=2000, max_steps=5)
-        vec.reset(seed=3)
-        size_kb = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmSize"))
-        limit = (size_kb + 512 * 1024) * 1024
-        resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
-        obs, *_ = vec.step(np.full(n, 2, dtype=np.int64))
-        row = fishpolo.evaluate("none", 2000, threads=2000, max_steps=1)
-        print(obs.shape[0], row["trials"])
-    """)
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    # Every thread asks for a stack of RUST_MIN_STACK bytes; with the address space capped a few GiB
+    # above what the process holds, the system refuses all or most of them while small allocations
+    # still succeed.
+    size_kb = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmSize"))
+    limit = (size_kb + 1024 * 1024) * 1024
+    resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
+    n = 16 * 64
+    vec = fishpolo.VectorBlockerEnv(n, threads=64, max_steps=5)
+    vec.reset(seed=3)
+    obs, rewards, *_ = vec.step(np.full(n, 2, dtype=np.int64))
+    row = fishpolo.evaluate("none", 40, threads=2000, max_steps=200)
+    print(json.dumps({"obs": obs.tolist(), "rewards": rewards.tolist(), "goals": [bool(g) for g in row["goals"]]}))
+""")
+
+
+@pytest.mark.parametrize("stack", [1 << 40, 256 << 20], ids=["every-thread-refused", "some-refused"])
+def test_threads_the_system_refuses_to_start_do_not_panic(stack):
+    # The vector step goes on with the threads that started (the calling one at least) and the
+    # evaluation plays the refused workers' trials on the calling thread, with the results of a run
+    # whose threads all started, where both used to panic ("failed to spawn thread").
+    env = dict(os.environ, RUST_MIN_STACK=str(stack))
+    done = subprocess.run([sys.executable, "-c", _REFUSED_THREADS_SCRIPT], capture_output=True,
+                          text=True, timeout=300, env=env)
     assert done.returncode == 0, done.stderr[-2000:]
-    assert done.stdout.split() == ["32000", "2000"]
+    got = json.loads(done.stdout)
+    n = 16 * 64
+    vec = fishpolo.VectorBlockerEnv(n, threads=1, max_steps=5)
+    vec.reset(seed=3)
+    obs, rewards, *_ = vec.step(np.full(n, 2, dtype=np.int64))
+    assert np.array_equal(np.array(got["obs"], dtype=obs.dtype), obs)
+    assert np.array_equal(np.array(got["rewards"], dtype=rewards.dtype), rewards)
+    row = fishpolo.evaluate("none", 40, threads=1, max_steps=200)
+    assert got["goals"] == [bool(g) for g in row["goals"]]

@@ -6,8 +6,12 @@
 
 use crate::error::StrategyError;
 
+/// One worker's items (index and item, in order) until the worker, or the caller, takes them.
+type LaneCell<T> = std::sync::Mutex<Option<Vec<(usize, T)>>>;
+
 /// Applies `job(index, item)` to every item on `threads` scoped worker threads (at least 1, at most
-/// one per item) and returns the results in item order.
+/// one per item) and returns the results in item order. Items of workers the system refuses to start
+/// run on the calling thread, with the same results.
 ///
 /// # Errors
 /// [`StrategyError::WorkerPanicked`] naming `task` if a worker panicked (the other workers finish their
@@ -31,18 +35,48 @@ where
     }
     let mut slots: Vec<Option<R>> = (0..n).map(|_| None).collect();
     let mut panicked = false;
+    // Each lane waits in its own cell for its worker. When the system refuses to start a worker (too
+    // many threads, no room for a stack), the caller plays that lane and the rest instead of
+    // panicking; a lane's results do not depend on which thread plays it.
+    let waiting: Vec<LaneCell<T>> = lanes
+        .into_iter()
+        .map(|lane| std::sync::Mutex::new(Some(lane)))
+        .collect();
+    let play = |cell: &LaneCell<T>| -> Vec<(usize, R)> {
+        let lane = cell
+            .lock()
+            .ok()
+            .and_then(|mut l| l.take())
+            .unwrap_or_default();
+        lane.into_iter()
+            .map(|(i, item)| (i, job(i, item)))
+            .collect()
+    };
     std::thread::scope(|scope| {
-        let job = &job;
-        let handles: Vec<_> = lanes
-            .into_iter()
-            .map(|lane| {
-                scope.spawn(move || {
-                    lane.into_iter()
-                        .map(|(i, item)| (i, job(i, item)))
-                        .collect::<Vec<_>>()
-                })
+        let play = &play;
+        let handles: Vec<_> = waiting
+            .iter()
+            .map_while(|cell| {
+                std::thread::Builder::new()
+                    .spawn_scoped(scope, move || play(cell))
+                    .ok()
             })
             .collect();
+        // The first refusal stops the spawning; the caller plays that lane and every later one.
+        let refused = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            waiting[handles.len()..]
+                .iter()
+                .flat_map(play)
+                .collect::<Vec<_>>()
+        }));
+        match refused {
+            Ok(done) => {
+                for (i, result) in done {
+                    slots[i] = Some(result);
+                }
+            }
+            Err(_) => panicked = true,
+        }
         for handle in handles {
             match handle.join() {
                 Ok(done) => {
