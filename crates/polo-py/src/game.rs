@@ -219,7 +219,7 @@ pub fn evaluate<'py>(
         .checked_add(trials)
         .ok_or_else(|| value_error("first_seed + trials overflows"))?;
     // Every core for 0, and never more threads than cores: the results do not depend on the thread
-    // count, and the threads the system refused to start would abort the evaluation.
+    // count, and more threads than cores would only take turns on them.
     let threads = if threads == 0 {
         cores()
     } else {

@@ -69,16 +69,9 @@ where
                 .flat_map(play)
                 .collect::<Vec<_>>()
         }));
-        match refused {
-            Ok(done) => {
-                for (i, result) in done {
-                    slots[i] = Some(result);
-                }
-            }
-            Err(_) => panicked = true,
-        }
-        for handle in handles {
-            match handle.join() {
+        let joined = handles.into_iter().map(|handle| handle.join());
+        for outcome in std::iter::once(refused).chain(joined) {
+            match outcome {
                 Ok(done) => {
                     for (i, result) in done {
                         slots[i] = Some(result);
