@@ -35,7 +35,8 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Task {
     /// Train the blocker (paper Section IV) and write a run folder with the policy and Figs. 14-15.
-    Train(train::TrainArgs),
+    /// Boxed: its many options make it several times larger than the other tasks.
+    Train(Box<train::TrainArgs>),
     /// Evaluate blockers (learned, handcoded, random, none) on held-out seeds.
     Eval(eval::EvalArgs),
     /// Evaluate every replica of a multi-seed run: Fig. 14/15 trends and paired tests against the

@@ -99,6 +99,11 @@ pub struct TrainArgs {
     /// with the interceptor only [default: on].
     #[arg(long, value_enum)]
     pub selection_nested: Option<NestedArg>,
+    /// Fresh scenarios of the selection's second look: the first look's finalist, the candidates it
+    /// refines and the interceptor play them, and the choice is made again on all scenarios (0: no
+    /// second look) [default: 400].
+    #[arg(long)]
+    pub selection_confirm: Option<usize>,
     /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
     /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
     #[arg(long)]
@@ -301,16 +306,20 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
         if let Some(nested) = args.selection_nested {
             search.nested = nested == NestedArg::On;
         }
+        if let Some(confirm) = args.selection_confirm {
+            search.confirm = confirm;
+        }
     } else if args.selection_scenarios.is_some()
         || args.selection_radii.is_some()
         || args.selection_laterals.is_some()
         || args.selection_midway.is_some()
         || args.selection_nested.is_some()
+        || args.selection_confirm.is_some()
     {
         return Err(
-            "--selection-scenarios, --selection-radii, --selection-laterals, --selection-midway and \
-                    --selection-nested set the policy selection, which is off (--selection on turns it \
-                    on)"
+            "--selection-scenarios, --selection-radii, --selection-laterals, --selection-midway, \
+                    --selection-nested and --selection-confirm set the policy selection, which is off \
+                    (--selection on turns it on)"
                 .into(),
         );
     }
@@ -637,6 +646,13 @@ mod tests {
         assert!(nested(&[]));
         assert!(!nested(&["--selection-nested", "off"]));
         assert!(config_of(&["--selection", "off", "--selection-nested", "on"]).is_err());
+        let confirm = |args: &[&str]| config_of(args).map(|c| c.search.unwrap().confirm);
+        assert_eq!(confirm(&[]).unwrap(), 400);
+        assert_eq!(confirm(&["--selection-confirm", "0"]).unwrap(), 0);
+        assert_eq!(confirm(&["--selection-confirm", "800"]).unwrap(), 800);
+        assert!(confirm(&["--selection-confirm", "-1"]).is_err());
+        assert!(confirm(&["--selection-confirm", "20000000"]).is_err());
+        assert!(config_of(&["--selection", "off", "--selection-confirm", "400"]).is_err());
         // Out of range: refused before any run folder is touched.
         assert!(config_of(&["--selection-laterals", "1.5"]).is_err());
         assert!(config_of(&["--selection-radii", "-0.8"]).is_err());

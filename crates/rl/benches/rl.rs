@@ -185,6 +185,21 @@ fn paired_selection(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // The candidates to confirm on fresh scenarios, and the choice again over all of them: the
+    // chosen refinement, its parent and the reference on 800 scenarios.
+    let first = rl::select_paired_nested(&scores[0], &candidates, &parents, 1.0).unwrap();
+    let pooled: Vec<Vec<f64>> = scores.iter().map(|s| [&s[..], &s[..]].concat()).collect();
+    c.bench_function(
+        "confirmation_chain + select_paired_nested (2 finalists x 800 scenarios)",
+        |b| {
+            b.iter(|| {
+                let chain = rl::confirmation_chain(black_box(&first), &parents).unwrap();
+                let finalists: Vec<&[f64]> = chain.iter().map(|&i| &pooled[i + 1][..]).collect();
+                let within = rl::chain_parents(chain.len());
+                rl::select_paired_nested(&pooled[0], &finalists, &within, 1.0).unwrap()
+            })
+        },
+    );
 }
 
 criterion_group!(

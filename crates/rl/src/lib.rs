@@ -126,7 +126,10 @@ pub use fuzzy_q::{fuzzy_q_td_error, fuzzy_q_update, fuzzy_q_value, fuzzy_state_v
 pub use learner::Learner;
 pub use learner_config::{Algorithm, LearnerConfig, Traces};
 pub use n_step::NStepBuffer;
-pub use policy_search::{PairedGain, PairedSelection, select_paired, select_paired_nested};
+pub use policy_search::{
+    PairedGain, PairedSelection, chain_parents, confirmation_chain, select_paired,
+    select_paired_nested,
+};
 pub use q_learning::{q_learning_td_error, q_learning_update};
 pub use q_table::{MAX_TABLE_ENTRIES, QTable};
 pub use sarsa::{expected_sarsa_td_error, expected_sarsa_update, sarsa_td_error, sarsa_update};

@@ -14,6 +14,8 @@
 //! the reference is the same rule as conservative rule building: noise cannot pull a learned controller
 //! away from a known-good default. [`select_paired_nested`] applies the rule once more to candidates
 //! that refine one another: a refinement must also beat the simpler candidate it adds to.
+//! [`confirmation_chain`] names the few candidates worth re-playing on fresh scenarios before the
+//! choice is trusted.
 
 use serde::{Deserialize, Serialize};
 
@@ -150,6 +152,67 @@ pub fn select_paired_nested(
         }
     }
     Ok(PairedSelection { chosen, gains })
+}
+
+/// The candidates a second, fresh set of scenarios should play before a [`select_paired_nested`]
+/// choice is trusted: the finalist, then the candidate it refines, that one's parent, and so on.
+///
+/// Choosing the best of several noisy estimates favours the luckiest: the chosen candidate's gain is
+/// biased upward (the winner's curse), and a candidate just short of `z` standard errors is lost for
+/// want of scenarios. Re-playing only the finalist and its ancestors on fresh scenarios, then choosing
+/// again on all scenarios with the same rule, buys the evidence where it decides the choice, at a
+/// fraction of re-playing every candidate: a racing step (Maron and Moore, "Hoeffding races", NIPS
+/// 1993) with one survivor.
+///
+/// The finalist is `selection.chosen`, or when none qualified, the candidate with the highest positive
+/// mean gain (ties to the lowest index). Empty when no candidate has a positive mean gain: nothing is
+/// worth confirming and the reference stays.
+///
+/// # Errors
+/// [`RlError::InvalidParameter`] when `parents` does not hold one entry per gain, names a candidate
+/// that does not exist or the candidate itself, or its links form a cycle.
+pub fn confirmation_chain(
+    selection: &PairedSelection,
+    parents: &[Option<usize>],
+) -> Result<Vec<usize>> {
+    let n = selection.gains.len();
+    if parents.len() != n {
+        return Err(RlError::InvalidParameter {
+            name: "parents",
+            value: parents.len() as f64,
+            reason: "one entry (a parent or none) per candidate is needed",
+        });
+    }
+    let finalist = selection.chosen.or_else(|| {
+        let mut best: Option<usize> = None;
+        for (i, gain) in selection.gains.iter().enumerate() {
+            if gain.mean > 0.0 && best.is_none_or(|b| gain.mean > selection.gains[b].mean) {
+                best = Some(i);
+            }
+        }
+        best
+    });
+    let mut chain = Vec::new();
+    let mut next = finalist;
+    while let Some(i) = next {
+        if i >= n || chain.contains(&i) {
+            return Err(RlError::InvalidParameter {
+                name: "parent",
+                value: i as f64,
+                reason: "must be the index of another candidate, without cycles",
+            });
+        }
+        chain.push(i);
+        next = parents[i];
+    }
+    Ok(chain)
+}
+
+/// The parents of a [`confirmation_chain`] of `len` candidates, as indices into the chain: each
+/// entry refines the next, and the last refines none. This is the `parents` argument of
+/// [`select_paired_nested`] for the chain's scores, in chain order.
+pub fn chain_parents(len: usize) -> Vec<Option<usize>> {
+    (0..len).map(|k| (k + 1 < len).then_some(k + 1)).collect()
 }
 
 /// Whether candidate `i` beats its parent (if it has one) by `z` standard errors.

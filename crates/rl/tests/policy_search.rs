@@ -1,7 +1,10 @@
 //! Paired selection among candidate policies (`rl::select_paired`).
 
 use proptest::prelude::*;
-use rl::{RlError, select_paired, select_paired_nested};
+use rl::{
+    PairedGain, PairedSelection, RlError, chain_parents, confirmation_chain, select_paired,
+    select_paired_nested,
+};
 
 /// Win (1) / loss (0) scores of a policy that wins the scenarios `k` where `wins(k)` holds.
 fn outcomes(n: usize, wins: impl Fn(usize) -> bool) -> Vec<f64> {
@@ -156,5 +159,163 @@ proptest! {
         let shifted = select_paired(&shift(&reference), &[&shift(&candidate)], z).unwrap();
         prop_assert!((plain.gains[0].mean - shifted.gains[0].mean).abs() < 1e-9);
         prop_assert!((plain.gains[0].standard_error - shifted.gains[0].standard_error).abs() < 1e-9);
+    }
+}
+
+fn selection(chosen: Option<usize>, means: &[f64]) -> PairedSelection {
+    PairedSelection {
+        chosen,
+        gains: means
+            .iter()
+            .map(|&mean| PairedGain {
+                mean,
+                standard_error: 0.03,
+            })
+            .collect(),
+    }
+}
+
+/// The chosen candidate is confirmed with its ancestors, nearest first.
+#[test]
+fn the_chain_of_a_choice_runs_up_its_parents() {
+    let picked = selection(Some(3), &[0.01, 0.02, 0.03, 0.05]);
+    let parents = [None, Some(0), Some(1), Some(2)];
+    assert_eq!(
+        confirmation_chain(&picked, &parents).unwrap(),
+        vec![3, 2, 1, 0]
+    );
+    assert_eq!(confirmation_chain(&picked, &[None; 4]).unwrap(), vec![3]);
+    assert_eq!(chain_parents(4), vec![Some(1), Some(2), Some(3), None]);
+    assert_eq!(chain_parents(1), vec![None]);
+    assert!(chain_parents(0).is_empty());
+}
+
+/// Without a qualifying candidate, the best positive one is the finalist; with none positive,
+/// there is nothing to confirm.
+#[test]
+fn without_a_choice_the_best_positive_candidate_is_the_finalist() {
+    let parents = [None, None, Some(1)];
+    let near_miss = selection(None, &[0.01, 0.03, 0.02]);
+    assert_eq!(confirmation_chain(&near_miss, &parents).unwrap(), vec![1]);
+    let refinement_best = selection(None, &[0.01, 0.02, 0.03]);
+    assert_eq!(
+        confirmation_chain(&refinement_best, &parents).unwrap(),
+        vec![2, 1]
+    );
+    let ties = selection(None, &[0.02, 0.02, -0.01]);
+    assert_eq!(confirmation_chain(&ties, &parents).unwrap(), vec![0]);
+    for means in [[0.0, -0.01, -0.02], [-0.1, 0.0, 0.0]] {
+        assert!(
+            confirmation_chain(&selection(None, &means), &parents)
+                .unwrap()
+                .is_empty()
+        );
+    }
+    assert!(
+        confirmation_chain(&selection(None, &[]), &[])
+            .unwrap()
+            .is_empty()
+    );
+}
+
+#[test]
+fn bad_chains_are_typed_errors() {
+    let picked = selection(Some(0), &[0.05, 0.01]);
+    for parents in [
+        vec![None],
+        vec![None, None, None],
+        vec![Some(0), None],
+        vec![Some(1), Some(0)],
+        vec![Some(5), None],
+    ] {
+        assert!(
+            matches!(
+                confirmation_chain(&picked, &parents),
+                Err(RlError::InvalidParameter { .. })
+            ),
+            "{parents:?}"
+        );
+    }
+}
+
+/// Re-playing the finalists on fresh scenarios and choosing again on all of them refuses a
+/// lucky candidate the fresh scenarios do not back, and takes a near miss they confirm.
+#[test]
+fn a_second_look_on_fresh_scenarios_settles_the_choice() {
+    let n = 400;
+    let reference = outcomes(n, |k| k % 2 == 0);
+    // Lucky on the first scenarios: 24 wins more and none fewer (0.06, about 5 standard errors) ...
+    let lucky_first = outcomes(n, |k| k % 2 == 0 || k % 50 < 6 && k % 2 == 1);
+    let first = select_paired(&reference, &[&lucky_first], 1.0).unwrap();
+    assert_eq!(first.chosen, Some(0));
+    let chain = confirmation_chain(&first, &[None]).unwrap();
+    assert_eq!(chain, vec![0]);
+    // ... and 24 wins fewer on the fresh ones: no gain over all 800.
+    let lucky_fresh = outcomes(n, |k| k % 2 == 0 && k % 50 >= 6);
+    let all = |a: &[f64], b: &[f64]| [a, b].concat();
+    let pooled_ref = all(&reference, &reference);
+    let pooled = all(&lucky_first, &lucky_fresh);
+    assert_eq!(
+        select_paired(&pooled_ref, &[&pooled], 1.0).unwrap().chosen,
+        None
+    );
+    // A near miss (30 wins more, 24 fewer: 0.015, 0.8 standard errors on 400) that the fresh
+    // scenarios repeat is taken on all 800 (1.15 standard errors).
+    let near = outcomes(n, |k| k % 2 == 0 && k >= 48 || k % 2 == 1 && k < 60);
+    let near_first = select_paired(&reference, &[&near], 1.0).unwrap();
+    assert_eq!(near_first.chosen, None);
+    assert_eq!(confirmation_chain(&near_first, &[None]).unwrap(), vec![0]);
+    let pooled_near = all(&near, &near);
+    assert_eq!(
+        select_paired(&pooled_ref, &[&pooled_near], 1.0)
+            .unwrap()
+            .chosen,
+        Some(0)
+    );
+}
+
+/// Scores of a reference and six candidates on 40 scenarios, with acyclic parents (a candidate
+/// refines only an earlier one).
+fn scored_family() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<f64>>, Vec<Option<usize>>)> {
+    let parents = proptest::collection::vec(0..10usize, 6).prop_map(|picks| {
+        picks
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| (p < i).then_some(p))
+            .collect::<Vec<_>>()
+    });
+    (
+        scores(40),
+        proptest::collection::vec(scores(40), 6),
+        parents,
+    )
+}
+
+proptest! {
+    /// The chain starts at the choice (or the best positive candidate), each entry after the first is
+    /// the parent of the one before, and it is empty exactly when nothing was chosen and no gain is
+    /// positive.
+    #[test]
+    fn a_chain_follows_the_choice_and_its_parents(
+        (reference, candidates, parents) in scored_family(),
+        z in 0.0..3.0f64,
+    ) {
+        let slices: Vec<&[f64]> = candidates.iter().map(Vec::as_slice).collect();
+        let picked = select_paired_nested(&reference, &slices, &parents, z).unwrap();
+        let chain = confirmation_chain(&picked, &parents).unwrap();
+        let any_positive = picked.gains.iter().any(|g| g.mean > 0.0);
+        prop_assert_eq!(chain.is_empty(), picked.chosen.is_none() && !any_positive);
+        if let Some(c) = picked.chosen {
+            prop_assert_eq!(chain[0], c);
+        } else if let Some(&first) = chain.first() {
+            let best = picked.gains.iter().map(|g| g.mean).fold(f64::MIN, f64::max);
+            prop_assert_eq!(picked.gains[first].mean, best);
+        }
+        for pair in chain.windows(2) {
+            prop_assert_eq!(parents[pair[0]], Some(pair[1]));
+        }
+        if let Some(&last) = chain.last() {
+            prop_assert_eq!(parents[last], None);
+        }
     }
 }

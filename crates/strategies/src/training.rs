@@ -13,8 +13,7 @@ use rl::checked::{self, FileKind};
 use rl::{Algorithm, Exploration, Learner, LearnerConfig, Schedule, Traces};
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::policy::PlayedPolicies;
-use crate::blocker::selection::select_policy_cached;
+use crate::blocker::selection::{SelectionCache, select_policy_cached};
 use crate::blocker::{
     BLOCKER_ACTIONS, Candidate, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker,
     LearningSetup, Policy, PolicySearch, PolicySelection, RuleBuilding, StateConfig, StateEncoder,
@@ -29,11 +28,11 @@ pub use crate::blocker::Variant;
 pub use crate::replicas::train_replicas;
 
 /// The kind of a trainer checkpoint file: the run id, the configuration as one value, the learner,
-/// the schedules' clocks, the history and the midway selection. Version 5 (the midway selection);
-/// checkpoints of other versions are refused with a typed error.
+/// the schedules' clocks, the history and the midway selection. Version 6 (the selection's second
+/// look); checkpoints of other versions are refused with a typed error.
 pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKTRN",
-    version: 5,
+    version: 6,
     max_len: 1 << 30,
     what: "trainer checkpoint",
 };
@@ -291,6 +290,19 @@ impl TrainConfig {
             .collect()
     }
 
+    /// The seeds of the selection's second look ([`PolicySearch::confirm`]): the trial seeds that
+    /// follow [`Self::search_scenarios`].
+    pub fn confirm_scenarios(&self) -> Vec<u64> {
+        let (first, count) = self
+            .search
+            .as_ref()
+            .map_or((0, 0), |s| (s.scenarios, s.confirm));
+        let start = self.trials.saturating_add(first);
+        (start..start.saturating_add(count))
+            .map(|trial| training_trial_seed(self.seed, trial))
+            .collect()
+    }
+
     /// The `rl` learner configuration of this run.
     pub fn learner_config(&self) -> LearnerConfig {
         LearnerConfig {
@@ -374,7 +386,7 @@ pub struct Trainer {
     /// The midway selection's result ([`PolicySearch::midway`]), once its trial is learned.
     midway: Option<PolicySelection>,
     /// Policies the selections of this run played, with their wins (a resumed run replays them).
-    played: PlayedPolicies<Vec<f64>>,
+    played: SelectionCache,
     /// Threads the policy selection plays on (results do not depend on it).
     search_threads: usize,
 }
@@ -419,7 +431,7 @@ impl Trainer {
             history: Vec::new(),
             selection: None,
             midway: None,
-            played: PlayedPolicies::default(),
+            played: SelectionCache::default(),
             search_threads: 1,
         })
     }
@@ -456,11 +468,12 @@ impl Trainer {
         };
         let rules = self.rules()?;
         let scenarios = self.config.search_scenarios();
+        let fresh = self.config.confirm_scenarios();
         select_policy_cached(
             search,
             &self.config.game,
             &rules,
-            &scenarios,
+            [&scenarios, &fresh],
             self.search_threads,
             &mut self.played,
         )

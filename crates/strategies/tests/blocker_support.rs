@@ -293,7 +293,7 @@ fn bad_support_settings_are_typed_errors() {
         assert!(search.validate().is_err(), "{search:?}");
     }
     let search = PolicySearch::default();
-    assert!(select_policy(&search, &game, &forward_policy(&game), &[], 1).is_err());
+    assert!(select_policy(&search, &game, &forward_policy(&game), &[], &[1, 2], 1).is_err());
 }
 
 /// A learned-looking rule set: SHARP-LEFT in every third state, FORWARD elsewhere.
@@ -347,9 +347,11 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
         z: 0.0,
         midway: None,
         nested: false,
+        confirm: 0,
     };
-    let one = select_policy(&search, &game, &learned, &seeds, 1).unwrap();
-    let two = select_policy(&search, &game, &learned, &seeds, 2).unwrap();
+    let one = select_policy(&search, &game, &learned, &seeds, &[], 1).unwrap();
+    let two = select_policy(&search, &game, &learned, &seeds, &[], 2).unwrap();
+    assert_eq!(one.confirmation, None);
     assert_eq!(one, two, "the thread count changed the selection");
     // The wins it reports are those of playing each policy on the scenarios.
     let wins = |p: &Policy| {
@@ -390,7 +392,7 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
         z: 1e6,
         ..search.clone()
     };
-    let none = select_policy(&strict, &game, &learned, &seeds, 2).unwrap();
+    let none = select_policy(&strict, &game, &learned, &seeds, &[], 2).unwrap();
     assert_eq!(none.chosen, None);
     assert_eq!(none.adopted(), Candidate::INTERCEPTOR);
     // Nested: the learned rules with a support mode qualify only with more wins than FORWARD with
@@ -399,7 +401,7 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
         nested: true,
         ..search.clone()
     };
-    let nested = select_policy(&nested_search, &game, &learned, &seeds, 2).unwrap();
+    let nested = select_policy(&nested_search, &game, &learned, &seeds, &[], 2).unwrap();
     assert_eq!(
         nested.gains, one.gains,
         "the gains over the interceptor do not change"
@@ -445,6 +447,7 @@ fn a_finished_run_carries_its_search_into_the_policy() {
         z: 0.0,
         midway: None,
         nested: true,
+        confirm: 10,
     });
     let mut trainer = Trainer::new(config.clone()).unwrap();
     while !trainer.finished() {
@@ -476,7 +479,96 @@ fn a_finished_run_carries_its_search_into_the_policy() {
             .iter()
             .all(|t| !scenarios.contains(&t.seed))
     );
+    // The second look's scenarios follow the first look's, and neither was learned from.
+    let fresh = config.confirm_scenarios();
+    assert_eq!(fresh.len(), 10);
+    assert_eq!(
+        fresh,
+        (26..36)
+            .map(|t| strategies::training::training_trial_seed(21, t))
+            .collect::<Vec<_>>()
+    );
+    assert!(fresh.iter().all(|s| !scenarios.contains(s)));
+    assert!(trainer.history().iter().all(|t| !fresh.contains(&t.seed)));
+    if let Some(second) = &selection.confirmation {
+        assert_eq!(second.scenarios, 10);
+    }
     // The faithful preset has no selection and never pushes.
     let faithful = TrainConfig::preset(Preset::Faithful, GameConfig::default(), 6, 21);
     assert!(faithful.search.is_none());
+}
+
+/// The second look re-plays the first look's finalist, the candidate it refines and the interceptor
+/// on the fresh seeds, and chooses again with the same rule on both lists together.
+#[test]
+fn the_second_look_chooses_again_on_all_scenarios() {
+    let game = GameConfig::default();
+    let learned = departing_policy(&game);
+    let seeds: Vec<u64> = (7_000..7_040).collect();
+    let fresh: Vec<u64> = (9_000..9_040).collect();
+    let search = PolicySearch {
+        radii: vec![0.8],
+        laterals: vec![0.1],
+        scenarios: seeds.len(),
+        z: 0.0,
+        midway: None,
+        nested: true,
+        confirm: fresh.len(),
+    };
+    let first = select_policy(&search, &game, &learned, &seeds, &[], 2).unwrap();
+    let both = select_policy(&search, &game, &learned, &seeds, &fresh, 2).unwrap();
+    assert_eq!(
+        both,
+        select_policy(&search, &game, &learned, &seeds, &fresh, 1).unwrap()
+    );
+    // The first look's figures are kept as they were.
+    assert_eq!(
+        (&both.gains, &both.wins, both.reference_wins),
+        (&first.gains, &first.wins, first.reference_wins)
+    );
+    let parents = search.parents();
+    let picked = rl::PairedSelection {
+        chosen: first.chosen,
+        gains: first.gains.clone(),
+    };
+    let chain = rl::confirmation_chain(&picked, &parents).unwrap();
+    let Some(second) = &both.confirmation else {
+        assert!(chain.is_empty(), "a finalist was not confirmed");
+        assert_eq!(both.chosen, None);
+        return;
+    };
+    assert_eq!(second.first_choice, first.chosen);
+    assert_eq!(second.finalists, chain);
+    assert_eq!(second.scenarios, fresh.len());
+    // Its figures are those of playing each finalist on the seeds of both looks.
+    let scores = |p: &Policy, seeds: &[u64]| -> Vec<f64> {
+        seeds
+            .iter()
+            .map(|&s| {
+                let mut brain = ControllerBlocker::new(p).unwrap();
+                let won = strategies::game::run_trial(&game, &mut brain, s, false)
+                    .unwrap()
+                    .outcome
+                    .is_goal();
+                f64::from(u8::from(won))
+            })
+            .collect()
+    };
+    let all: Vec<u64> = seeds.iter().chain(&fresh).copied().collect();
+    let reference = scores(&learned.forward_everywhere(), &all);
+    let count = |s: &[f64]| s.iter().filter(|&&w| w > 0.5).count();
+    assert_eq!(second.reference_wins, count(&reference[seeds.len()..]));
+    let finalist_scores: Vec<Vec<f64>> = chain
+        .iter()
+        .map(|&i| scores(&both.candidates[i].apply(&learned, &game).unwrap(), &all))
+        .collect();
+    for ((w, s), g) in second.wins.iter().zip(&finalist_scores).zip(&second.gains) {
+        assert_eq!(*w, count(&s[seeds.len()..]));
+        assert_eq!(*g, rl::PairedGain::new(&reference, s).unwrap());
+    }
+    let slices: Vec<&[f64]> = finalist_scores.iter().map(Vec::as_slice).collect();
+    let again = rl::select_paired_nested(&reference, &slices, &rl::chain_parents(chain.len()), 0.0)
+        .unwrap();
+    assert_eq!(both.chosen, again.chosen.map(|k| chain[k]));
+    assert!(both.to_string().contains("fresh scenarios"), "{both}");
 }

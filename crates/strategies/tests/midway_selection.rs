@@ -119,6 +119,7 @@ fn midway_config(midway: Option<f64>) -> TrainConfig {
         z: 0.0,
         midway,
         nested: true,
+        confirm: 6,
     });
     cfg
 }

@@ -46,7 +46,7 @@ pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 pub use learning::{Credit, LearningBlocker, LearningSetup, TrialRewards, Variant};
 pub use policy::{POLICY_FILE_KIND, Policy, RuleBuilding};
-pub use selection::{Candidate, PolicySearch, PolicySelection, select_policy};
+pub use selection::{Candidate, Confirmation, PolicySearch, PolicySelection, select_policy};
 pub use shipped::{
     SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy, shipped_train_config,
 };

@@ -8,7 +8,10 @@
 //! scenarios (trial seeds after the run's last one, never learned from), and
 //! [`rl::select_paired_nested`] adopts the candidate with the best paired gain among those above `z`
 //! standard errors (the learned rules with a support mode also above FORWARD with the same support
-//! mode, [`PolicySearch::nested`]), or none: the blocker then stays the interceptor. This is
+//! mode, [`PolicySearch::nested`]), or none: the blocker then stays the interceptor. A second look
+//! ([`PolicySearch::confirm`]) re-plays the finalist, the candidates it refines and the interceptor
+//! on fresh scenarios and chooses again on all of them, against the first look's winner's curse and
+//! its near misses. This is
 //! conservative rule building at the level of the whole policy, and a direct policy search (PEGASUS,
 //! Ng and Jordan 2000) over the one choice value learning could not make. Temporal-difference learning
 //! of the support choice with the win as reward did not find it: a trial holds hundreds of decisions
@@ -123,6 +126,17 @@ pub struct PolicySearch {
     /// without this field reads as false.
     #[serde(default)]
     pub nested: bool,
+    /// Fresh scenarios (the trial seeds after the first `scenarios`) on which the finalist of the
+    /// first look ([`rl::confirmation_chain`]: the adopted candidate, else the one with the best
+    /// positive gain), the candidates it refines and the interceptor play again; the choice is then
+    /// made once more, with the same rule, on all `scenarios + confirm` scenarios. 0: no second
+    /// look. Default 400: the first look's choice is the luckiest of up to five noisy estimates, and a
+    /// gain of +0.04 (the support mode's on the tuning seeds) clears one standard error on 400
+    /// scenarios only about two times in three; the second look costs three policies' play, not
+    /// six (docs/blocker.md, "A second look"). A run configuration written without this field
+    /// reads as 0.
+    #[serde(default)]
+    pub confirm: usize,
 }
 
 impl Default for PolicySearch {
@@ -134,13 +148,14 @@ impl Default for PolicySearch {
             z: 1.0,
             midway: None,
             nested: true,
+            confirm: 400,
         }
     }
 }
 
 impl PolicySearch {
     /// Checks the distances (each finite and > 0 m), the lateral shifts (at least one, each finite
-    /// and at most 1 m in magnitude), the scenario count and `z`.
+    /// and at most 1 m in magnitude), the scenario counts and `z`.
     pub fn validate(&self) -> Result<(), StrategyError> {
         let named: Vec<(&'static str, f64)> =
             self.radii.iter().map(|&r| ("search radius", r)).collect();
@@ -169,6 +184,13 @@ impl PolicySearch {
             return Err(StrategyError::TooManyTrials {
                 what: "policy selection",
                 trials: self.scenarios as u64,
+                max: crate::evaluation::MAX_TRIALS,
+            });
+        }
+        if self.confirm as u64 > crate::evaluation::MAX_TRIALS {
+            return Err(StrategyError::TooManyTrials {
+                what: "policy selection's second look",
+                trials: self.confirm as u64,
                 max: crate::evaluation::MAX_TRIALS,
             });
         }
@@ -257,6 +279,30 @@ pub struct PolicySelection {
     pub gains: Vec<PairedGain>,
     /// Index of the adopted candidate; `None` keeps the reference.
     pub chosen: Option<usize>,
+    /// The second look on fresh scenarios ([`PolicySearch::confirm`]), when there was one and a
+    /// finalist to confirm. `chosen` is then its choice.
+    #[serde(default)]
+    pub confirmation: Option<Confirmation>,
+}
+
+/// The second look of a policy selection: the finalists re-played on fresh scenarios, and the
+/// choice made again on all of them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Confirmation {
+    /// The candidate the first look adopted (`None`: the reference).
+    pub first_choice: Option<usize>,
+    /// Fresh scenarios every finalist and the reference played.
+    pub scenarios: usize,
+    /// The finalists, as indices into [`PolicySelection::candidates`]: the first look's finalist,
+    /// then each candidate the one before it refines.
+    pub finalists: Vec<usize>,
+    /// Wins of the reference on the fresh scenarios.
+    pub reference_wins: usize,
+    /// Wins of each finalist on the fresh scenarios.
+    pub wins: Vec<usize>,
+    /// Paired gain of each finalist over the reference on the first and the fresh scenarios
+    /// together, the evidence of the final choice.
+    pub gains: Vec<PairedGain>,
 }
 
 impl PolicySelection {
@@ -282,13 +328,37 @@ impl std::fmt::Display for PolicySelection {
         for (c, gain) in self.candidates.iter().zip(&self.gains) {
             write!(f, "; {c} {:+.3} (se {:.3})", gain.mean, gain.standard_error)?;
         }
+        if let Some(second) = &self.confirmation {
+            let first = second
+                .first_choice
+                .and_then(|i| self.candidates.get(i).copied())
+                .unwrap_or(Candidate::INTERCEPTOR);
+            write!(
+                f,
+                "; first look adopted: {first}; second look, {} fresh scenarios (gains on all {})",
+                second.scenarios,
+                self.scenarios + second.scenarios
+            )?;
+            for (k, (&i, gain)) in second.finalists.iter().zip(&second.gains).enumerate() {
+                if let Some(c) = self.candidates.get(i) {
+                    let sep = if k == 0 { ":" } else { "," };
+                    write!(
+                        f,
+                        "{sep} {c} {:+.3} (se {:.3})",
+                        gain.mean, gain.standard_error
+                    )?;
+                }
+            }
+        }
         write!(f, "; adopted: {}", self.adopted())
     }
 }
 
 /// Plays the interceptor and every candidate of `search` made of `learned` on `scenario_seeds`, on
 /// `threads` threads (the result does not depend on the count), and adopts the candidate
-/// [`rl::select_paired_nested`] chooses with [`PolicySearch::parents`].
+/// [`rl::select_paired_nested`] chooses with [`PolicySearch::parents`]. When `fresh_seeds` is not
+/// empty, the finalists ([`rl::confirmation_chain`]) and the interceptor also play those, and the
+/// choice is made again on both lists together ([`PolicySelection::confirmation`]).
 ///
 /// # Errors
 /// Invalid settings or policy, no scenarios, or any error of the game.
@@ -297,22 +367,39 @@ pub fn select_policy(
     game: &GameConfig,
     learned: &Policy,
     scenario_seeds: &[u64],
+    fresh_seeds: &[u64],
     threads: usize,
 ) -> Result<PolicySelection, StrategyError> {
-    let mut played = PlayedPolicies::default();
-    select_policy_cached(search, game, learned, scenario_seeds, threads, &mut played)
+    let mut played = SelectionCache::default();
+    select_policy_cached(
+        search,
+        game,
+        learned,
+        [scenario_seeds, fresh_seeds],
+        threads,
+        &mut played,
+    )
 }
 
-/// [`select_policy`] that takes the wins (1 or 0 per scenario) of policies in `played` (when they
-/// were played on the same scenario seeds) instead of playing them again, and adds the policies it
+/// Wins (1 or 0 per scenario) of the policies a run's selections played, on the first and on the
+/// fresh scenario seeds, so a second selection of the same run (midway, then at the end) plays each
+/// policy once.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SelectionCache {
+    first: PlayedPolicies<Vec<f64>>,
+    fresh: PlayedPolicies<Vec<f64>>,
+}
+
+/// [`select_policy`] on `[scenario_seeds, fresh_seeds]` that takes the wins of policies in `played`
+/// (when they were played on the same seeds) instead of playing them again, and adds the policies it
 /// plays.
 pub(crate) fn select_policy_cached(
     search: &PolicySearch,
     game: &GameConfig,
     learned: &Policy,
-    scenario_seeds: &[u64],
+    [scenario_seeds, fresh_seeds]: [&[u64]; 2],
     threads: usize,
-    played: &mut PlayedPolicies<Vec<f64>>,
+    played: &mut SelectionCache,
 ) -> Result<PolicySelection, StrategyError> {
     search.validate()?;
     if scenario_seeds.is_empty() {
@@ -325,26 +412,75 @@ pub(crate) fn select_policy_cached(
         .chain(&candidates)
         .map(|c| c.apply(learned, game))
         .collect::<Result<Vec<Policy>, _>>()?;
-    // Candidates that make the same policy (the learned rules are often FORWARD everywhere) play once.
-    let mut distinct: Vec<&Policy> = Vec::new();
-    let slots: Vec<usize> = policies
-        .iter()
-        .map(|p| match distinct.iter().position(|d| *d == p) {
-            Some(i) => i,
-            None => {
-                distinct.push(p);
-                distinct.len() - 1
-            }
-        })
+    let all: Vec<&Policy> = policies.iter().collect();
+    let first = play_wins(game, &all, scenario_seeds, threads, &mut played.first)?;
+    let parents = search.parents();
+    let picked = select_paired_nested(&first[0], &slices(&first[1..]), &parents, search.z)?;
+    let count = |scores: &[f64]| scores.iter().filter(|&&w| w > 0.5).count();
+    let mut selection = PolicySelection {
+        candidates,
+        scenarios: scenario_seeds.len(),
+        reference_wins: count(&first[0]),
+        wins: first[1..].iter().map(|s| count(s)).collect(),
+        gains: picked.gains.clone(),
+        chosen: picked.chosen,
+        confirmation: None,
+    };
+    let finalists = rl::confirmation_chain(&picked, &parents)?;
+    if fresh_seeds.is_empty() || finalists.is_empty() {
+        return Ok(selection);
+    }
+    // Index 0 is the interceptor, candidate `i` is policy `i + 1`.
+    let replayed: Vec<&Policy> = std::iter::once(0)
+        .chain(finalists.iter().map(|&i| i + 1))
+        .map(|p| &policies[p])
         .collect();
-    played.keep_for(scenario_seeds.iter().copied());
-    let new: Vec<&Policy> = distinct
-        .iter()
-        .copied()
-        .filter(|p| played.get(p).is_none())
+    let fresh = play_wins(game, &replayed, fresh_seeds, threads, &mut played.fresh)?;
+    let pooled: Vec<Vec<f64>> = std::iter::once(0)
+        .chain(finalists.iter().map(|&i| i + 1))
+        .zip(&fresh)
+        .map(|(p, fresh)| [&first[p][..], &fresh[..]].concat())
         .collect();
+    let second = select_paired_nested(
+        &pooled[0],
+        &slices(&pooled[1..]),
+        &rl::chain_parents(finalists.len()),
+        search.z,
+    )?;
+    selection.chosen = second.chosen.map(|k| finalists[k]);
+    selection.confirmation = Some(Confirmation {
+        first_choice: picked.chosen,
+        scenarios: fresh_seeds.len(),
+        reference_wins: count(&fresh[0]),
+        wins: fresh[1..].iter().map(|s| count(s)).collect(),
+        finalists,
+        gains: second.gains,
+    });
+    Ok(selection)
+}
+
+fn slices(scores: &[Vec<f64>]) -> Vec<&[f64]> {
+    scores.iter().map(Vec::as_slice).collect()
+}
+
+/// The wins (1 or 0 per seed) of each of `policies` on `seeds`. Equal policies (the learned rules are
+/// often FORWARD everywhere) and those already in `played` play no trial again.
+fn play_wins(
+    game: &GameConfig,
+    policies: &[&Policy],
+    seeds: &[u64],
+    threads: usize,
+    played: &mut PlayedPolicies<Vec<f64>>,
+) -> Result<Vec<Vec<f64>>, StrategyError> {
+    played.keep_for(seeds.iter().copied());
+    let mut new: Vec<&Policy> = Vec::new();
+    for &p in policies {
+        if played.get(p).is_none() && !new.contains(&p) {
+            new.push(p);
+        }
+    }
     let jobs: Vec<(usize, u64)> = (0..new.len())
-        .flat_map(|p| scenario_seeds.iter().map(move |&s| (p, s)))
+        .flat_map(|p| seeds.iter().map(move |&s| (p, s)))
         .collect();
     let wins = map_in_order(jobs, threads, "policy selection", |_, (p, seed)| {
         let mut brain = ControllerBlocker::new(new[p])?;
@@ -353,23 +489,11 @@ pub(crate) fn select_policy_cached(
     })?
     .into_iter()
     .collect::<Result<Vec<f64>, _>>()?;
-    for (policy, wins) in new.iter().zip(wins.chunks(scenario_seeds.len())) {
+    for (policy, wins) in new.iter().zip(wins.chunks(seeds.len())) {
         played.insert((*policy).clone(), wins.to_vec());
     }
-    let per_distinct: Vec<&[f64]> = distinct
+    Ok(policies
         .iter()
-        .map(|p| played.get(p).map_or(&[][..], Vec::as_slice))
-        .collect();
-    let per_policy: Vec<&[f64]> = slots.iter().map(|&i| per_distinct[i]).collect();
-    let picked =
-        select_paired_nested(per_policy[0], &per_policy[1..], &search.parents(), search.z)?;
-    let count = |scores: &[f64]| scores.iter().filter(|&&w| w > 0.5).count();
-    Ok(PolicySelection {
-        candidates,
-        scenarios: scenario_seeds.len(),
-        reference_wins: count(per_policy[0]),
-        wins: per_policy[1..].iter().map(|s| count(s)).collect(),
-        gains: picked.gains,
-        chosen: picked.chosen,
-    })
+        .map(|p| played.get(p).cloned().unwrap_or_default())
+        .collect())
 }
