@@ -186,9 +186,19 @@ fn paired_selection(c: &mut Criterion) {
         })
     });
     // The candidates to confirm on fresh scenarios, and the choice again over all of them: the
-    // chosen refinement, its parent and the reference on 800 scenarios.
-    let first = rl::select_paired_nested(&scores[0], &candidates, &parents, 1.0).unwrap();
-    let pooled: Vec<Vec<f64>> = scores.iter().map(|s| [&s[..], &s[..]].concat()).collect();
+    // chosen refinement, its parent and the reference on 800 scenarios. Win rates 0.70 (the
+    // reference) to 0.80, so the last candidate, a refinement, is the finalist.
+    let graded: Vec<Vec<f64>> = (0..6)
+        .map(|p| {
+            (0..400)
+                .map(|k| f64::from(((k * 7 + p * 13) % 100 < 70 + 2 * p) as u8))
+                .collect()
+        })
+        .collect();
+    let graded_candidates: Vec<&[f64]> = graded[1..].iter().map(Vec::as_slice).collect();
+    let first = rl::select_paired_nested(&graded[0], &graded_candidates, &parents, 0.0).unwrap();
+    assert_eq!(rl::confirmation_chain(&first, &parents).unwrap().len(), 2);
+    let pooled: Vec<Vec<f64>> = graded.iter().map(|s| [&s[..], &s[..]].concat()).collect();
     c.bench_function(
         "confirmation_chain + select_paired_nested (2 finalists x 800 scenarios)",
         |b| {
