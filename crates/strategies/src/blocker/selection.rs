@@ -132,9 +132,9 @@ pub struct PolicySearch {
     /// made once more, with the same rule, on all `scenarios + confirm` scenarios. 0: no second
     /// look. Default 400: the first look's choice is the luckiest of up to five noisy estimates, and a
     /// gain of +0.04 (the support mode's on the tuning seeds) clears one standard error on 400
-    /// scenarios only about two times in three; the second look costs three policies' play, not
-    /// six (docs/blocker.md, "A second look"). A run configuration written without this field
-    /// reads as 0.
+    /// scenarios only about two times in three; the second look plays two or three policies, where
+    /// the first plays up to six (docs/blocker.md, "A second look"). A run configuration written
+    /// without this field reads as 0.
     #[serde(default)]
     pub confirm: usize,
 }
