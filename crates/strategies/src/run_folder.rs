@@ -18,6 +18,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
 
+use crate::blocker::PolicySelection;
 use crate::error::{RunFolderProblem, StrategyError};
 use crate::training::{TrainConfig, Trainer};
 
@@ -25,6 +26,9 @@ use crate::training::{TrainConfig, Trainer};
 pub const CONFIG_FILE: &str = "config.json";
 /// The learned policy of a replica.
 pub const POLICY_FILE: &str = "policy.bin";
+/// What the policy selection of a replica measured and adopted (JSON of [`SelectionRecord`]), when
+/// the run has a selection.
+pub const SELECTION_FILE: &str = "selection.json";
 /// The lock held while a process trains in the folder.
 pub const LOCK_FILE: &str = ".lock";
 /// Format of [`RunManifest`] written by this build.
@@ -33,11 +37,13 @@ pub const MANIFEST_FORMAT: u32 = 1;
 const MAX_MANIFEST_LEN: u64 = 16 << 20;
 /// Files and folders of a finished run besides the checkpoints (the trial table and figures are
 /// written by the report crate under these names).
-const RUN_FILES: [&str; 5] = [
+const RUN_FILES: [&str; 7] = [
     CONFIG_FILE,
     POLICY_FILE,
+    SELECTION_FILE,
     "trials.csv",
     "fig14.svg",
+    "fig14-paper.svg",
     "fig15.svg",
 ];
 
@@ -361,8 +367,9 @@ impl RunFolder {
         Ok(dirs)
     }
 
-    /// Ends a finished run: writes every replica's policy, marks the manifest finished, then removes
-    /// the checkpoints (the trial tables and figures are written by the caller beforehand).
+    /// Ends a finished run: writes every replica's policy (and, when the run has a policy selection,
+    /// what it measured: [`SELECTION_FILE`]), marks the manifest finished, then removes the
+    /// checkpoints (the trial tables and figures are written by the caller beforehand).
     pub fn finish(&mut self, trainers: &[Trainer]) -> Result<(), StrategyError> {
         if let Some(t) = trainers.iter().find(|t| !t.finished()) {
             return Err(folder_error(
@@ -374,8 +381,12 @@ impl RunFolder {
         }
         for trainer in trainers {
             let policy = trainer.policy()?;
+            let record = SelectionRecord::of(trainer);
             for dir in self.output_dirs(trainer.config().seed)? {
                 policy.save(&dir.join(POLICY_FILE))?;
+                if let Some(record) = &record {
+                    record.write(&dir.join(SELECTION_FILE))?;
+                }
             }
         }
         self.manifest.finished = true;
@@ -393,6 +404,51 @@ impl RunFolder {
             }
         }
         Ok(())
+    }
+}
+
+/// The policy selection of one replica as [`SELECTION_FILE`] holds it: every candidate's wins and
+/// paired gain on both looks, and what was adopted, so a run shows why its policy is what it is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SelectionRecord {
+    /// The replica's seed.
+    pub seed: u64,
+    /// The end-of-training selection.
+    pub selection: PolicySelection,
+    /// The midway selection, if the run had one.
+    pub midway: Option<PolicySelection>,
+}
+
+impl SelectionRecord {
+    /// The record of a finished `trainer`, `None` when it has no selection.
+    pub fn of(trainer: &Trainer) -> Option<Self> {
+        trainer.selection().map(|selection| Self {
+            seed: trainer.config().seed,
+            selection: selection.clone(),
+            midway: trainer.midway_selection().cloned(),
+        })
+    }
+
+    /// Writes the record as pretty JSON, atomically.
+    pub fn write(&self, path: &Path) -> Result<(), StrategyError> {
+        let json = serde_json::to_string_pretty(self).map_err(|e| StrategyError::Encode {
+            what: "policy selection",
+            source: Box::new(e),
+        })?;
+        rl::checked::write_atomic(path, (json + "\n").as_bytes())?;
+        Ok(())
+    }
+
+    /// Reads a record written by [`Self::write`] (typed; errors name the file; at most 16 MiB).
+    pub fn read(path: &Path) -> Result<Self, StrategyError> {
+        let bytes = rl::checked::read_bounded(path, MAX_MANIFEST_LEN, "policy selection")?;
+        serde_json::from_slice(&bytes).map_err(|e| {
+            StrategyError::Decode {
+                what: "policy selection",
+                source: e,
+            }
+            .in_file(path)
+        })
     }
 }
 

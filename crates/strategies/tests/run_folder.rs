@@ -6,10 +6,12 @@ use std::path::{Path, PathBuf};
 
 use rl::RlError;
 use strategies::StrategyError;
+use strategies::blocker::PolicySearch;
 use strategies::blocker::{Policy, Variant};
 use strategies::game::GameConfig;
 use strategies::run_folder::{
-    CONFIG_FILE, RunFolder, RunManifest, checkpoint_file_name, ensure_writable_dir,
+    CONFIG_FILE, RunFolder, RunManifest, SELECTION_FILE, SelectionRecord, checkpoint_file_name,
+    ensure_writable_dir,
 };
 use strategies::training::{TrainConfig, Trainer};
 
@@ -292,4 +294,69 @@ fn the_game_validates_its_reward_and_a_bad_one_never_reaches_a_run() {
     assert!(err.to_string().contains("reward.goal"), "{err}");
     let cfg = TrainConfig::new(game, 4, 1, Variant::Paper);
     assert!(RunManifest::new(&cfg, &[1]).is_err());
+}
+
+/// A finished run with a policy selection writes what it measured beside each replica's policy, and
+/// reads it back exactly; a run without one writes no such file. A corrupt record is a typed error
+/// naming the file.
+#[test]
+fn a_finished_run_records_its_policy_selection() {
+    let dir = scratch("selection");
+    let mut cfg = config(3);
+    cfg.search = Some(PolicySearch {
+        scenarios: 6,
+        confirm: 4,
+        z: 0.0,
+        ..PolicySearch::default()
+    });
+    let manifest = RunManifest::new(&cfg, &[1, 2]).unwrap();
+    let mut folder = RunFolder::create(&dir, manifest.clone(), false).unwrap();
+    let mut trainers = manifest.trainers().unwrap();
+    for trainer in &mut trainers {
+        trainer.run_to_end(&mut |_| {}).unwrap();
+    }
+    folder.finish(&trainers).unwrap();
+    for (trainer, sub) in trainers.iter().zip(["seed-1", "seed-2"]) {
+        let record = SelectionRecord::read(&dir.join(sub).join(SELECTION_FILE)).unwrap();
+        assert_eq!(record.seed, trainer.config().seed);
+        assert_eq!(Some(&record.selection), trainer.selection());
+        assert_eq!(record.midway, None);
+        assert_eq!(record.selection.scenarios, 6);
+    }
+    // The top level is the first replica's.
+    let top = SelectionRecord::read(&dir.join(SELECTION_FILE)).unwrap();
+    assert_eq!(top.seed, 1);
+    drop(folder);
+    // A selection record is a run file: a fresh run refuses it unless overwriting, which removes it.
+    std::fs::remove_file(dir.join(CONFIG_FILE)).unwrap();
+    std::fs::remove_dir_all(dir.join("seed-1")).unwrap();
+    std::fs::remove_dir_all(dir.join("seed-2")).unwrap();
+    for name in ["policy.bin", "trials.csv"] {
+        let _ = std::fs::remove_file(dir.join(name));
+    }
+    let err = RunFolder::create(&dir, manifest.clone(), false).unwrap_err();
+    assert!(run_folder_reason(&err).contains(SELECTION_FILE), "{err}");
+    let figure_only = scratch("figure-only");
+    std::fs::create_dir_all(&figure_only).unwrap();
+    std::fs::write(figure_only.join("fig14-paper.svg"), b"<svg/>").unwrap();
+    let err = RunFolder::create(&figure_only, manifest.clone(), false).unwrap_err();
+    assert!(run_folder_reason(&err).contains("fig14-paper.svg"), "{err}");
+    drop(RunFolder::create(&figure_only, manifest.clone(), true).unwrap());
+    assert!(!figure_only.join("fig14-paper.svg").exists());
+
+    let path = dir.join("corrupt-selection.json");
+    std::fs::write(&path, b"{\"seed\": 1, \"selection\": ").unwrap();
+    let err = SelectionRecord::read(&path).unwrap_err();
+    assert!(err.to_string().contains("corrupt-selection.json"), "{err}");
+
+    let plain = scratch("no-selection");
+    let mut cfg = config(3);
+    cfg.search = None;
+    let manifest = RunManifest::new(&cfg, &[1]).unwrap();
+    let mut folder = RunFolder::create(&plain, manifest.clone(), false).unwrap();
+    let mut trainers = manifest.trainers().unwrap();
+    trainers[0].run_to_end(&mut |_| {}).unwrap();
+    folder.finish(&trainers).unwrap();
+    assert!(trainers[0].selection().is_none());
+    assert!(!plain.join(SELECTION_FILE).exists());
 }
