@@ -430,16 +430,16 @@ pub(crate) fn select_policy_cached(
     if fresh_seeds.is_empty() || finalists.is_empty() {
         return Ok(selection);
     }
-    // Index 0 is the interceptor, candidate `i` is policy `i + 1`.
-    let replayed: Vec<&Policy> = std::iter::once(0)
+    // The interceptor is policy 0 and candidate `i` policy `i + 1`.
+    let rows: Vec<usize> = std::iter::once(0)
         .chain(finalists.iter().map(|&i| i + 1))
-        .map(|p| &policies[p])
         .collect();
+    let replayed: Vec<&Policy> = rows.iter().map(|&p| &policies[p]).collect();
     let fresh = play_wins(game, &replayed, fresh_seeds, threads, &mut played.fresh)?;
-    let pooled: Vec<Vec<f64>> = std::iter::once(0)
-        .chain(finalists.iter().map(|&i| i + 1))
+    let pooled: Vec<Vec<f64>> = rows
+        .iter()
         .zip(&fresh)
-        .map(|(p, fresh)| [&first[p][..], &fresh[..]].concat())
+        .map(|(&p, fresh)| [&first[p][..], &fresh[..]].concat())
         .collect();
     let second = select_paired_nested(
         &pooled[0],
