@@ -284,10 +284,7 @@ impl TrainConfig {
     /// [`HELD_OUT_SEED_BASE`], outside the evaluation ranges.
     pub fn search_scenarios(&self) -> Vec<u64> {
         let count = self.search.as_ref().map_or(0, |s| s.scenarios);
-        // Saturating: an unvalidated trial count near `usize::MAX` must not overflow here.
-        (self.trials..self.trials.saturating_add(count))
-            .map(|trial| training_trial_seed(self.seed, trial))
-            .collect()
+        self.trial_seeds_after_run(0, count)
     }
 
     /// The seeds of the selection's second look ([`PolicySearch::confirm`]): the trial seeds that
@@ -297,7 +294,13 @@ impl TrainConfig {
             .search
             .as_ref()
             .map_or((0, 0), |s| (s.scenarios, s.confirm));
-        let start = self.trials.saturating_add(first);
+        self.trial_seeds_after_run(first, count)
+    }
+
+    /// The seeds of `count` trials numbered from `skip` past the run's last trial.
+    fn trial_seeds_after_run(&self, skip: usize, count: usize) -> Vec<u64> {
+        // Saturating: an unvalidated trial count near `usize::MAX` must not overflow here.
+        let start = self.trials.saturating_add(skip);
         (start..start.saturating_add(count))
             .map(|trial| training_trial_seed(self.seed, trial))
             .collect()
