@@ -104,6 +104,11 @@ pub struct TrainArgs {
     /// second look) [default: 400].
     #[arg(long)]
     pub selection_confirm: Option<usize>,
+    /// Most fresh scenarios of the second look: while it adopts nothing and a finalist still gains,
+    /// it plays another --selection-confirm of them, up to this many (at most one round when it is
+    /// lower) [default: 1600].
+    #[arg(long)]
+    pub selection_confirm_max: Option<usize>,
     /// Learning rate schedule START:END (END <= START <= 1), exponential decay over the run
     /// [default: by visit count, 1/(1+n)^0.7 with floor 0.02].
     #[arg(long)]
@@ -309,16 +314,21 @@ fn train_config(args: &TrainArgs) -> TaskResult<TrainConfig> {
         if let Some(confirm) = args.selection_confirm {
             search.confirm = confirm;
         }
+        if let Some(most) = args.selection_confirm_max {
+            search.confirm_max = most;
+        }
     } else if args.selection_scenarios.is_some()
         || args.selection_radii.is_some()
         || args.selection_laterals.is_some()
         || args.selection_midway.is_some()
         || args.selection_nested.is_some()
         || args.selection_confirm.is_some()
+        || args.selection_confirm_max.is_some()
     {
         return Err(
             "--selection-scenarios, --selection-radii, --selection-laterals, --selection-midway, \
-                    --selection-nested and --selection-confirm set the policy selection, which is off \
+                    --selection-nested, --selection-confirm and --selection-confirm-max set the policy \
+                    selection, which is off \
                     (--selection on turns it on)"
                 .into(),
         );
@@ -653,6 +663,11 @@ mod tests {
         assert!(confirm(&["--selection-confirm", "-1"]).is_err());
         assert!(confirm(&["--selection-confirm", "20000000"]).is_err());
         assert!(config_of(&["--selection", "off", "--selection-confirm", "400"]).is_err());
+        let most = |args: &[&str]| config_of(args).map(|c| c.search.unwrap().confirm_max);
+        assert_eq!(most(&[]).unwrap(), 1600);
+        assert_eq!(most(&["--selection-confirm-max", "400"]).unwrap(), 400);
+        assert!(most(&["--selection-confirm-max", "20000000"]).is_err());
+        assert!(config_of(&["--selection", "off", "--selection-confirm-max", "800"]).is_err());
         // Out of range: refused before any run folder is touched.
         assert!(config_of(&["--selection-laterals", "1.5"]).is_err());
         assert!(config_of(&["--selection-radii", "-0.8"]).is_err());

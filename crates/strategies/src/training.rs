@@ -28,11 +28,11 @@ pub use crate::blocker::Variant;
 pub use crate::replicas::train_replicas;
 
 /// The kind of a trainer checkpoint file: the run id, the configuration as one value, the learner,
-/// the schedules' clocks, the history and the midway selection. Version 6 (the selection's second
-/// look); checkpoints of other versions are refused with a typed error.
+/// the schedules' clocks, the history and the midway selection. Version 7 (the second look's rounds,
+/// `PolicySearch::confirm_max`); checkpoints of other versions are refused with a typed error.
 pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
     magic: *b"FPBLKTRN",
-    version: 6,
+    version: 7,
     max_len: 1 << 30,
     what: "trainer checkpoint",
 };
@@ -287,13 +287,13 @@ impl TrainConfig {
         self.trial_seeds_after_run(0, count)
     }
 
-    /// The seeds of the selection's second look ([`PolicySearch::confirm`]): the trial seeds that
-    /// follow [`Self::search_scenarios`].
+    /// The seeds the selection's second look may play ([`PolicySearch::second_look_limit`], in
+    /// rounds of [`PolicySearch::confirm`]): the trial seeds that follow [`Self::search_scenarios`].
     pub fn confirm_scenarios(&self) -> Vec<u64> {
         let (first, count) = self
             .search
             .as_ref()
-            .map_or((0, 0), |s| (s.scenarios, s.confirm));
+            .map_or((0, 0), |s| (s.scenarios, s.second_look_limit()));
         self.trial_seeds_after_run(first, count)
     }
 

@@ -348,6 +348,7 @@ fn the_selection_counts_what_it_plays_and_adopts_only_with_evidence() {
         midway: None,
         nested: false,
         confirm: 0,
+        confirm_max: 0,
     };
     let one = select_policy(&search, &game, &learned, &seeds, &[], 1).unwrap();
     let two = select_policy(&search, &game, &learned, &seeds, &[], 2).unwrap();
@@ -448,6 +449,7 @@ fn a_finished_run_carries_its_search_into_the_policy() {
         midway: None,
         nested: true,
         confirm: 10,
+        confirm_max: 0,
     });
     let mut trainer = Trainer::new(config.clone()).unwrap();
     while !trainer.finished() {
@@ -514,6 +516,7 @@ fn the_second_look_chooses_again_on_all_scenarios() {
         midway: None,
         nested: true,
         confirm: fresh.len(),
+        confirm_max: 0,
     };
     let first = select_policy(&search, &game, &learned, &seeds, &[], 2).unwrap();
     let both = select_policy(&search, &game, &learned, &seeds, &fresh, 2).unwrap();
@@ -571,4 +574,100 @@ fn the_second_look_chooses_again_on_all_scenarios() {
         .unwrap();
     assert_eq!(both.chosen, again.chosen.map(|k| chain[k]));
     assert!(both.to_string().contains("fresh scenarios"), "{both}");
+}
+
+/// While the second look adopts nothing and a finalist still gains, it plays another round of
+/// `confirm` fresh seeds, up to `confirm_max`, and chooses again on everything so far: its figures
+/// and choice are those of replaying the finalists on the seeds of the rounds it played.
+#[test]
+fn the_second_look_plays_rounds_until_it_is_decided() {
+    let game = GameConfig::default();
+    let learned = departing_policy(&game);
+    let seeds: Vec<u64> = (7_000..7_030).collect();
+    let fresh: Vec<u64> = (9_000..9_040).collect();
+    let scores = |p: &Policy, seeds: &[u64]| -> Vec<f64> {
+        seeds
+            .iter()
+            .map(|&s| {
+                let mut brain = ControllerBlocker::new(p).unwrap();
+                let won = strategies::game::run_trial(&game, &mut brain, s, false)
+                    .unwrap()
+                    .outcome
+                    .is_goal();
+                f64::from(u8::from(won))
+            })
+            .collect()
+    };
+    let mut most_rounds = 0;
+    for z in [0.0, 1.0, 1e6] {
+        let search = PolicySearch {
+            radii: vec![0.8],
+            laterals: vec![0.1],
+            scenarios: seeds.len(),
+            z,
+            midway: None,
+            nested: true,
+            confirm: 10,
+            confirm_max: fresh.len(),
+        };
+        assert_eq!(search.second_look_limit(), fresh.len());
+        let both = select_policy(&search, &game, &learned, &seeds, &fresh, 2).unwrap();
+        assert_eq!(
+            both,
+            select_policy(&search, &game, &learned, &seeds, &fresh, 1).unwrap(),
+            "z {z}: the thread count changed the selection"
+        );
+        let Some(second) = &both.confirmation else {
+            continue;
+        };
+        assert_eq!(second.scenarios, 10 * second.rounds, "z {z}");
+        // Replay: after each round, choose on the first seeds and the fresh ones so far.
+        let policies: Vec<Policy> = std::iter::once(learned.forward_everywhere())
+            .chain(
+                second
+                    .finalists
+                    .iter()
+                    .map(|&i| both.candidates[i].apply(&learned, &game).unwrap()),
+            )
+            .collect();
+        let parents = rl::chain_parents(second.finalists.len());
+        let all: Vec<u64> = seeds.iter().chain(&fresh).copied().collect();
+        let played: Vec<Vec<f64>> = policies.iter().map(|p| scores(p, &all)).collect();
+        let mut expected = None;
+        for rounds in 1..=4 {
+            let so_far = seeds.len() + 10 * rounds;
+            let slices: Vec<&[f64]> = played[1..].iter().map(|s| &s[..so_far]).collect();
+            let choice =
+                rl::select_paired_nested(&played[0][..so_far], &slices, &parents, z).unwrap();
+            let undecided = choice.chosen.is_none() && choice.gains.iter().any(|g| g.mean > 0.0);
+            if !undecided || rounds == 4 {
+                expected = Some((rounds, choice));
+                break;
+            }
+        }
+        let (rounds, choice) = expected.unwrap();
+        assert_eq!(second.rounds, rounds, "z {z}");
+        assert_eq!(second.gains, choice.gains, "z {z}");
+        assert_eq!(both.chosen, choice.chosen.map(|k| second.finalists[k]));
+        most_rounds = most_rounds.max(rounds);
+    }
+    // An unreachable bar keeps a gaining finalist undecided to the limit.
+    assert_eq!(most_rounds, 4, "no case played more than one round");
+}
+
+/// A limit below `confirm` plays one round, and no second look plays none.
+#[test]
+fn the_second_look_limit_is_at_least_one_round() {
+    let mut search = PolicySearch {
+        confirm: 400,
+        confirm_max: 0,
+        ..PolicySearch::default()
+    };
+    assert_eq!(search.second_look_limit(), 400);
+    search.confirm_max = 1600;
+    assert_eq!(search.second_look_limit(), 1600);
+    search.confirm = 0;
+    assert_eq!(search.second_look_limit(), 0);
+    search.confirm_max = 20_000_000;
+    assert!(search.validate().is_err());
 }

@@ -120,6 +120,7 @@ fn midway_config(midway: Option<f64>) -> TrainConfig {
         midway,
         nested: true,
         confirm: 6,
+        confirm_max: 0,
     });
     cfg
 }

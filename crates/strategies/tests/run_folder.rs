@@ -306,6 +306,7 @@ fn a_finished_run_records_its_policy_selection() {
     cfg.search = Some(PolicySearch {
         scenarios: 6,
         confirm: 4,
+        confirm_max: 0,
         z: 0.0,
         ..PolicySearch::default()
     });

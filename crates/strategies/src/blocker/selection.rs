@@ -137,6 +137,18 @@ pub struct PolicySearch {
     /// without this field reads as 0.
     #[serde(default)]
     pub confirm: usize,
+    /// Most fresh scenarios the second look may play, in rounds of `confirm`: while the choice on
+    /// all scenarios so far adopts nothing and a finalist's gain is still positive, the finalists and
+    /// the interceptor play the next `confirm` training seeds and the rule chooses again (a race
+    /// that stops when it is decided, Maron and Moore 1993). At most `confirm` rounds are played
+    /// when this is below `confirm` (0 included). Default 1600 (2000 scenarios with the first look):
+    /// the standard error of a paired gain falls from about 0.023 on 800 scenarios to 0.015 on 2000,
+    /// so a real gain of +0.04 clears one standard error with a chance of about 0.95 instead of
+    /// 0.77; a replica that stays undecided plays two or three policies on up to 1200 more seeds,
+    /// and a decided one none (docs/blocker.md, "A second look"). A run configuration written
+    /// without this field reads as 0.
+    #[serde(default)]
+    pub confirm_max: usize,
 }
 
 impl Default for PolicySearch {
@@ -149,6 +161,7 @@ impl Default for PolicySearch {
             midway: None,
             nested: true,
             confirm: 400,
+            confirm_max: 1600,
         }
     }
 }
@@ -187,12 +200,17 @@ impl PolicySearch {
                 max: crate::evaluation::MAX_TRIALS,
             });
         }
-        if self.confirm as u64 > crate::evaluation::MAX_TRIALS {
-            return Err(StrategyError::TooManyTrials {
-                what: "policy selection's second look",
-                trials: self.confirm as u64,
-                max: crate::evaluation::MAX_TRIALS,
-            });
+        for (what, trials) in [
+            ("policy selection's second look", self.confirm),
+            ("policy selection's second look at most", self.confirm_max),
+        ] {
+            if trials as u64 > crate::evaluation::MAX_TRIALS {
+                return Err(StrategyError::TooManyTrials {
+                    what,
+                    trials: trials as u64,
+                    max: crate::evaluation::MAX_TRIALS,
+                });
+            }
         }
         if !(self.z.is_finite() && self.z >= 0.0) {
             return Err(StrategyError::parameter(
@@ -211,6 +229,16 @@ impl PolicySearch {
             ));
         }
         Ok(())
+    }
+
+    /// The most fresh scenarios the second look plays: `confirm_max`, or `confirm` when that is
+    /// larger (one round); 0 when `confirm` is 0 (no second look).
+    pub fn second_look_limit(&self) -> usize {
+        if self.confirm == 0 {
+            0
+        } else {
+            self.confirm_max.max(self.confirm)
+        }
     }
 
     /// The number of trials after which the midway selection of a run of `trials` trials runs, if
@@ -291,8 +319,12 @@ pub struct PolicySelection {
 pub struct Confirmation {
     /// The candidate the first look adopted (`None`: the reference).
     pub first_choice: Option<usize>,
-    /// Fresh scenarios every finalist and the reference played.
+    /// Fresh scenarios every finalist and the reference played, over all rounds.
     pub scenarios: usize,
+    /// Rounds of fresh scenarios played ([`PolicySearch::confirm_max`]); a record written without
+    /// this field reads as 1.
+    #[serde(default = "one_round")]
+    pub rounds: usize,
     /// The finalists, as indices into [`PolicySelection::candidates`]: the first look's finalist,
     /// then each candidate the one before it refines.
     pub finalists: Vec<usize>,
@@ -303,6 +335,10 @@ pub struct Confirmation {
     /// Paired gain of each finalist over the reference on the first and the fresh scenarios
     /// together, the evidence of the final choice.
     pub gains: Vec<PairedGain>,
+}
+
+fn one_round() -> usize {
+    1
 }
 
 impl PolicySelection {
@@ -335,8 +371,11 @@ impl std::fmt::Display for PolicySelection {
                 .unwrap_or(Candidate::INTERCEPTOR);
             write!(
                 f,
-                "; first look adopted: {first}; second look, {} fresh scenarios (gains on all {})",
+                "; first look adopted: {first}; second look, {} fresh scenarios in {} round{} \
+                 (gains on all {})",
                 second.scenarios,
+                second.rounds,
+                if second.rounds == 1 { "" } else { "s" },
                 self.scenarios + second.scenarios
             )?;
             for (k, (&i, gain)) in second.finalists.iter().zip(&second.gains).enumerate() {
@@ -357,8 +396,10 @@ impl std::fmt::Display for PolicySelection {
 /// Plays the interceptor and every candidate of `search` made of `learned` on `scenario_seeds`, on
 /// `threads` threads (the result does not depend on the count), and adopts the candidate
 /// [`rl::select_paired_nested`] chooses with [`PolicySearch::parents`]. When `fresh_seeds` is not
-/// empty, the finalists ([`rl::confirmation_chain`]) and the interceptor also play those, and the
-/// choice is made again on both lists together ([`PolicySelection::confirmation`]).
+/// empty, the finalists ([`rl::confirmation_chain`]) and the interceptor also play them, in rounds of
+/// [`PolicySearch::confirm`] seeds (all at once when that is 0), and after each round the choice is
+/// made again on the first and every fresh seed so far ([`PolicySelection::confirmation`]); the next
+/// round is played only while that choice adopts nothing and a finalist's gain is positive.
 ///
 /// # Errors
 /// Invalid settings or policy, no scenarios, or any error of the game.
@@ -381,13 +422,23 @@ pub fn select_policy(
     )
 }
 
-/// Wins (1 or 0 per scenario) of the policies a run's selections played, on the first and on the
-/// fresh scenario seeds, so a second selection of the same run (midway, then at the end) plays each
-/// policy once.
+/// Wins (1 or 0 per scenario) of the policies a run's selections played, on the first scenario seeds
+/// and on each round of fresh ones, so a second selection of the same run (midway, then at the end)
+/// plays each policy once.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SelectionCache {
     first: PlayedPolicies<Vec<f64>>,
-    fresh: PlayedPolicies<Vec<f64>>,
+    fresh: Vec<PlayedPolicies<Vec<f64>>>,
+}
+
+impl SelectionCache {
+    /// The cache of fresh round `k`.
+    fn fresh_round(&mut self, k: usize) -> &mut PlayedPolicies<Vec<f64>> {
+        if self.fresh.len() <= k {
+            self.fresh.resize_with(k + 1, PlayedPolicies::default);
+        }
+        &mut self.fresh[k]
+    }
 }
 
 /// [`select_policy`] on `[scenario_seeds, fresh_seeds]` that takes the wins of policies in `played`
@@ -435,23 +486,35 @@ pub(crate) fn select_policy_cached(
         .chain(finalists.iter().map(|&i| i + 1))
         .collect();
     let replayed: Vec<&Policy> = rows.iter().map(|&p| &policies[p]).collect();
-    let fresh = play_wins(game, &replayed, fresh_seeds, threads, &mut played.fresh)?;
-    let pooled: Vec<Vec<f64>> = rows
-        .iter()
-        .zip(&fresh)
-        .map(|(&p, fresh)| [&first[p][..], &fresh[..]].concat())
-        .collect();
-    let second = select_paired_nested(
-        &pooled[0],
-        &slices(&pooled[1..]),
-        &rl::chain_parents(finalists.len()),
-        search.z,
-    )?;
+    let round = if search.confirm > 0 {
+        search.confirm
+    } else {
+        fresh_seeds.len()
+    };
+    let chain_parents = rl::chain_parents(finalists.len());
+    let mut pooled: Vec<Vec<f64>> = rows.iter().map(|&p| first[p].clone()).collect();
+    let mut rounds = 0;
+    let second = loop {
+        let seeds = &fresh_seeds[rounds * round..fresh_seeds.len().min((rounds + 1) * round)];
+        let wins = play_wins(game, &replayed, seeds, threads, played.fresh_round(rounds))?;
+        for (all, new) in pooled.iter_mut().zip(wins) {
+            all.extend(new);
+        }
+        rounds += 1;
+        let second =
+            select_paired_nested(&pooled[0], &slices(&pooled[1..]), &chain_parents, search.z)?;
+        let undecided = second.chosen.is_none() && second.gains.iter().any(|g| g.mean > 0.0);
+        if !undecided || rounds * round >= fresh_seeds.len() {
+            break second;
+        }
+    };
+    let fresh: Vec<&[f64]> = pooled.iter().map(|s| &s[scenario_seeds.len()..]).collect();
     selection.chosen = second.chosen.map(|k| finalists[k]);
     selection.confirmation = Some(Confirmation {
         first_choice: picked.chosen,
-        scenarios: fresh_seeds.len(),
-        reference_wins: count(&fresh[0]),
+        scenarios: fresh[0].len(),
+        rounds,
+        reference_wins: count(fresh[0]),
         wins: fresh[1..].iter().map(|s| count(s)).collect(),
         finalists,
         gains: second.gains,
