@@ -1,6 +1,6 @@
 """Throughput of fishpolo's Python environments (a benchmark, not a test).
 
-    python examples/python/benchmark.py
+    python examples/python/benchmark.py [--substep 0.02]
 
 Measures, on the default game (3000-step trials, noise on, FORWARD actions): the Rust game's own rate
 (``fishpolo.run_trial``), single ``BlockerEnv.step`` calls, and ``VectorBlockerEnv(256)`` with 1 and 2
@@ -9,8 +9,10 @@ threads. Each figure is given per second of wall time and per second of CPU time
 runs twice as fast as the wall clock); on a shared, overloaded one the wall-time figures measure the
 machine's load, and the CPU-time ones what the code costs: steps per CPU-second is the one-core rate,
 and twice it bounds what two idle cores give. The load average is printed beside them.
+``--substep S`` measures the worlds with the physics sub-step S (s) instead of the calibrated 0.01.
 """
 
+import argparse
 import os
 import time
 
@@ -30,8 +32,8 @@ def best_of(runs, fn):
     return max(r[0] for r in results), max(r[1] for r in results)
 
 
-def single(steps=30_000):
-    env = fishpolo.BlockerEnv()
+def single(substep, steps=30_000):
+    env = fishpolo.BlockerEnv(substep=substep)
     env.reset(seed=1_000_000)
 
     def run():
@@ -44,8 +46,8 @@ def single(steps=30_000):
     return run
 
 
-def vector(threads, n=256, steps=200):
-    env = fishpolo.VectorBlockerEnv(n, threads=threads)
+def vector(threads, substep, n=256, steps=200):
+    env = fishpolo.VectorBlockerEnv(n, threads=threads, substep=substep)
     env.reset(seed=0)
     actions = np.full(n, 2, dtype=np.int64)
 
@@ -57,17 +59,20 @@ def vector(threads, n=256, steps=200):
     return run
 
 
-def rust_game():
-    return fishpolo.run_trial(1_000_000, blocker="handcoded")["steps"]
+def rust_game(substep):
+    return lambda: fishpolo.run_trial(1_000_000, blocker="handcoded", substep=substep)["steps"]
 
 
 def main():
-    print(f"load average before: {os.getloadavg()[0]:.2f} ({os.cpu_count()} cores)")
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--substep", type=float, default=0.01, help="physics sub-step (s) [default: 0.01]")
+    substep = parser.parse_args().substep
+    print(f"load average before: {os.getloadavg()[0]:.2f} ({os.cpu_count()} cores), sub-step {substep} s")
     rows = [
-        ("Rust game (run_trial, hand-coded blocker), control steps", best_of(5, rust_game)),
-        ("BlockerEnv.step, steps", best_of(3, single())),
-        ("VectorBlockerEnv(256), 1 thread, env-steps", best_of(3, vector(1))),
-        ("VectorBlockerEnv(256), 2 threads, env-steps", best_of(3, vector(2))),
+        ("Rust game (run_trial, hand-coded blocker), control steps", best_of(5, rust_game(substep))),
+        ("BlockerEnv.step, steps", best_of(3, single(substep))),
+        ("VectorBlockerEnv(256), 1 thread, env-steps", best_of(3, vector(1, substep))),
+        ("VectorBlockerEnv(256), 2 threads, env-steps", best_of(3, vector(2, substep))),
     ]
     for name, (wall, cpu) in rows:
         print(f"{name}: {wall:,.0f} per wall-second, {cpu:,.0f} per CPU-second")

@@ -111,11 +111,11 @@ impl Core {
     /// vision noise (off: calm water, exact vision); `defender` plays or parks; `reward` overrides
     /// blocker reward terms by name; `team_reward` = (goal, disk progress per m) for attacker and
     /// defender; `blocker` / `policy` drive the blocker when it is left to its strategy; `repeat` control
-    /// steps per `step_blocker` call.
+    /// steps per `step_blocker` call; `substep` is the physics sub-step (s).
     #[new]
     #[pyo3(signature = (max_steps = 3000, noise = true, defender = true, reward = None,
         team_reward = None, blocker = "handcoded", policy = None, repeat = 1,
-        heading_reference = "blocking_point"))]
+        heading_reference = "blocking_point", substep = 0.01))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         max_steps: u32,
@@ -127,11 +127,12 @@ impl Core {
         policy: Option<PyRef<'_, LearnedPolicy>>,
         repeat: u32,
         heading_reference: &str,
+        substep: f64,
     ) -> PyResult<Self> {
         if repeat == 0 {
             return Err(value_error("repeat must be at least 1"));
         }
-        let cfg = game_config(max_steps, noise, defender, reward.as_ref())?;
+        let cfg = game_config(max_steps, noise, defender, reward.as_ref(), substep)?;
         let (goal, disk_progress) = team_reward.unwrap_or((5.0, 1.0));
         let game = Match::new(cfg)
             .map_err(to_py)?
@@ -279,6 +280,12 @@ impl Core {
     #[getter]
     fn max_steps(&self) -> u32 {
         self.game.config().max_steps
+    }
+
+    /// The physics sub-step (s).
+    #[getter]
+    fn substep(&self) -> f64 {
+        self.game.config().world.physics.dt
     }
 
     /// Control steps per `step_blocker` call.

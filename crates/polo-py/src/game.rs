@@ -16,18 +16,23 @@ use crate::error::{to_py, value_error};
 use crate::policy::LearnedPolicy;
 
 /// The game of the Python keywords: the default [`GameConfig`] with `max_steps`, calm water and exact
-/// vision unless `noise`, the defender on or parked, and reward magnitudes overridden by name.
+/// vision unless `noise`, the defender on or parked, reward magnitudes overridden by name, and the
+/// physics sub-step `substep` (s; it must divide the 0.1 s control period, checked by the world). The
+/// keywords' default sub-step, 0.01 s, is written as a literal so Python's signatures show it; it is
+/// `polo_sim::PhysicsConfig`'s default (tested below).
 pub fn game_config(
     max_steps: u32,
     noise: bool,
     defender: bool,
     reward: Option<&HashMap<String, f64>>,
+    substep: f64,
 ) -> PyResult<GameConfig> {
     let mut cfg = GameConfig {
         max_steps,
         defender_enabled: defender,
         ..GameConfig::default()
     };
+    cfg.world.physics.dt = substep;
     if !noise {
         cfg.world.disturbance = polo_sim::DisturbanceConfig::CALM;
     }
@@ -122,7 +127,8 @@ pub fn cores() -> usize {
 /// `actions` (indices 0..5) or `changes` (rad) are given, a brain scripted with those heading changes.
 #[pyfunction]
 #[pyo3(signature = (seed, blocker = "handcoded", policy = None, actions = None, changes = None,
-    max_steps = 3000, noise = true, defender = true, reward = None, heading_reference = "blocking_point"))]
+    max_steps = 3000, noise = true, defender = true, reward = None, heading_reference = "blocking_point",
+    substep = 0.01))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_trial<'py>(
     py: Python<'py>,
@@ -136,8 +142,9 @@ pub fn run_trial<'py>(
     defender: bool,
     reward: Option<HashMap<String, f64>>,
     heading_reference: &str,
+    substep: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = game_config(max_steps, noise, defender, reward.as_ref())?;
+    let cfg = game_config(max_steps, noise, defender, reward.as_ref(), substep)?;
     let heading = heading_config(heading_reference)?;
     if policy.is_some() && (actions.is_some() || changes.is_some()) {
         return Err(value_error(
@@ -199,7 +206,7 @@ pub fn run_trial<'py>(
 /// every core, and at most the cores are used. A policy goes with `learned` (`forward`, `shuffled`).
 #[pyfunction]
 #[pyo3(signature = (blocker, trials, first_seed = strategies::evaluation::HELD_OUT_SEED_BASE,
-    policy = None, max_steps = 3000, noise = true, threads = 0))]
+    policy = None, max_steps = 3000, noise = true, threads = 0, substep = 0.01))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate<'py>(
     py: Python<'py>,
@@ -210,8 +217,9 @@ pub fn evaluate<'py>(
     max_steps: u32,
     noise: bool,
     threads: usize,
+    substep: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = game_config(max_steps, noise, true, None)?;
+    let cfg = game_config(max_steps, noise, true, None, substep)?;
     let kind = blocker_kind(blocker)?;
     check_policy_use(kind, policy.is_some())?;
     let policy = policy.as_ref().map(|p| p.policy().clone());
@@ -297,4 +305,13 @@ fn metered_trial(
     let mut meter = strategies::blocker::RewardMeter::new(brain, cfg.reward.clone());
     let report = rust_run_trial(cfg, &mut meter, seed, false)?;
     Ok((report, meter.step_rewards().to_vec()))
+}
+
+#[cfg(test)]
+mod tests {
+    /// The Python keywords' default `substep = 0.01` is the Rust world's default sub-step.
+    #[test]
+    fn the_default_substep_is_the_worlds() {
+        assert_eq!(polo_sim::WorldConfig::default().physics.dt, 0.01);
+    }
 }

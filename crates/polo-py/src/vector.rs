@@ -51,7 +51,7 @@ impl VectorCore {
     /// `threads` = 0 uses every core.
     #[new]
     #[pyo3(signature = (num_envs, action_type = "discrete", max_steps = 3000, noise = true,
-        defender = true, threads = 0, heading_reference = "blocking_point"))]
+        defender = true, threads = 0, heading_reference = "blocking_point", substep = 0.01))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -62,6 +62,7 @@ impl VectorCore {
         defender: bool,
         threads: usize,
         heading_reference: &str,
+        substep: f64,
     ) -> PyResult<Self> {
         if num_envs == 0 {
             return Err(value_error("num_envs must be at least 1"));
@@ -82,7 +83,7 @@ impl VectorCore {
                 )));
             }
         };
-        let cfg = game_config(max_steps, noise, defender, None)?;
+        let cfg = game_config(max_steps, noise, defender, None, substep)?;
         let heading = heading_config(heading_reference)?;
         let first = Match::new(cfg)
             .map_err(to_py)?

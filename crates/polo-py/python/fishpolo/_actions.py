@@ -50,6 +50,16 @@ def max_steps(value: object) -> int:
     return setting(value, "max_steps", 1, MAX_STEPS)
 
 
+# The calibrated physics sub-step (s): ten per 0.1 s control step.
+DEFAULT_SUBSTEP = 0.01
+
+
+def substep(value: object) -> float:
+    """The physics sub-step (s): a real number; the world checks it is positive, finite and divides the
+    0.1 s control period (at most 0.02 s at the default speed cap and contact margin)."""
+    return real(value, "substep")
+
+
 def real(value: object, what: str) -> float:
     """A Python float from a real number (int, float or numpy real scalar; not a bool, str or complex)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.integer, np.floating)):

@@ -64,6 +64,10 @@ class BlockerEnv(gym.Env[Observation, Any]):
     ``reward={"goal": 10.0, ...}`` overrides terms by name.
     ``terminated`` at a goal, ``truncated`` at ``max_steps`` control steps.
 
+    ``substep`` is the physics sub-step (s): 0.01 by default, the calibrated world the Rust game and
+    the shipped policy play; 0.02 (five sub-steps per 0.1 s control step) simulates about 1.8 times
+    as fast, in a coarser world whose trials differ from the default's (README, Throughput).
+
     ``reset(seed=s)`` starts the Rust game's trial of seed ``s`` (``fishpolo.run_trial(s, ...)``
     plays the same trial). Without a seed, the next trial seed is drawn from the environment's
     ``np_random``, itself seeded with 0 if it never was, so unseeded runs are reproducible too.
@@ -87,6 +91,7 @@ class BlockerEnv(gym.Env[Observation, Any]):
         render_mode: str | None = None,
         width: int = 480,
         height: int = 320,
+        substep: float = _actions.DEFAULT_SUBSTEP,
     ) -> None:
         _render.check_mode(render_mode)
         self.action_type = action_type
@@ -102,6 +107,7 @@ class BlockerEnv(gym.Env[Observation, Any]):
             blocker="none",
             repeat=_actions.setting(action_repeat, "action_repeat", 1, _actions.MAX_STEPS),
             heading_reference=heading_reference,
+            substep=_actions.substep(substep),
         )
         self._needs_reset = True
         self._never_reset = True

@@ -60,6 +60,7 @@ class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
     (default 5) for a goal plus ``team_reward[1]`` (default 1) per metre the disk comes closer to the
     gate mouth; the defender earns the negative of the attacker's. All agents terminate at a goal and
     are truncated at ``max_steps``. ``reset(seed=s)`` starts the Rust game's trial of seed ``s``.
+    ``substep`` is the physics sub-step (s), as in :class:`fishpolo.BlockerEnv`.
     """
 
     metadata = {"name": "fishpolo_v0", "render_modes": _render.RENDER_MODES, "render_fps": 10, "is_parallelizable": True}
@@ -77,6 +78,7 @@ class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
         render_mode: str | None = None,
         width: int = 480,
         height: int = 320,
+        substep: float = _actions.DEFAULT_SUBSTEP,
     ) -> None:
         _render.check_mode(render_mode)
         agents = list(agents)
@@ -115,6 +117,7 @@ class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
             team_reward=(_actions.real(team[0], "team_reward"), _actions.real(team[1], "team_reward")),
             blocker=blocker,
             policy=native_policy,
+            substep=_actions.substep(substep),
         )
         self._rng: np.random.Generator | None = None
         self._never_reset = True

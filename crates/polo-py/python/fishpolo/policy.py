@@ -111,13 +111,15 @@ def run_trial(
     defender: bool = True,
     reward: dict[str, float] | None = None,
     heading_reference: str = "blocking_point",
+    substep: float = _actions.DEFAULT_SUBSTEP,
 ) -> Result:
     """One trial of the Rust game (``strategies::run_trial``): a dict with ``steps``, ``goal``, ``rewards``,
     ``total_reward`` and, for a blocker scripted by ``actions`` (indices 0..5) or ``changes`` (rad), the
     ``observed`` world-frame poses (steps, 3, 3) the blocker saw.
 
     ``blocker`` defaults to ``"learned"`` with a ``policy`` and to ``"handcoded"`` without; a scripted
-    blocker takes neither, and a policy with a blocker that plays none raises ``ValueError``."""
+    blocker takes neither, and a policy with a blocker that plays none raises ``ValueError``.
+    ``substep`` is the physics sub-step (s), as in :class:`fishpolo.BlockerEnv`."""
     native = _actions.native_policy(policy)
     if actions is not None or changes is not None:
         if blocker is not None:
@@ -130,7 +132,8 @@ def run_trial(
         changes = [_actions.real(c, "a scripted heading change (rad)") for c in changes]
     return _core.run_trial(_actions.seed(seed), blocker=blocker, policy=native, actions=actions, changes=changes,
                            max_steps=_actions.max_steps(max_steps), noise=noise, defender=defender,
-                           reward=_actions.reward_overrides(reward), heading_reference=heading_reference)
+                           reward=_actions.reward_overrides(reward), heading_reference=heading_reference,
+                           substep=_actions.substep(substep))
 
 
 def evaluate(
@@ -141,6 +144,7 @@ def evaluate(
     max_steps: int = 3000,
     noise: bool = True,
     threads: int = 0,
+    substep: float = _actions.DEFAULT_SUBSTEP,
 ) -> Result:
     """The offence's win rate with a Rust blocker (``none``, ``random``, ``handcoded``, ``learned`` with
     ``policy``) on ``trials`` seeds from ``first_seed`` (the held-out evaluation seeds by default): a dict
@@ -148,13 +152,15 @@ def evaluate(
     ``mean_total_reward`` and, per trial, ``seeds`` and ``goals`` (for :func:`compare`).
 
     ``trials`` is an integer in [1, ``fishpolo.MAX_TRIALS``], ``threads`` one >= 0 (0: every core; at
-    most the cores are used, and the results do not depend on it)."""
+    most the cores are used, and the results do not depend on it); ``substep`` is the physics sub-step
+    (s), as in :class:`fishpolo.BlockerEnv`."""
     native = _actions.native_policy(policy)
     trials = setting(trials, "trials", 1, _core.MAX_TRIALS)
     first_seed = _actions.seed(first_seed, "first_seed")
     threads = setting(threads, "threads (0 = every core)", 0)
     return _core.evaluate(blocker, trials, first_seed=first_seed, policy=native,
-                          max_steps=_actions.max_steps(max_steps), noise=noise, threads=threads)
+                          max_steps=_actions.max_steps(max_steps), noise=noise, threads=threads,
+                          substep=_actions.substep(substep))
 
 
 def evaluate_agent(

@@ -33,7 +33,9 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
 
     ``num_envs`` is an integer in [1, ``fishpolo.MAX_VECTOR_WORLDS``] (65 536; a world takes about
     10 KB), ``threads`` an integer >= 0 (threads the system refuses to start leave their worlds to the
-    others: the results do not depend on the thread count); anything else raises ``ValueError``. After ``close()``, ``reset``
+    others: the results do not depend on the thread count); anything else raises ``ValueError``.
+    ``substep`` is the physics sub-step (s), as in :class:`BlockerEnv` (0.02: about 1.8 times the
+    throughput, in a coarser world). After ``close()``, ``reset``
     and ``step`` raise ``ClosedEnvironmentError``.
     """
 
@@ -48,6 +50,7 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
         defender: bool = True,
         threads: int = 0,
         heading_reference: str = "blocking_point",
+        substep: float = _actions.DEFAULT_SUBSTEP,
     ) -> None:
         # Checked before any space is batched: a mistyped count must not allocate.
         self.num_envs = _actions.setting(num_envs, "num_envs", 1, _core.MAX_VECTOR_WORLDS)
@@ -65,6 +68,7 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
             defender=defender,
             threads=threads,
             heading_reference=heading_reference,
+            substep=_actions.substep(substep),
         )
         self._closed = False
 
