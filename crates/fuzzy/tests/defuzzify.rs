@@ -127,6 +127,31 @@ fn vertical_edges_and_ignored_singletons_by_hand() {
     assert!((agg.bisector().unwrap() - (0.5 + 0.325f64.sqrt())).abs() < 1e-14);
 }
 
+/// A triangle's centroid is the mean of its corners, `(a + b + c) / 3`, whatever its edges' slopes
+/// (product implication scales it, which moves no centroid), so near-vertical edges, which no
+/// sampled reference resolves, are checked against the closed form.
+#[test]
+fn a_near_vertical_edge_has_the_triangles_centroid() {
+    for (a, b, c) in [
+        (0.0, 2.5637251582101948e-5, 0.05),
+        (0.0, 0.05 - 1e-9, 0.05),
+        (-3.0, -3.0 + 1e-12, 2.0),
+        (1.0, 1.5, 1.5 + 1e-7),
+    ] {
+        let out = output(-6.0, 6.0, vec![tri(a, b, c)]);
+        for strength in [0.05, 0.5, 1.0] {
+            let f = fired(&[strength]);
+            let agg = out.aggregate(&f, Implication::Product, Aggregation::Max);
+            let expected = (a + b + c) / 3.0;
+            let got = agg.centroid().unwrap();
+            assert!(
+                (got - expected).abs() < 1e-12 * (1.0 + expected.abs()),
+                "tri({a}, {b}, {c}) at {strength}: {got} vs {expected}"
+            );
+        }
+    }
+}
+
 #[test]
 fn maxima_of_a_plateau() {
     let out = output(0.0, 2.0, vec![tri(0.0, 1.0, 2.0)]);
@@ -262,10 +287,13 @@ fn bad_defuzzifier_settings_are_rejected() {
     ));
 }
 
-/// Up to 5 random continuous piecewise-linear terms inside [-5, 5] with random strengths.
+/// Up to 5 random continuous piecewise-linear terms inside [-5, 5] with random strengths. Every
+/// sloped edge is at least 0.0025 wide, 40 sample spacings of the reference: an edge narrower than
+/// one spacing is a step to the midpoint rule, whose error is then O(h) rather than O(h^2)
+/// (`a_near_vertical_edge_has_the_triangles_centroid` covers those with a closed form).
 fn random_terms() -> impl Strategy<Value = (Vec<MembershipFunction>, Vec<f64>)> {
     let term = prop_oneof![
-        (-5.0..4.0f64, 0.05..4.0f64, 0.0..1.0f64).prop_map(|(a, w, t)| {
+        (-5.0..4.0f64, 0.05..4.0f64, 0.05..0.95f64).prop_map(|(a, w, t)| {
             let c = (a + w).min(5.0);
             tri(a, a + t * (c - a), c)
         }),
