@@ -500,6 +500,21 @@ fn a_finished_run_carries_its_search_into_the_policy() {
     assert!(faithful.search.is_none());
 }
 
+/// The wins (1 or 0 per seed) of `policy` through the controller on `seeds`, played one by one.
+fn wins_on(game: &GameConfig, policy: &Policy, seeds: &[u64]) -> Vec<f64> {
+    seeds
+        .iter()
+        .map(|&s| {
+            let mut brain = ControllerBlocker::new(policy).unwrap();
+            let won = strategies::game::run_trial(game, &mut brain, s, false)
+                .unwrap()
+                .outcome
+                .is_goal();
+            f64::from(u8::from(won))
+        })
+        .collect()
+}
+
 /// The second look re-plays the first look's finalist, the candidate it refines and the interceptor
 /// on the fresh seeds, and chooses again with the same rule on both lists together.
 #[test]
@@ -544,19 +559,7 @@ fn the_second_look_chooses_again_on_all_scenarios() {
     assert_eq!(second.finalists, chain);
     assert_eq!(second.scenarios, fresh.len());
     // Its figures are those of playing each finalist on the seeds of both looks.
-    let scores = |p: &Policy, seeds: &[u64]| -> Vec<f64> {
-        seeds
-            .iter()
-            .map(|&s| {
-                let mut brain = ControllerBlocker::new(p).unwrap();
-                let won = strategies::game::run_trial(&game, &mut brain, s, false)
-                    .unwrap()
-                    .outcome
-                    .is_goal();
-                f64::from(u8::from(won))
-            })
-            .collect()
-    };
+    let scores = |p: &Policy, seeds: &[u64]| wins_on(&game, p, seeds);
     let all: Vec<u64> = seeds.iter().chain(&fresh).copied().collect();
     let reference = scores(&learned.forward_everywhere(), &all);
     let count = |s: &[f64]| s.iter().filter(|&&w| w > 0.5).count();
@@ -585,19 +588,7 @@ fn the_second_look_plays_rounds_until_it_is_decided() {
     let learned = departing_policy(&game);
     let seeds: Vec<u64> = (7_000..7_030).collect();
     let fresh: Vec<u64> = (9_000..9_040).collect();
-    let scores = |p: &Policy, seeds: &[u64]| -> Vec<f64> {
-        seeds
-            .iter()
-            .map(|&s| {
-                let mut brain = ControllerBlocker::new(p).unwrap();
-                let won = strategies::game::run_trial(&game, &mut brain, s, false)
-                    .unwrap()
-                    .outcome
-                    .is_goal();
-                f64::from(u8::from(won))
-            })
-            .collect()
-    };
+    let scores = |p: &Policy, seeds: &[u64]| wins_on(&game, p, seeds);
     let mut most_rounds = 0;
     for z in [0.0, 1.0, 1e6] {
         let search = PolicySearch {
