@@ -140,12 +140,12 @@ pub struct PolicySearch {
     /// Most fresh scenarios the second look may play, in rounds of `confirm`: while the choice on
     /// all scenarios so far adopts nothing and a finalist's gain is still positive, the finalists and
     /// the interceptor play the next `confirm` training seeds and the rule chooses again (a race
-    /// that stops when it is decided, Maron and Moore 1993). At most `confirm` rounds are played
-    /// when this is below `confirm` (0 included). Default 1600 (2000 scenarios with the first look):
+    /// that stops when it is decided, Maron and Moore 1993). At most `confirm` (0 included), it
+    /// allows one round. Default 1600 (2000 scenarios with the first look):
     /// the standard error of a paired gain falls from about 0.023 on 800 scenarios to 0.015 on 2000,
     /// so a real gain of +0.04 clears one standard error with a chance of about 0.95 instead of
     /// 0.77; a replica that stays undecided plays two or three policies on up to 1200 more seeds,
-    /// and a decided one none (docs/blocker.md, "A second look"). A run configuration written
+    /// and a decided one none (docs/blocker.md, "Rounds until decided"). A run configuration written
     /// without this field reads as 0.
     #[serde(default)]
     pub confirm_max: usize,
