@@ -32,8 +32,9 @@ def test_a_copied_blocker_env_continues_exactly_and_apart(make):
     env = make()
     env.reset(seed=2_000_017)
     rng = np.random.default_rng(4)
-    for a in rng.integers(0, 5, size=60):
-        env.step(env.action_space.sample() if env.unwrapped.action_type == "continuous" else int(a))
+    # Seeded actions only: an unseeded `action_space.sample()` could end the trial within these steps.
+    for a, x in zip(rng.integers(0, 5, size=60), rng.uniform(-1, 1, size=60)):
+        env.step(np.array([x], dtype=np.float32) if env.unwrapped.action_type == "continuous" else int(a))
     first, second = copy.deepcopy(env), copy.deepcopy(env)
     if env.unwrapped.action_type == "continuous":
         actions = [np.array([x], dtype=np.float32) for x in rng.uniform(-1, 1, size=200)]
