@@ -16,43 +16,22 @@
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use rl::{
-    Activation, Algorithm, Exploration, Learner, LearnerConfig, QTable, Schedule, Traces,
-    Transition,
+    Activation, Algorithm, CliffWalking, Exploration, GridStep, Learner, LearnerConfig, QTable,
+    Schedule, Traces, Transition,
 };
 
-const ROWS: usize = 4;
-const COLS: usize = 12;
-const STATES: usize = ROWS * COLS;
+type Cliff = CliffWalking;
+const ROWS: usize = Cliff::ROWS;
+const COLS: usize = Cliff::COLS;
+const STATES: usize = Cliff::STATES;
 /// Up, right, down, left: the order of the Q-table's columns.
-const ACTIONS: usize = 4;
+const ACTIONS: usize = Cliff::ACTIONS;
 const ARROWS: [char; ACTIONS] = ['^', '>', 'v', '<'];
 /// Cells are numbered row-major from the top-left corner.
-const START: usize = (ROWS - 1) * COLS;
-const GOAL: usize = ROWS * COLS - 1;
+const START: usize = Cliff::START;
+const GOAL: usize = Cliff::GOAL;
 /// Online returns are averaged over this many final episodes.
 const LAST: usize = 100;
-
-fn is_cliff(state: usize) -> bool {
-    state > START && state < GOAL
-}
-
-/// `(next state, reward, episode over)`. Falling is not the end of an episode: the walker pays and
-/// starts again, so an episode only ends at the goal.
-fn step(state: usize, action: usize) -> (usize, f64, bool) {
-    let (row, col) = (state / COLS, state % COLS);
-    let (row, col) = match action {
-        0 => (row.saturating_sub(1), col),
-        1 => (row, (col + 1).min(COLS - 1)),
-        2 => ((row + 1).min(ROWS - 1), col),
-        _ => (row, col.saturating_sub(1)),
-    };
-    let next = row * COLS + col;
-    if is_cliff(next) {
-        (START, -100.0, false)
-    } else {
-        (next, -1.0, next == GOAL)
-    }
-}
 
 /// The online return of every episode, the falls of the last `LAST` episodes, and the mean table of the
 /// second half of training.
@@ -89,7 +68,13 @@ fn train(algorithm: Algorithm, episodes: usize, seed: u64) -> Result<Run, rl::Rl
         let mut action = learner.act(&Activation::crisp(state), &mut rng)?;
         loop {
             let x = Activation::crisp(state);
-            let (next, reward, done) = step(state, action.dominant(&x, ACTIONS)?);
+            // Falling is not the end of an episode: the walker pays and starts again, so an episode
+            // only ends at the goal.
+            let GridStep {
+                next,
+                reward,
+                terminal: done,
+            } = Cliff::step(state, action.dominant(&x, ACTIONS)?)?;
             if reward < -1.0 && episode + LAST >= episodes {
                 late_falls += 1;
             }
@@ -145,7 +130,11 @@ fn greedy_path(table: &QTable) -> Result<Option<Vec<(usize, usize)>>, rl::RlErro
     while path.len() < STATES {
         let action = table.greedy(state)?;
         path.push((state, action));
-        let (next, reward, done) = step(state, action);
+        let GridStep {
+            next,
+            reward,
+            terminal: done,
+        } = Cliff::step(state, action)?;
         if reward < -1.0 {
             return Ok(None);
         }
@@ -167,7 +156,7 @@ fn draw(path: &[(usize, usize)]) {
                     (START, _) => 'S',
                     (GOAL, _) => 'G',
                     (_, Some(&(_, a))) => ARROWS[a],
-                    _ if is_cliff(cell) => '#',
+                    _ if Cliff::is_cliff(cell) => '#',
                     _ => '.',
                 }
             })

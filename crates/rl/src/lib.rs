@@ -17,6 +17,7 @@
 //! - [`Schedule`]s for alpha, gamma, temperature and epsilon, serde-configurable.
 //! - A [`Learner`] tying them together, and [`persist`] to save and load it in the checked, atomic
 //!   file format of [`checked`] (also used by `strategies` for policies and checkpoints).
+//! - A textbook environment to try them on: Sutton & Barto's [`CliffWalking`] (Example 6.6).
 //!
 //! Same seed, same inputs, same bits: nothing here reads a clock, the OS entropy, or a hash map order.
 //!
@@ -95,6 +96,7 @@
 mod action;
 mod activation;
 pub mod checked;
+mod cliff_walking;
 mod double_q;
 mod error;
 mod exploration;
@@ -119,6 +121,7 @@ mod v_table;
 
 pub use action::Action;
 pub use activation::{Activation, ActivationIter, FuzzyActivation, WEIGHT_SUM_TOLERANCE};
+pub use cliff_walking::{CliffWalking, GridStep};
 pub use double_q::double_q_update;
 pub use error::{Result, RlError};
 pub use exploration::Exploration;

@@ -15,15 +15,18 @@
 //! mean of the iterates estimates what they fluctuate around, and its greedy path reaches the goal for
 //! 99 of those 100 seeds. Q-learning's path is the same either way.
 
-mod common;
-
-use common::cliff::{self, ACTIONS, GOAL, OPTIMAL_STEPS, START, STATES};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use rl::{
-    Activation, Algorithm, Exploration, Learner, LearnerConfig, QTable, Schedule, Traces,
-    Transition,
+    Activation, Algorithm, CliffWalking as Cliff, Exploration, GridStep, Learner, LearnerConfig,
+    QTable, Schedule, Traces, Transition,
 };
+
+const STATES: usize = Cliff::STATES;
+const ACTIONS: usize = Cliff::ACTIONS;
+const START: usize = Cliff::START;
+const GOAL: usize = Cliff::GOAL;
+const OPTIMAL_STEPS: usize = Cliff::OPTIMAL_STEPS;
 
 const EPISODES: usize = 1000;
 /// The online returns compared are the mean over this many final episodes.
@@ -64,8 +67,11 @@ fn train(algorithm: Algorithm, seed: u64) -> Run {
         let mut action = learner.act(&Activation::crisp(state), &mut rng).unwrap();
         loop {
             let x = Activation::crisp(state);
-            let (next, reward, terminal) =
-                cliff::step(state, action.dominant(&x, ACTIONS).unwrap());
+            let GridStep {
+                next,
+                reward,
+                terminal,
+            } = Cliff::step(state, action.dominant(&x, ACTIONS).unwrap()).unwrap();
             let x_next = Activation::crisp(next);
             let mut t = Transition::new(x, action, reward, x_next.clone(), terminal);
             // SARSA bootstraps on the action it will really take next, so that action is chosen first
@@ -111,7 +117,11 @@ fn train(algorithm: Algorithm, seed: u64) -> Run {
 fn greedy_steps(table: &QTable) -> Option<usize> {
     let mut state = START;
     for steps in 1..=STATES {
-        let (next, reward, terminal) = cliff::step(state, table.greedy(state).unwrap());
+        let GridStep {
+            next,
+            reward,
+            terminal,
+        } = Cliff::step(state, table.greedy(state).unwrap()).unwrap();
         if reward < -1.0 {
             return None;
         }
@@ -126,25 +136,6 @@ fn greedy_steps(table: &QTable) -> Option<usize> {
 
 fn mean_of_last(returns: &[f64]) -> f64 {
     returns[returns.len() - LAST..].iter().sum::<f64>() / LAST as f64
-}
-
-#[test]
-fn the_environment_is_the_textbook_one() {
-    // Up from the start, along the edge, down into the goal.
-    let mut state = START;
-    let mut total = 0.0;
-    let path = [0].into_iter().chain([1; 11]).chain([2]);
-    for (i, a) in path.enumerate() {
-        let (next, reward, terminal) = cliff::step(state, a);
-        total += reward;
-        assert_eq!(terminal, i + 1 == OPTIMAL_STEPS);
-        state = next;
-    }
-    assert_eq!((state, total), (GOAL, -13.0));
-    // Right from the start is the cliff: -100 and back to the start; left is the wall.
-    assert_eq!(cliff::step(START, 1), (START, -100.0, false));
-    assert_eq!(cliff::step(START, 3), (START, -1.0, false));
-    assert_eq!(cliff::step(GOAL - cliff::COLS, 2), (GOAL, -1.0, true));
 }
 
 #[test]
