@@ -36,6 +36,10 @@ pub enum Traces {
     /// entry just updated and decays by `gamma^k lambda` per transition of `k` steps; traces are cut
     /// when an exploratory (non-greedy) action is chosen and at the end of an episode. Only with
     /// [`Algorithm::QLearning`].
+    ///
+    /// The cut happens in [`Learner::act`](crate::Learner::act), so learn each transition before
+    /// choosing the next action: in Watkins's algorithm an exploratory next action stops the traces
+    /// for the updates after it, not for the update of the transition that led to it.
     Watkins {
         /// Trace decay lambda in `[0, 1]`; 0 is one-step Q-learning.
         lambda: f64,
