@@ -24,6 +24,11 @@
 //! Units are SI throughout: m, s, rad, kg, N, Hz; phases are in cycles. See `docs/fishbody.md`.
 #![warn(missing_docs)]
 
+/// The README's examples, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
+
 mod config;
 mod error;
 mod fit;

@@ -14,6 +14,11 @@
 //! up; angles counter-clockwise from +x in `(-pi, pi]`. Fish 0 attacker, 1 blocker, 2 defender.
 #![warn(missing_docs)]
 
+/// The README's examples, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
+
 pub mod math;
 
 mod arena;
