@@ -67,7 +67,7 @@ pub struct DiskConfig {
     pub added_mass: f64,
     /// Linear drag coefficient (N s/m). Default 0.18, with the quadratic 0.24 kg/m a deceleration of
     /// `0.6 v + 0.8 v^2` m/s^2: about 6 mm/s^2 near rest and 0.25 m/s^2 around 0.3 m/s, the coasting
-    /// of the competition simulator (REFERENCE section 4). A 0.4 m/s disk coasts about 0.54 m.
+    /// of URWPGSim2D, the robot-fish water-polo competition simulator. A 0.4 m/s disk coasts about 0.54 m.
     pub linear_drag: f64,
     /// Quadratic drag coefficient `0.5 rho C_D A` (kg/m). Default 0.24 (see `linear_drag`); a bluff
     /// `C_D = 1` on the 1.6e-3 m^2 wetted frontal area would give 0.8 and stop a 0.4 m/s disk in about
@@ -122,10 +122,11 @@ impl Default for FishShapeConfig {
 pub struct HydroConfig {
     /// Water density rho (kg/m^3). Default 1000.
     pub water_density: f64,
-    /// Surge added mass as a fraction of the fish mass. Default 0.1 (slender body, REFERENCE section 3).
+    /// Surge added mass as a fraction of the fish mass. Default 0.1 (a slender body's surge added
+    /// mass is a small fraction of its mass; `docs/model.md`).
     pub surge_added_mass_ratio: f64,
     /// Sway added mass as a fraction of the fish mass. Default 1.0 (about the displaced mass of a
-    /// neutrally buoyant fish, REFERENCE section 3).
+    /// neutrally buoyant fish, the slender-body sway added mass).
     pub sway_added_mass_ratio: f64,
     /// Added yaw inertia as a fraction of the rigid yaw inertia `m L^2 / 12`. Default 1.0 (the sway
     /// added mass spread along the body like the body's own mass).
@@ -136,7 +137,7 @@ pub struct HydroConfig {
     /// Linear sway drag (N s/m). Default 0.5.
     pub sway_linear_drag: f64,
     /// Drag coefficient of the body moving sideways, on the side area `L H`. Default 1.0 (short
-    /// cylinder sideways, REFERENCE section 3): quadratic sway drag `0.5 rho C_D L H` = 15.6 kg/m.
+    /// cylinder sideways, the textbook drag coefficient): quadratic sway drag `0.5 rho C_D L H` = 15.6 kg/m.
     pub sway_drag_coefficient: f64,
     /// Linear yaw drag (N m s). Default 0.002.
     pub yaw_linear_drag: f64,
@@ -175,7 +176,7 @@ impl Default for HydroConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactConfig {
     /// Restitution of fish against disk. Default 0.8: with the default masses a nose push at speed `v`
-    /// sends a resting disk off at about 1.17 v (REFERENCE section 4 measured 1.24 v).
+    /// sends a resting disk off at about 1.17 v (URWPGSim2D's ball leaves at about 1.24 v).
     pub fish_disk_restitution: f64,
     /// Coulomb friction of fish against disk. Default 0.3.
     pub fish_disk_friction: f64,
@@ -275,7 +276,7 @@ pub struct DisturbanceConfig {
     /// swimming speed. The currents are sampled once per control period.
     pub correlation_time: f64,
     /// Half-width of the uniform vision noise on observed positions, per axis (m). Default 0.03 m
-    /// (competition vision, REFERENCE section 4). At most the tank's longer side.
+    /// (the competition vision of URWPGSim2D). At most the tank's longer side.
     pub vision_position_noise: f64,
     /// Half-width of the uniform vision noise on observed headings (rad). Default 5 deg; at most pi.
     pub vision_heading_noise: f64,
