@@ -24,17 +24,43 @@ const MIN_WORLDS_PER_THREAD: usize = 16;
 
 /// N blocker games stepped together (see `fishpolo.VectorBlockerEnv`).
 ///
-/// Every world is reset automatically in the step that ends its trial (Gymnasium's same-step
-/// autoreset): the step returns the new trial's first observation and the ended trial's last one
-/// separately. Trial k of world i (k = 0 at `reset(seed)`) is the Rust game's trial of seed
-/// `seed + i + k * N`.
+/// Every world is reset automatically when its trial ends, as Gymnasium's autoreset modes say:
+/// `same_step`, in the step that ends the trial (the step returns the new trial's first observation
+/// and the ended trial's last one separately), or `next_step`, in the next step (the ending step
+/// returns the ended trial's last observation; the next one ignores the world's action and returns the
+/// new trial's first observation, reward 0, neither terminated nor truncated). Trial k of world i
+/// (k = 0 at `reset(seed)`) is the Rust game's trial of seed `seed + i + k * N` in both.
 #[pyclass(module = "fishpolo._core", unsendable)]
 pub struct VectorCore {
     games: Vec<Match>,
     base_seed: u64,
     episodes: Vec<u64>,
+    /// `next_step` autoreset: the worlds whose trial ended in the last step, reset in the next one.
+    pending: Vec<bool>,
+    autoreset: Autoreset,
     threads: usize,
     kind: u8,
+}
+
+/// When a world whose trial ended starts its next trial (Gymnasium's `AutoresetMode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Autoreset {
+    /// In the step that ended the trial.
+    SameStep,
+    /// In the next step.
+    NextStep,
+}
+
+impl Autoreset {
+    fn parse(name: &str) -> PyResult<Self> {
+        match name {
+            "same_step" => Ok(Self::SameStep),
+            "next_step" => Ok(Self::NextStep),
+            other => Err(value_error(format!(
+                "autoreset `{other}` is not same_step or next_step"
+            ))),
+        }
+    }
 }
 
 struct WorldStep {
@@ -48,10 +74,11 @@ impl VectorCore {
     /// `num_envs` games with the settings of `Core`; `action_type` is `discrete` (one of the five
     /// heading changes), `discrete_push` (those and 5, the push), `continuous` (heading change, rad)
     /// or `command` (speed, turn levels);
-    /// `threads` = 0 uses every core.
+    /// `threads` = 0 uses every core; `autoreset` is `same_step` or `next_step`.
     #[new]
     #[pyo3(signature = (num_envs, action_type = "discrete", max_steps = 3000, noise = true,
-        defender = true, threads = 0, heading_reference = "blocking_point", substep = 0.01))]
+        defender = true, threads = 0, heading_reference = "blocking_point", substep = 0.01,
+        autoreset = "same_step"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -63,7 +90,9 @@ impl VectorCore {
         threads: usize,
         heading_reference: &str,
         substep: f64,
+        autoreset: &str,
     ) -> PyResult<Self> {
+        let autoreset = Autoreset::parse(autoreset)?;
         if num_envs == 0 {
             return Err(value_error("num_envs must be at least 1"));
         }
@@ -101,6 +130,8 @@ impl VectorCore {
             games,
             base_seed: 0,
             episodes: vec![0; num_envs],
+            pending: vec![false; num_envs],
+            autoreset,
             threads,
             kind,
         };
@@ -119,6 +150,7 @@ impl VectorCore {
         }
         self.base_seed = seed;
         self.episodes.fill(0);
+        self.pending.fill(false);
         let mut obs = vec![0.0; self.games.len() * OBSERVATION_LEN];
         for (i, (g, out)) in self
             .games
@@ -154,8 +186,12 @@ impl VectorCore {
             let mut views = arrays.views()?;
             let rows = views.rows()?;
             let plan = self.plan();
-            let (games, episodes) = (&mut self.games, &mut self.episodes);
-            py.detach(|| step_all(games, episodes, plan, &controls, rows))
+            let worlds = Worlds {
+                games: &mut self.games,
+                episodes: &mut self.episodes,
+                pending: &mut self.pending,
+            };
+            py.detach(|| step_all(worlds, plan, &controls, rows))
         };
         stepped.map_err(to_py)?;
         Ok(arrays.into_tuple())
@@ -173,6 +209,8 @@ impl VectorCore {
             games,
             base_seed: self.base_seed,
             episodes: self.episodes.clone(),
+            pending: self.pending.clone(),
+            autoreset: self.autoreset,
             threads: self.threads,
             kind: self.kind,
         })
@@ -265,12 +303,13 @@ impl VectorCore {
     }
 }
 
-/// How a step runs: `n` worlds on `threads` threads, and the seed base of the autoreset.
+/// How a step runs: `n` worlds on `threads` threads, and the seed base and mode of the autoreset.
 #[derive(Clone, Copy)]
 struct Plan {
     n: usize,
     threads: usize,
     base: u64,
+    autoreset: Autoreset,
 }
 
 impl VectorCore {
@@ -281,6 +320,7 @@ impl VectorCore {
             n,
             threads: self.threads.min(n / MIN_WORLDS_PER_THREAD).max(1),
             base: self.base_seed,
+            autoreset: self.autoreset,
         }
     }
 }
@@ -396,15 +436,43 @@ impl<'a> Rows<'a> {
     }
 }
 
+/// The worlds of a step and their autoreset state: world k is `games[k]`, with its trial counter
+/// `episodes[k]` and `pending[k]` (its trial ended in the last step and starts anew in this one).
+struct Worlds<'a> {
+    games: &'a mut [Match],
+    episodes: &'a mut [u64],
+    pending: &'a mut [bool],
+}
+
+impl<'a> Worlds<'a> {
+    fn len(&self) -> usize {
+        self.games.len()
+    }
+
+    /// Splits off the first `k` worlds.
+    fn split(self, k: usize) -> (Worlds<'a>, Worlds<'a>) {
+        let k = k.min(self.games.len());
+        let (g, g_rest) = self.games.split_at_mut(k);
+        let (e, e_rest) = self.episodes.split_at_mut(k);
+        let (p, p_rest) = self.pending.split_at_mut(k);
+        (
+            Worlds {
+                games: g,
+                episodes: e,
+                pending: p,
+            },
+            Worlds {
+                games: g_rest,
+                episodes: e_rest,
+                pending: p_rest,
+            },
+        )
+    }
+}
+
 /// A run of consecutive worlds, the unit of work of a thread: the index of its first world, the
-/// worlds, their episode counters, controls and output rows.
-type Block<'a> = (
-    usize,
-    &'a mut [Match],
-    &'a mut [u64],
-    &'a [Control],
-    Rows<'a>,
-);
+/// worlds, their controls and output rows.
+type Block<'a> = (usize, Worlds<'a>, &'a [Control], Rows<'a>);
 
 /// Steps every world. With more than one thread the worlds are cut into blocks of [`BLOCK_WORLDS`]
 /// that `plan.threads` threads (the calling one and scoped ones) take from a shared queue until none
@@ -412,21 +480,20 @@ type Block<'a> = (
 /// its own state, so the outputs do not depend on the thread count or on which thread took a block.
 /// Returns the error of the lowest-numbered world that failed (the others have stepped).
 fn step_all(
-    games: &mut [Match],
-    episodes: &mut [u64],
+    worlds: Worlds<'_>,
     plan: Plan,
     controls: &[Control],
     rows: Rows<'_>,
 ) -> Result<(), StrategyError> {
     if plan.threads == 1 {
-        return step_chunk(games, episodes, 0, plan, controls, rows);
+        return step_chunk(worlds, 0, plan, controls, rows);
     }
-    let queue = Mutex::new(blocks(games, episodes, controls, rows).into_iter());
+    let queue = Mutex::new(blocks(worlds, controls, rows).into_iter());
     let work = || {
         let mut failed: Option<(usize, StrategyError)> = None;
         // A poisoned queue (another thread panicked) ends the work; that thread reports it.
-        while let Some((first, g, e, c, r)) = queue.lock().ok().and_then(|mut q| q.next()) {
-            if let Err(error) = step_chunk(g, e, first, plan, c, r) {
+        while let Some((first, w, c, r)) = queue.lock().ok().and_then(|mut q| q.next()) {
+            if let Err(error) = step_chunk(w, first, plan, c, r) {
                 earliest(&mut failed, (first, error));
             }
         }
@@ -458,21 +525,19 @@ const BLOCK_WORLDS: usize = 8;
 
 /// The worlds cut into [`Block`]s of [`BLOCK_WORLDS`] (the last may be shorter), in world order.
 fn blocks<'a>(
-    mut games: &'a mut [Match],
-    mut episodes: &'a mut [u64],
+    mut worlds: Worlds<'a>,
     mut controls: &'a [Control],
     mut rows: Rows<'a>,
 ) -> Vec<Block<'a>> {
-    let mut out = Vec::with_capacity(games.len().div_ceil(BLOCK_WORLDS));
+    let mut out = Vec::with_capacity(worlds.len().div_ceil(BLOCK_WORLDS));
     let mut first = 0;
-    while !games.is_empty() {
-        let k = BLOCK_WORLDS.min(games.len());
-        let (g, g_rest) = games.split_at_mut(k);
-        let (e, e_rest) = episodes.split_at_mut(k);
+    while worlds.len() > 0 {
+        let k = BLOCK_WORLDS.min(worlds.len());
+        let (w, w_rest) = worlds.split(k);
         let (c, c_rest) = controls.split_at(k.min(controls.len()));
         let (r, r_rest) = rows.split(k);
-        out.push((first, g, e, c, r));
-        (games, episodes, controls, rows) = (g_rest, e_rest, c_rest, r_rest);
+        out.push((first, w, c, r));
+        (worlds, controls, rows) = (w_rest, c_rest, r_rest);
         first += k;
     }
     out
@@ -485,11 +550,10 @@ fn earliest(failed: &mut Option<(usize, StrategyError)>, new: (usize, StrategyEr
     }
 }
 
-/// Steps worlds `first..first + games.len()` of `plan.n`, resetting those whose trial ends; returns
+/// Steps worlds `first..first + worlds.len()` of `plan.n`, resetting those whose trial ends; returns
 /// the first error.
 fn step_chunk(
-    games: &mut [Match],
-    episodes: &mut [u64],
+    worlds: Worlds<'_>,
     first: usize,
     plan: Plan,
     controls: &[Control],
@@ -497,12 +561,21 @@ fn step_chunk(
 ) -> Result<(), StrategyError> {
     let d = OBSERVATION_LEN;
     let mut result = Ok(());
-    let worlds = games.iter_mut().zip(episodes).zip(controls);
-    for (k, ((game, episode), control)) in worlds.enumerate() {
+    let each = worlds
+        .games
+        .iter_mut()
+        .zip(worlds.episodes.iter_mut())
+        .zip(worlds.pending.iter_mut())
+        .zip(controls);
+    for (k, (((game, episode), pending), control)) in each.enumerate() {
+        let trial = Trial {
+            world: first + k,
+            episode,
+            pending,
+        };
         let stepped = step_world(
             game,
-            episode,
-            first + k,
+            trial,
             plan,
             *control,
             &mut rows.obs[k * d..(k + 1) * d],
@@ -521,27 +594,56 @@ fn step_chunk(
     result
 }
 
-/// One world's step: the blocker's control, the hand-coded attacker and defender; at the end of a
-/// trial its last observation goes to `fin` and the world starts trial `episode + 1` (seed
-/// `base + world + episode * n`); `obs` receives the observation the agent acts on next.
+/// Where one world is in its sequence of trials: its index, its trial counter and whether its next
+/// trial is due (`next_step` autoreset).
+struct Trial<'a> {
+    world: usize,
+    episode: &'a mut u64,
+    pending: &'a mut bool,
+}
+
+impl Trial<'_> {
+    /// Starts the world's next trial (seed `base + world + episode * n`).
+    fn start_next(&mut self, game: &mut Match, plan: Plan) -> Result<(), StrategyError> {
+        *self.episode += 1;
+        let seed = plan
+            .base
+            .wrapping_add(self.world as u64)
+            .wrapping_add(self.episode.wrapping_mul(plan.n as u64));
+        game.reset(seed, false)
+    }
+}
+
+/// One world's step: the blocker's control, the hand-coded attacker and defender. At the end of a
+/// trial, with `same_step` autoreset its last observation goes to `fin` and the world starts its next
+/// trial at once; with `next_step` the world starts it in its next step, which ignores the control and
+/// returns reward 0. `obs` receives the observation the agent acts on next.
 fn step_world(
     game: &mut Match,
-    episode: &mut u64,
-    world: usize,
+    mut trial: Trial<'_>,
     plan: Plan,
     control: Control,
     obs: &mut [f64],
     fin: &mut [f64],
 ) -> Result<WorldStep, StrategyError> {
+    if std::mem::take(trial.pending) {
+        trial.start_next(game, plan)?;
+        game.observe(BLOCKER_ORDER, obs)?;
+        return Ok(WorldStep {
+            reward: 0.0,
+            terminated: false,
+            truncated: false,
+        });
+    }
     let s = game.step([Control::Strategy, control, Control::Strategy])?;
     if s.terminated || s.truncated {
-        game.observe(BLOCKER_ORDER, fin)?;
-        *episode += 1;
-        let seed = plan
-            .base
-            .wrapping_add(world as u64)
-            .wrapping_add(episode.wrapping_mul(plan.n as u64));
-        game.reset(seed, false)?;
+        match plan.autoreset {
+            Autoreset::SameStep => {
+                game.observe(BLOCKER_ORDER, fin)?;
+                trial.start_next(game, plan)?;
+            }
+            Autoreset::NextStep => *trial.pending = true,
+        }
     }
     game.observe(BLOCKER_ORDER, obs)?;
     Ok(WorldStep {

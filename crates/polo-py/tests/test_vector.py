@@ -10,6 +10,7 @@ import gymnasium
 import numpy as np
 import pytest
 from gymnasium.error import ClosedEnvironmentError
+from gymnasium.vector import AutoresetMode
 
 import fishpolo
 
@@ -37,6 +38,89 @@ def test_vector_equals_single_envs_and_autoresets():
                 o, _ = e.reset(seed=100 + i + episodes[i] * n)
             assert obs[i].tobytes() == o.tobytes()
     assert all(k >= 1 for k in episodes)
+
+
+def test_next_step_autoreset_resets_in_the_following_step():
+    n, steps = 5, 60
+    vec = fishpolo.VectorBlockerEnv(n, max_steps=20, threads=2, autoreset_mode=AutoresetMode.NEXT_STEP)
+    assert vec.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert fishpolo.VectorBlockerEnv.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
+    obs, _ = vec.reset(seed=300)
+    singles = [fishpolo.BlockerEnv(max_steps=20) for _ in range(n)]
+    for i, e in enumerate(singles):
+        assert obs[i].tobytes() == e.reset(seed=300 + i)[0].tobytes()
+    episodes, pending, resets = [0] * n, [False] * n, 0
+    rng = np.random.default_rng(2)
+    for _ in range(steps):
+        actions = rng.integers(0, 5, size=n)
+        obs, rewards, terminated, truncated, infos = vec.step(actions)
+        assert infos == {}
+        for i, e in enumerate(singles):
+            if pending[i]:
+                # The action is ignored; the world starts trial k + 1 (seed 300 + i + k * n).
+                episodes[i] += 1
+                o, _ = e.reset(seed=300 + i + episodes[i] * n)
+                r, te, tr = 0.0, False, False
+                pending[i] = False
+                resets += 1
+            else:
+                o, r, te, tr, _ = e.step(int(actions[i]))
+                pending[i] = te or tr
+            assert (rewards[i], terminated[i], truncated[i]) == (r, te, tr)
+            assert obs[i].tobytes() == o.tobytes()
+    assert resets >= n
+
+
+def test_next_step_autoreset_works_under_gymnasiums_vector_wrappers():
+    from gymnasium.wrappers.vector import NormalizeObservation, RecordEpisodeStatistics
+
+    with pytest.raises(ValueError):
+        NormalizeObservation(fishpolo.VectorBlockerEnv(2, max_steps=10))  # same-step: refused by Gymnasium
+    env = RecordEpisodeStatistics(
+        NormalizeObservation(fishpolo.VectorBlockerEnv(3, max_steps=10, autoreset_mode="NextStep"))
+    )
+    env.reset(seed=5)
+    lengths = []
+    for _ in range(12):
+        _, _, terminated, truncated, infos = env.step(np.full(3, 2))
+        if "episode" in infos:
+            lengths += [int(k) for k, done in zip(infos["episode"]["l"], infos["_episode"]) if done]
+    # Every world's first trial is cut at its 10-step limit, unless it scored before.
+    assert len(lengths) == 3 and all(1 <= k <= 10 for k in lengths)
+
+
+def test_a_copy_taken_while_a_reset_is_due_continues_identically():
+    import copy
+
+    vec = fishpolo.VectorBlockerEnv(2, max_steps=6, threads=1, autoreset_mode=AutoresetMode.NEXT_STEP)
+    vec.reset(seed=9)
+    for _ in range(6):
+        _, _, terminated, truncated, _ = vec.step(np.full(2, 2))
+    assert (terminated | truncated).all()
+    twin = copy.deepcopy(vec)
+    a, b = vec.step(np.full(2, 1)), twin.step(np.full(2, 3))  # the reset step ignores the actions
+    assert a[0].tobytes() == b[0].tobytes() and a[1].tolist() == b[1].tolist() == [0.0, 0.0]
+    for _ in range(4):
+        a, b = vec.step(np.full(2, 4)), twin.step(np.full(2, 4))
+        assert a[0].tobytes() == b[0].tobytes() and a[1].tolist() == b[1].tolist()
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.DISABLED, "Disabled", "next_step", True, None, 3])
+def test_unsupported_autoreset_modes_raise_value_error(mode):
+    with pytest.raises(ValueError):
+        fishpolo.VectorBlockerEnv(2, autoreset_mode=mode)
+    with pytest.raises(ValueError):
+        fishpolo._core.VectorCore(2, autoreset="Disabled")
+
+
+def test_make_vec_passes_the_autoreset_mode():
+    env = gymnasium.make_vec(
+        "fishpolo/Blocker-v0",
+        num_envs=2,
+        vectorization_mode="vector_entry_point",
+        autoreset_mode=AutoresetMode.NEXT_STEP,  # a custom vector env takes its settings as kwargs
+    )
+    assert env.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
 
 
 def test_make_vec_builds_the_native_vector_env_and_matches_gymnasiums_sync_form():

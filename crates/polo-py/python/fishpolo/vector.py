@@ -25,11 +25,16 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
     action, then steps all worlds in Rust over ``threads`` threads (0 = every core) with the GIL
     released, and returns ``(obs (N, 29) float64, rewards (N,), terminated (N,), truncated (N,), infos)``.
 
-    Autoreset is same-step (``AutoresetMode.SAME_STEP``): a world whose trial ends is reset within the
-    step; the returned observation is the new trial's first, ``infos["final_obs"]`` holds the ended
-    trial's last (masked by ``infos["_final_obs"]``). Trial k of world i after ``reset(seed=s)`` is the
-    Rust game's trial of seed ``s + i + k * N`` modulo 2**64 (``s`` = 0 without a seed; ``s + N - 1``
-    must not pass 2**64 - 1).
+    ``autoreset_mode`` is Gymnasium's ``AutoresetMode`` (or its value, ``"SameStep"`` or
+    ``"NextStep"``). With ``SAME_STEP`` (the default) a world whose trial ends is reset within the step:
+    the returned observation is the new trial's first, ``infos["final_obs"]`` holds the ended trial's
+    last (masked by ``infos["_final_obs"]``). With ``NEXT_STEP`` (Gymnasium's own default, and what its
+    vector observation wrappers such as ``NormalizeObservation`` require) the ending step returns the
+    ended trial's last observation, and the world's next step ignores its action and returns the new
+    trial's first observation with reward 0, neither terminated nor truncated. ``DISABLED`` raises
+    ``ValueError``. Either way, trial k of world i after ``reset(seed=s)`` is the Rust game's trial of
+    seed ``s + i + k * N`` modulo 2**64 (``s`` = 0 without a seed; ``s + N - 1`` must not pass
+    2**64 - 1).
 
     ``num_envs`` is an integer in [1, ``fishpolo.MAX_VECTOR_WORLDS``] (65 536; a world takes about
     10 KB), ``threads`` an integer >= 0 (threads the system refuses to start leave their worlds to the
@@ -51,9 +56,12 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
         threads: int = 0,
         heading_reference: str = "blocking_point",
         substep: float = _actions.DEFAULT_SUBSTEP,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.SAME_STEP,
     ) -> None:
         # Checked before any space is batched: a mistyped count must not allocate.
         self.num_envs = _actions.setting(num_envs, "num_envs", 1, _core.MAX_VECTOR_WORLDS)
+        self.autoreset_mode = _autoreset_mode(autoreset_mode)
+        self.metadata = {**VectorBlockerEnv.metadata, "autoreset_mode": self.autoreset_mode}
         threads = _actions.setting(threads, "threads (0 = every core)", 0)
         self.action_type = action_type
         self.single_action_space = blocker_action_space(action_type)
@@ -69,6 +77,7 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
             threads=threads,
             heading_reference=heading_reference,
             substep=_actions.substep(substep),
+            autoreset=_AUTORESET[self.autoreset_mode],
         )
         self._closed = False
 
@@ -92,7 +101,7 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
         obs, rewards, terminated, truncated, finals = self._core.step(actions)
         done = terminated | truncated
         infos: dict[str, Any] = {}
-        if done.any():
+        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
             final_obs = np.empty(self.num_envs, dtype=object)
             for i in np.flatnonzero(done):
                 final_obs[i] = finals[i]
@@ -118,3 +127,17 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
     def close(self, **kwargs: Any) -> None:
         """Closes the environment (idempotent); later ``reset``/``step`` raise ``ClosedEnvironmentError``."""
         self._closed = True
+
+
+_AUTORESET = {AutoresetMode.SAME_STEP: "same_step", AutoresetMode.NEXT_STEP: "next_step"}
+
+
+def _autoreset_mode(mode: object) -> AutoresetMode:
+    """``mode`` as a supported ``AutoresetMode`` (a member or its value); ``ValueError`` otherwise."""
+    try:
+        member = AutoresetMode(mode)
+    except ValueError:
+        raise ValueError(f"autoreset_mode must be AutoresetMode.SAME_STEP or NEXT_STEP, got {mode!r}") from None
+    if member not in _AUTORESET:
+        raise ValueError(f"VectorBlockerEnv does not support {member} (SAME_STEP or NEXT_STEP)")
+    return member
