@@ -65,7 +65,7 @@ class BlockerEnv(gym.Env[Observation, Any]):
     ``terminated`` at a goal, ``truncated`` at ``max_steps`` control steps.
 
     ``substep`` is the physics sub-step (s): 0.01 by default, the calibrated world the Rust game and
-    the shipped policy play; 0.02 (five sub-steps per 0.1 s control step) simulates 1.5-1.8 times
+    the shipped policy play; 0.02 (five sub-steps per 0.1 s control step) simulates 1.2-2 times
     as fast, in a coarser world whose trials differ from the default's (README, Throughput).
 
     ``reset(seed=s)`` starts the Rust game's trial of seed ``s`` (``fishpolo.run_trial(s, ...)``

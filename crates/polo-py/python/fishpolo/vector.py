@@ -39,7 +39,7 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
     ``num_envs`` is an integer in [1, ``fishpolo.MAX_VECTOR_WORLDS``] (65 536; a world takes about
     10 KB), ``threads`` an integer >= 0 (threads the system refuses to start leave their worlds to the
     others: the results do not depend on the thread count); anything else raises ``ValueError``.
-    ``substep`` is the physics sub-step (s), as in :class:`BlockerEnv` (0.02: 1.5-1.8 times the
+    ``substep`` is the physics sub-step (s), as in :class:`BlockerEnv` (0.02: 1.2-2 times the
     throughput, in a coarser world). After ``close()``, ``reset``
     and ``step`` raise ``ClosedEnvironmentError``.
     """
