@@ -5,7 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
-from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
+from pettingzoo.test import api_test, max_cycles_test, parallel_api_test, parallel_seed_test
 
 import fishpolo
 
@@ -189,3 +189,33 @@ def test_parallel_policy_must_be_a_learned_blocker_of_the_learned_blocker():
             fishpolo.parallel_env(agents=["attacker"], policy=policy, blocker=blocker)
     fishpolo.parallel_env(agents=["attacker"], policy=policy, blocker="learned")
     fishpolo.parallel_env(agents=["attacker"], policy=policy)
+
+
+def test_the_package_is_a_pettingzoo_module_with_max_cycles():
+    # PettingZoo's own check: `fishpolo.parallel_env(max_cycles=4)` and `fishpolo.env(max_cycles=4)`
+    # (the AEC form) both end after exactly four cycles.
+    max_cycles_test(fishpolo)
+    env = fishpolo.parallel_env(max_cycles=7)
+    env.reset(seed=3)
+    steps, truncations = 0, {}
+    while env.agents:
+        _, _, _, truncations, _ = env.step({a: env.action_space(a).sample() for a in env.agents})
+        steps += 1
+    assert steps == 7 and all(truncations.values())
+
+
+def test_max_cycles_and_max_steps_name_one_limit():
+    a = fishpolo.parallel_env(max_steps=5, agents=["blocker"])
+    b = fishpolo.parallel_env(max_cycles=5, max_steps=5, agents=["blocker"])
+    for e in (a, b):
+        e.reset(seed=1)
+    for _ in range(5):
+        ra = a.step({"blocker": np.array([8, 7])})
+        rb = b.step({"blocker": np.array([8, 7])})
+        assert ra[0]["blocker"].tobytes() == rb[0]["blocker"].tobytes()
+    assert ra[3] == rb[3] == {"blocker": True}
+    with pytest.raises(ValueError, match="one limit"):
+        fishpolo.parallel_env(max_steps=10, max_cycles=20)
+    with pytest.raises(ValueError):
+        fishpolo.env(max_cycles=0)
+    assert isinstance(fishpolo.env(), type(fishpolo.aec_env()))

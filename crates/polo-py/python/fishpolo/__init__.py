@@ -7,7 +7,8 @@ exposes them as
 - :class:`BlockerEnv`: a Gymnasium environment whose agent is the blocker;
 - :class:`VectorBlockerEnv`: N blocker games stepped in one call, in Rust, over threads;
 - :func:`parallel_env`: a PettingZoo ``ParallelEnv`` with the attacker, blocker and defender as agents
-  (:func:`aec_env`: the same game as a turn-based ``AECEnv``);
+  (:func:`aec_env`, or :func:`env` as PettingZoo modules name it: the same game as a turn-based
+  ``AECEnv``);
 - :func:`load_policy`: the learned fuzzy blocker written by ``cargo xtask train``;
 - :func:`run_trial` and :func:`evaluate`: the Rust game's own trial and evaluation, for comparisons;
   :func:`evaluate_agent` plays a Python agent on the same seeds, and :func:`compare` pairs two
@@ -20,7 +21,7 @@ Units are SI (m, s, rad); one environment step is one control period of 0.1 s un
 from . import _core
 from ._core import HELD_OUT_SEED_BASE, MAX_VECTOR_WORLDS, OBSERVATION_LEN, OBSERVATION_NAMES
 from .blocker_env import BlockerEnv
-from .parallel import FishPoloParallelEnv, aec_env, parallel_env
+from .parallel import FishPoloParallelEnv, aec_env, env, parallel_env
 from .policy import LearnedBlocker, compare, evaluate, evaluate_agent, load_policy, run_trial, train_policy
 from .vector import VectorBlockerEnv
 
@@ -30,6 +31,7 @@ __all__ = [
     "FishPoloParallelEnv",
     "parallel_env",
     "aec_env",
+    "env",
     "LearnedBlocker",
     "load_policy",
     "train_policy",

@@ -26,6 +26,12 @@ def parallel_env(**kwargs: Any) -> FishPoloParallelEnv:
     return FishPoloParallelEnv(**kwargs)
 
 
+def env(**kwargs: Any) -> AECEnv[str, Observation, Any]:
+    """PettingZoo's conventional name for the turn-based form: :func:`aec_env`, so the module reads as
+    a PettingZoo environment module (``fishpolo.env()``, ``fishpolo.parallel_env()``)."""
+    return aec_env(**kwargs)
+
+
 def aec_env(**kwargs: Any) -> AECEnv[str, Observation, Any]:
     """The same game as PettingZoo's turn-based ``AECEnv`` (``parallel_to_aec`` of
     :func:`parallel_env` with ``kwargs``): the agents act in turn, ``attacker``, ``blocker``,
@@ -59,7 +65,9 @@ class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
     Rewards: the blocker's is the Rust game's blocker reward; the attacker earns ``team_reward[0]``
     (default 5) for a goal plus ``team_reward[1]`` (default 1) per metre the disk comes closer to the
     gate mouth; the defender earns the negative of the attacker's. All agents terminate at a goal and
-    are truncated at ``max_steps``. ``reset(seed=s)`` starts the Rust game's trial of seed ``s``.
+    are truncated at ``max_steps`` control steps (default 3000; ``max_cycles``, PettingZoo's name for
+    the limit, is accepted as well, and both with different values raise ``ValueError``).
+    ``reset(seed=s)`` starts the Rust game's trial of seed ``s``.
     ``substep`` is the physics sub-step (s), as in :class:`fishpolo.BlockerEnv`.
     """
 
@@ -71,7 +79,7 @@ class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
         action_types: Mapping[str, str] | None = None,
         blocker: str | None = None,
         policy: LearnedBlocker | None = None,
-        max_steps: int = 3000,
+        max_steps: int | None = None,
         noise: bool = True,
         reward: dict[str, float] | None = None,
         team_reward: Iterable[float] = (5.0, 1.0),
@@ -79,8 +87,10 @@ class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
         width: int = 480,
         height: int = 320,
         substep: float = _actions.DEFAULT_SUBSTEP,
+        max_cycles: int | None = None,
     ) -> None:
         _render.check_mode(render_mode)
+        max_steps = _step_limit(max_steps, max_cycles)
         agents = list(agents)
         if not agents:
             # With every fish hand-coded there is nobody to step the game.
@@ -219,3 +229,12 @@ class FishPoloParallelEnv(ParallelEnv[str, Observation, Any]):
 
     def close(self) -> None:
         self._closed = True
+
+
+def _step_limit(max_steps: int | None, max_cycles: int | None) -> int:
+    """The trial's step limit (default 3000 control steps) from ``max_steps`` or PettingZoo's
+    ``max_cycles``, which name the same limit."""
+    if max_steps is not None and max_cycles is not None and max_steps != max_cycles:
+        raise ValueError(f"max_steps ({max_steps!r}) and max_cycles ({max_cycles!r}) are one limit; give one")
+    limit = max_cycles if max_steps is None else max_steps
+    return 3000 if limit is None else limit
