@@ -1,6 +1,8 @@
 """BlockerEnv: Gymnasium's checker, equality with the Rust game, determinism, bad actions, reuse."""
 
+import gc
 import math
+import warnings
 
 import gymnasium as gym
 import numpy as np
@@ -358,3 +360,33 @@ def test_html_replay_page():
     assert plain.render() is None
     with pytest.raises(ValueError):
         plain.core.render_html()
+
+
+def test_record_video_writes_one_mp4_per_episode_with_every_frame(tmp_path):
+    import imageio  # moviepy's reader, pinned with it in requirements-test.txt
+    from gymnasium.wrappers import RecordVideo
+
+    steps = 30
+    env = RecordVideo(
+        gym.make("fishpolo/Blocker-v0", render_mode="rgb_array", max_steps=steps, width=160, height=96),
+        str(tmp_path / "videos"),  # a new folder: RecordVideo warns when it overwrites one
+        episode_trigger=lambda episode: True,
+    )
+    for episode in range(2):
+        env.reset(seed=episode)
+        done = False
+        while not done:
+            _, _, terminated, truncated, _ = env.step(2)
+            done = terminated or truncated
+    env.close()
+    videos = sorted((tmp_path / "videos").glob("*.mp4"))
+    assert [v.name for v in videos] == ["rl-video-episode-0.mp4", "rl-video-episode-1.mp4"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ResourceWarning)  # imageio's ffmpeg pipes are left to the collector
+        with imageio.get_reader(str(videos[0]), "ffmpeg") as reader:
+            # Not `list(reader)`: the reader's length is an estimate, and list() would allocate by it.
+            frames = np.stack([frame for frame in reader.iter_data()])
+        gc.collect()
+    # The reset frame and one per step, at the frame size asked for; the tank is not one flat colour.
+    assert frames.shape == (steps + 1, 96, 160, 3)
+    assert frames.std() > 5.0
