@@ -24,18 +24,21 @@ const MIN_WORLDS_PER_THREAD: usize = 16;
 
 /// N blocker games stepped together (see `fishpolo.VectorBlockerEnv`).
 ///
-/// Every world is reset automatically when its trial ends, as Gymnasium's autoreset modes say:
-/// `same_step`, in the step that ends the trial (the step returns the new trial's first observation
-/// and the ended trial's last one separately), or `next_step`, in the next step (the ending step
-/// returns the ended trial's last observation; the next one ignores the world's action and returns the
-/// new trial's first observation, reward 0, neither terminated nor truncated). Trial k of world i
-/// (k = 0 at `reset(seed)`) is the Rust game's trial of seed `seed + i + k * N` in both.
+/// A world whose trial ends starts its next one as Gymnasium's autoreset modes say: `same_step`, in
+/// the step that ends the trial (the step returns the new trial's first observation and the ended
+/// trial's last one separately); `next_step`, in the next step (the ending step returns the ended
+/// trial's last observation; the next one ignores the world's action and returns the new trial's first
+/// observation, reward 0, neither terminated nor truncated); `disabled`, when `reset_worlds` names it
+/// (stepping it before is an error). Trial k of world i after `reset(seed)` is the Rust game's trial
+/// of seed `seed + i + k * N`; `reset_worlds` with a seed restarts world i's count at `seed + i`.
 #[pyclass(module = "fishpolo._core", unsendable)]
 pub struct VectorCore {
     games: Vec<Match>,
-    base_seed: u64,
+    /// Seed of each world's trial 0 (trial k is `bases[i] + k * N`).
+    bases: Vec<u64>,
     episodes: Vec<u64>,
-    /// `next_step` autoreset: the worlds whose trial ended in the last step, reset in the next one.
+    /// The worlds whose trial ended and whose next trial has not started: in their next step
+    /// (`next_step`) or at `reset_worlds` (`disabled`).
     pending: Vec<bool>,
     autoreset: Autoreset,
     threads: usize,
@@ -49,6 +52,8 @@ enum Autoreset {
     SameStep,
     /// In the next step.
     NextStep,
+    /// When the caller resets the world (`reset_worlds`).
+    Disabled,
 }
 
 impl Autoreset {
@@ -56,8 +61,9 @@ impl Autoreset {
         match name {
             "same_step" => Ok(Self::SameStep),
             "next_step" => Ok(Self::NextStep),
+            "disabled" => Ok(Self::Disabled),
             other => Err(value_error(format!(
-                "autoreset `{other}` is not same_step or next_step"
+                "autoreset `{other}` is not same_step, next_step or disabled"
             ))),
         }
     }
@@ -74,7 +80,7 @@ impl VectorCore {
     /// `num_envs` games with the settings of `Core`; `action_type` is `discrete` (one of the five
     /// heading changes), `discrete_push` (those and 5, the push), `continuous` (heading change, rad)
     /// or `command` (speed, turn levels);
-    /// `threads` = 0 uses every core; `autoreset` is `same_step` or `next_step`.
+    /// `threads` = 0 uses every core; `autoreset` is `same_step`, `next_step` or `disabled`.
     #[new]
     #[pyo3(signature = (num_envs, action_type = "discrete", max_steps = 3000, noise = true,
         defender = true, threads = 0, heading_reference = "blocking_point", substep = 0.01,
@@ -128,7 +134,7 @@ impl VectorCore {
         let threads = if threads == 0 { cores() } else { threads };
         let mut core = Self {
             games,
-            base_seed: 0,
+            bases: vec![0; num_envs],
             episodes: vec![0; num_envs],
             pending: vec![false; num_envs],
             autoreset,
@@ -142,26 +148,53 @@ impl VectorCore {
     /// Resets world i to the trial of seed `seed + i`; returns the observations, shape (N, OBSERVATION_LEN).
     /// The seeds must not pass 2**64 - 1 (later trials' seeds wrap modulo 2**64).
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let last = self.games.len().saturating_sub(1) as u64;
-        if seed.checked_add(last).is_none() {
+        self.check_seed(seed)?;
+        for i in 0..self.games.len() {
+            self.restart(i, seed)?;
+        }
+        self.observations(py)
+    }
+
+    /// Starts a new trial in each world `i` where `mask[i]` (bool, shape (N,), at least one set): the
+    /// trial of seed `seed + i` (its trial count restarting there) with a seed, else the world's next
+    /// trial. The other worlds are left as they are, mid-trial or ended. Returns every world's
+    /// observation, shape (N, OBSERVATION_LEN).
+    #[pyo3(signature = (mask, seed = None))]
+    fn reset_worlds<'py>(
+        &mut self,
+        py: Python<'py>,
+        mask: PyReadonlyArray1<'py, bool>,
+        seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mask = mask.as_slice().map_err(|e| value_error(e.to_string()))?;
+        let n = self.games.len();
+        if mask.len() != n {
             return Err(value_error(format!(
-                "seed {seed} + {last} (the last world's) passes 2**64 - 1"
+                "reset_mask must have shape ({n},), got ({},)",
+                mask.len()
             )));
         }
-        self.base_seed = seed;
-        self.episodes.fill(0);
-        self.pending.fill(false);
-        let mut obs = vec![0.0; self.games.len() * OBSERVATION_LEN];
-        for (i, (g, out)) in self
-            .games
-            .iter_mut()
-            .zip(obs.chunks_mut(OBSERVATION_LEN))
-            .enumerate()
-        {
-            g.reset(seed.wrapping_add(i as u64), false).map_err(to_py)?;
-            g.observe(BLOCKER_ORDER, out).map_err(to_py)?;
+        if !mask.contains(&true) {
+            return Err(value_error("reset_mask must set at least one world"));
         }
-        PyArray1::from_vec(py, obs).reshape([self.games.len(), OBSERVATION_LEN])
+        if let Some(seed) = seed {
+            self.check_seed(seed)?;
+        }
+        for i in (0..n).filter(|&i| mask[i]) {
+            match seed {
+                Some(seed) => self.restart(i, seed)?,
+                None => {
+                    let mut trial = Trial {
+                        base: self.bases[i],
+                        episode: &mut self.episodes[i],
+                        pending: &mut self.pending[i],
+                    };
+                    *trial.pending = false;
+                    trial.start_next(&mut self.games[i], n).map_err(to_py)?;
+                }
+            }
+        }
+        self.observations(py)
     }
 
     /// Steps every world once. `actions`: int64 of shape (N,) for `discrete` and `discrete_push`,
@@ -181,6 +214,13 @@ impl VectorCore {
         Bound<'py, PyArray2<f64>>,
     )> {
         let controls = self.controls(actions)?;
+        if self.autoreset == Autoreset::Disabled
+            && let Some(world) = self.pending.iter().position(|&p| p)
+        {
+            return Err(value_error(format!(
+                "world {world}'s trial has ended: reset it (reset_mask) before stepping it"
+            )));
+        }
         let arrays = StepArrays::zeros(py, self.games.len());
         let stepped = {
             let mut views = arrays.views()?;
@@ -188,6 +228,7 @@ impl VectorCore {
             let plan = self.plan();
             let worlds = Worlds {
                 games: &mut self.games,
+                bases: &self.bases,
                 episodes: &mut self.episodes,
                 pending: &mut self.pending,
             };
@@ -207,7 +248,7 @@ impl VectorCore {
             .map_err(to_py)?;
         Ok(Self {
             games,
-            base_seed: self.base_seed,
+            bases: self.bases.clone(),
             episodes: self.episodes.clone(),
             pending: self.pending.clone(),
             autoreset: self.autoreset,
@@ -240,6 +281,34 @@ impl VectorCore {
 }
 
 impl VectorCore {
+    /// Refuses a seed whose last world's (`seed + N - 1`) would pass 2**64 - 1.
+    fn check_seed(&self, seed: u64) -> PyResult<()> {
+        let last = self.games.len().saturating_sub(1) as u64;
+        if seed.checked_add(last).is_none() {
+            return Err(value_error(format!(
+                "seed {seed} + {last} (the last world's) passes 2**64 - 1"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Starts world `i` on the trial of seed `seed + i`, its trial 0.
+    fn restart(&mut self, i: usize, seed: u64) -> PyResult<()> {
+        self.bases[i] = seed.wrapping_add(i as u64);
+        self.episodes[i] = 0;
+        self.pending[i] = false;
+        self.games[i].reset(self.bases[i], false).map_err(to_py)
+    }
+
+    /// Every world's observation, shape (N, OBSERVATION_LEN).
+    fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut obs = vec![0.0; self.games.len() * OBSERVATION_LEN];
+        for (g, out) in self.games.iter().zip(obs.chunks_mut(OBSERVATION_LEN)) {
+            g.observe(BLOCKER_ORDER, out).map_err(to_py)?;
+        }
+        PyArray1::from_vec(py, obs).reshape([self.games.len(), OBSERVATION_LEN])
+    }
+
     /// One checked blocker control per world from the action array.
     fn controls(&self, actions: &Bound<'_, PyAny>) -> PyResult<Vec<Control>> {
         let n = self.games.len();
@@ -303,12 +372,11 @@ impl VectorCore {
     }
 }
 
-/// How a step runs: `n` worlds on `threads` threads, and the seed base and mode of the autoreset.
+/// How a step runs: `n` worlds on `threads` threads, and the mode of the autoreset.
 #[derive(Clone, Copy)]
 struct Plan {
     n: usize,
     threads: usize,
-    base: u64,
     autoreset: Autoreset,
 }
 
@@ -319,7 +387,6 @@ impl VectorCore {
         Plan {
             n,
             threads: self.threads.min(n / MIN_WORLDS_PER_THREAD).max(1),
-            base: self.base_seed,
             autoreset: self.autoreset,
         }
     }
@@ -436,10 +503,12 @@ impl<'a> Rows<'a> {
     }
 }
 
-/// The worlds of a step and their autoreset state: world k is `games[k]`, with its trial counter
-/// `episodes[k]` and `pending[k]` (its trial ended in the last step and starts anew in this one).
+/// The worlds of a step and their autoreset state: world k is `games[k]`, with the seed of its trial
+/// 0 `bases[k]`, its trial counter `episodes[k]` and `pending[k]` (its trial ended in the last step
+/// and starts anew in this one).
 struct Worlds<'a> {
     games: &'a mut [Match],
+    bases: &'a [u64],
     episodes: &'a mut [u64],
     pending: &'a mut [bool],
 }
@@ -453,16 +522,19 @@ impl<'a> Worlds<'a> {
     fn split(self, k: usize) -> (Worlds<'a>, Worlds<'a>) {
         let k = k.min(self.games.len());
         let (g, g_rest) = self.games.split_at_mut(k);
+        let (b, b_rest) = self.bases.split_at(k);
         let (e, e_rest) = self.episodes.split_at_mut(k);
         let (p, p_rest) = self.pending.split_at_mut(k);
         (
             Worlds {
                 games: g,
+                bases: b,
                 episodes: e,
                 pending: p,
             },
             Worlds {
                 games: g_rest,
+                bases: b_rest,
                 episodes: e_rest,
                 pending: p_rest,
             },
@@ -486,14 +558,14 @@ fn step_all(
     rows: Rows<'_>,
 ) -> Result<(), StrategyError> {
     if plan.threads == 1 {
-        return step_chunk(worlds, 0, plan, controls, rows);
+        return step_chunk(worlds, plan, controls, rows);
     }
     let queue = Mutex::new(blocks(worlds, controls, rows).into_iter());
     let work = || {
         let mut failed: Option<(usize, StrategyError)> = None;
         // A poisoned queue (another thread panicked) ends the work; that thread reports it.
         while let Some((first, w, c, r)) = queue.lock().ok().and_then(|mut q| q.next()) {
-            if let Err(error) = step_chunk(w, first, plan, c, r) {
+            if let Err(error) = step_chunk(w, plan, c, r) {
                 earliest(&mut failed, (first, error));
             }
         }
@@ -550,11 +622,10 @@ fn earliest(failed: &mut Option<(usize, StrategyError)>, new: (usize, StrategyEr
     }
 }
 
-/// Steps worlds `first..first + worlds.len()` of `plan.n`, resetting those whose trial ends; returns
-/// the first error.
+/// Steps a run of the `plan.n` worlds, resetting those whose trial ends as `plan.autoreset` says;
+/// returns the first error.
 fn step_chunk(
     worlds: Worlds<'_>,
-    first: usize,
     plan: Plan,
     controls: &[Control],
     rows: Rows<'_>,
@@ -564,12 +635,13 @@ fn step_chunk(
     let each = worlds
         .games
         .iter_mut()
+        .zip(worlds.bases)
         .zip(worlds.episodes.iter_mut())
         .zip(worlds.pending.iter_mut())
         .zip(controls);
-    for (k, (((game, episode), pending), control)) in each.enumerate() {
+    for (k, ((((game, &base), episode), pending), control)) in each.enumerate() {
         let trial = Trial {
-            world: first + k,
+            base,
             episode,
             pending,
         };
@@ -594,22 +666,19 @@ fn step_chunk(
     result
 }
 
-/// Where one world is in its sequence of trials: its index, its trial counter and whether its next
-/// trial is due (`next_step` autoreset).
+/// Where one world is in its sequence of trials: the seed of its trial 0, its trial counter and
+/// whether its next trial is due (`next_step` or `disabled` autoreset).
 struct Trial<'a> {
-    world: usize,
+    base: u64,
     episode: &'a mut u64,
     pending: &'a mut bool,
 }
 
 impl Trial<'_> {
-    /// Starts the world's next trial (seed `base + world + episode * n`).
-    fn start_next(&mut self, game: &mut Match, plan: Plan) -> Result<(), StrategyError> {
+    /// Starts the world's next trial of `n` worlds' sequence (seed `base + episode * n`).
+    fn start_next(&mut self, game: &mut Match, n: usize) -> Result<(), StrategyError> {
         *self.episode += 1;
-        let seed = plan
-            .base
-            .wrapping_add(self.world as u64)
-            .wrapping_add(self.episode.wrapping_mul(plan.n as u64));
+        let seed = self.base.wrapping_add(self.episode.wrapping_mul(n as u64));
         game.reset(seed, false)
     }
 }
@@ -617,7 +686,8 @@ impl Trial<'_> {
 /// One world's step: the blocker's control, the hand-coded attacker and defender. At the end of a
 /// trial, with `same_step` autoreset its last observation goes to `fin` and the world starts its next
 /// trial at once; with `next_step` the world starts it in its next step, which ignores the control and
-/// returns reward 0. `obs` receives the observation the agent acts on next.
+/// returns reward 0; with `disabled` it waits for `reset_worlds` (`step` refuses it until then). `obs`
+/// receives the observation the agent acts on next.
 fn step_world(
     game: &mut Match,
     mut trial: Trial<'_>,
@@ -627,7 +697,7 @@ fn step_world(
     fin: &mut [f64],
 ) -> Result<WorldStep, StrategyError> {
     if std::mem::take(trial.pending) {
-        trial.start_next(game, plan)?;
+        trial.start_next(game, plan.n)?;
         game.observe(BLOCKER_ORDER, obs)?;
         return Ok(WorldStep {
             reward: 0.0,
@@ -640,9 +710,9 @@ fn step_world(
         match plan.autoreset {
             Autoreset::SameStep => {
                 game.observe(BLOCKER_ORDER, fin)?;
-                trial.start_next(game, plan)?;
+                trial.start_next(game, plan.n)?;
             }
-            Autoreset::NextStep => *trial.pending = true,
+            Autoreset::NextStep | Autoreset::Disabled => *trial.pending = true,
         }
     }
     game.observe(BLOCKER_ORDER, obs)?;

@@ -1,5 +1,6 @@
 """VectorBlockerEnv: same trials as single environments, autoreset seeds, bad actions."""
 
+import copy
 import json
 import os
 import subprocess
@@ -105,12 +106,107 @@ def test_a_copy_taken_while_a_reset_is_due_continues_identically():
         assert a[0].tobytes() == b[0].tobytes() and a[1].tolist() == b[1].tolist()
 
 
-@pytest.mark.parametrize("mode", [AutoresetMode.DISABLED, "Disabled", "next_step", True, None, 3])
-def test_unsupported_autoreset_modes_raise_value_error(mode):
+@pytest.mark.parametrize("mode", ["next_step", "disabled", True, None, 3])
+def test_unknown_autoreset_modes_raise_value_error(mode):
     with pytest.raises(ValueError):
         fishpolo.VectorBlockerEnv(2, autoreset_mode=mode)
     with pytest.raises(ValueError):
         fishpolo._core.VectorCore(2, autoreset="Disabled")
+
+
+def test_disabled_autoreset_waits_for_reset_mask_and_plays_the_next_trials():
+    n = 4
+    vec = fishpolo.VectorBlockerEnv(n, max_steps=15, threads=2, autoreset_mode=AutoresetMode.DISABLED)
+    assert vec.metadata["autoreset_mode"] == AutoresetMode.DISABLED
+    obs, _ = vec.reset(seed=40)
+    singles = [fishpolo.BlockerEnv(max_steps=15) for _ in range(n)]
+    for i, e in enumerate(singles):
+        e.reset(seed=40 + i)
+    episodes = [0] * n
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        actions = rng.integers(0, 5, size=n)
+        obs, rewards, terminated, truncated, infos = vec.step(actions)
+        assert infos == {}
+        for i, e in enumerate(singles):
+            o, r, te, tr, _ = e.step(int(actions[i]))
+            assert obs[i].tobytes() == o.tobytes() and (rewards[i], terminated[i], truncated[i]) == (r, te, tr)
+        done = terminated | truncated
+        if done.any():
+            # Gymnasium's DISABLED loop: reset exactly the ended worlds; each starts its next trial.
+            before = obs.copy()
+            obs, info = vec.reset(options={"reset_mask": done})
+            for i in np.flatnonzero(done):
+                episodes[i] += 1
+                o, _ = singles[i].reset(seed=40 + i + episodes[i] * n)
+                assert obs[i].tobytes() == o.tobytes()
+                assert info["seed"][i] == 40 + i + episodes[i] * n
+            for i in np.flatnonzero(~done):
+                assert obs[i].tobytes() == before[i].tobytes()  # untouched, mid-trial
+    assert sum(episodes) >= n
+
+
+def test_disabled_autoreset_refuses_to_step_an_ended_world_and_moves_none():
+    vec = fishpolo.VectorBlockerEnv(2, max_steps=3, threads=1, autoreset_mode="Disabled")
+    vec.reset(seed=1)
+    for _ in range(3):
+        obs, _, _, truncated, _ = vec.step(np.full(2, 2))
+    assert truncated.all()
+    twin = copy.deepcopy(vec)
+    with pytest.raises(ValueError, match="world 0's trial has ended"):
+        vec.step(np.full(2, 2))
+    both = {"reset_mask": np.array([True, True])}
+    a, b = vec.reset(options=dict(both)), twin.reset(options=dict(both))
+    assert a[0].tobytes() == b[0].tobytes() and a[1]["seed"].tolist() == b[1]["seed"].tolist() == [3, 4]
+    assert vec.step(np.full(2, 1))[0].tobytes() == twin.step(np.full(2, 1))[0].tobytes()
+    # Resetting one ended world leaves the other ended, and a step still refuses.
+    for _ in range(2):
+        obs, _, _, truncated, _ = vec.step(np.full(2, 2))
+    assert truncated.all()
+    after, _ = vec.reset(options={"reset_mask": np.array([False, True])})
+    assert after[0].tobytes() == obs[0].tobytes()
+    with pytest.raises(ValueError, match="world 0"):
+        vec.step(np.full(2, 2))
+
+
+def test_reset_mask_with_a_seed_restarts_the_masked_worlds_there():
+    n = 3
+    vec = fishpolo.VectorBlockerEnv(n, max_steps=8, threads=1, autoreset_mode=AutoresetMode.NEXT_STEP)
+    vec.reset(seed=10)
+    for _ in range(2):
+        vec.step(np.full(n, 2))
+    mask = np.array([True, False, True])
+    obs, info = vec.reset(seed=500, options={"reset_mask": mask})
+    assert info["seed"].tolist() == [500, 11, 502]
+    assert obs[0].tobytes() == fishpolo.BlockerEnv(max_steps=8).reset(seed=500)[0].tobytes()
+    # World 2's count restarts at 502: after its trial ends, its next trial is 502 + 3.
+    for _ in range(9):
+        vec.step(np.full(n, 2))
+    assert vec._core.seeds()[2] == 505
+    # In same-step mode a mask resets running worlds too.
+    same = fishpolo.VectorBlockerEnv(2, max_steps=50, threads=1)
+    same.reset(seed=7)
+    same.step(np.full(2, 2))
+    obs, info = same.reset(options={"reset_mask": np.array([False, True])})
+    assert info["seed"].tolist() == [7, 8 + 2]
+
+
+@pytest.mark.parametrize(
+    "mask, error",
+    [
+        ([True, False], TypeError),  # not a numpy array
+        (np.array([1, 0]), TypeError),  # not bool
+        (np.array([True]), ValueError),  # wrong shape
+        (np.array([False, False]), ValueError),  # nobody to reset
+    ],
+)
+def test_bad_reset_masks_raise(mask, error):
+    vec = fishpolo.VectorBlockerEnv(2, max_steps=5, autoreset_mode=AutoresetMode.DISABLED)
+    vec.reset(seed=0)
+    with pytest.raises(error):
+        vec.reset(options={"reset_mask": mask})
+    with pytest.raises(ValueError):
+        vec._core.reset_worlds(np.array([True, False, True]))
 
 
 def test_make_vec_passes_the_autoreset_mode():

@@ -25,16 +25,22 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
     action, then steps all worlds in Rust over ``threads`` threads (0 = every core) with the GIL
     released, and returns ``(obs (N, 29) float64, rewards (N,), terminated (N,), truncated (N,), infos)``.
 
-    ``autoreset_mode`` is Gymnasium's ``AutoresetMode`` (or its value, ``"SameStep"`` or
-    ``"NextStep"``). With ``SAME_STEP`` (the default) a world whose trial ends is reset within the step:
+    ``autoreset_mode`` is Gymnasium's ``AutoresetMode`` (or its value, ``"SameStep"``, ``"NextStep"`` or
+    ``"Disabled"``). With ``SAME_STEP`` (the default) a world whose trial ends is reset within the step:
     the returned observation is the new trial's first, ``infos["final_obs"]`` holds the ended trial's
     last (masked by ``infos["_final_obs"]``). With ``NEXT_STEP`` (Gymnasium's own default, and what its
     vector observation wrappers such as ``NormalizeObservation`` require) the ending step returns the
     ended trial's last observation, and the world's next step ignores its action and returns the new
-    trial's first observation with reward 0, neither terminated nor truncated. ``DISABLED`` raises
-    ``ValueError``. Either way, trial k of world i after ``reset(seed=s)`` is the Rust game's trial of
-    seed ``s + i + k * N`` modulo 2**64 (``s`` = 0 without a seed; ``s + N - 1`` must not pass
-    2**64 - 1).
+    trial's first observation with reward 0, neither terminated nor truncated. With ``DISABLED`` a
+    world whose trial ended waits for ``reset(options={"reset_mask": mask})``; a step before that
+    raises ``ValueError`` and moves no world. Trial k of world i after ``reset(seed=s)`` is the Rust
+    game's trial of seed ``s + i + k * N`` modulo 2**64 (``s`` = 0 without a seed; ``s + N - 1`` must
+    not pass 2**64 - 1).
+
+    ``reset(options={"reset_mask": mask})`` (in any mode; ``mask`` a bool array of shape (N,) with at
+    least one set, as Gymnasium's vector environments take it) starts a new trial in the masked worlds
+    only: each world's next trial without a seed, trial ``s + i`` (world i's count restarting there)
+    with ``seed=s``. It returns every world's observation, the others' unchanged.
 
     ``num_envs`` is an integer in [1, ``fishpolo.MAX_VECTOR_WORLDS``] (65 536; a world takes about
     10 KB), ``threads`` an integer >= 0 (threads the system refuses to start leave their worlds to the
@@ -88,10 +94,14 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
             raise ClosedEnvironmentError("reset() on a closed VectorBlockerEnv")
         if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
             raise ValueError("VectorBlockerEnv.reset takes one integer seed (world i plays seed + i)")
-        seed = _actions.seed(0 if seed is None else seed, "seed (world i plays seed + i)")
-        if seed + self.num_envs - 1 > _actions.MAX_SEED:
+        mask = _reset_mask(options, self.num_envs)
+        chosen = None if seed is None else _actions.seed(seed, "seed (world i plays seed + i)")
+        if chosen is not None and chosen + self.num_envs - 1 > _actions.MAX_SEED:
             raise ValueError(f"seed + num_envs - 1 must not pass 2**64 - 1 (world i plays seed + i), got seed {seed}")
-        obs = self._core.reset(seed)
+        if mask is None:
+            obs = self._core.reset(0 if chosen is None else chosen)
+        else:
+            obs = self._core.reset_worlds(mask, chosen)
         return obs, {"seed": np.array(self._core.seeds(), dtype=np.uint64)}
 
     def step(self, actions: Array) -> tuple[npt.NDArray[np.float64], Array, Array, Array, dict[str, Any]]:
@@ -129,7 +139,29 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
         self._closed = True
 
 
-_AUTORESET = {AutoresetMode.SAME_STEP: "same_step", AutoresetMode.NEXT_STEP: "next_step"}
+_AUTORESET = {
+    AutoresetMode.SAME_STEP: "same_step",
+    AutoresetMode.NEXT_STEP: "next_step",
+    AutoresetMode.DISABLED: "disabled",
+}
+
+
+def _reset_mask(options: dict[str, Any] | None, n: int) -> npt.NDArray[np.bool_] | None:
+    """``options["reset_mask"]`` checked as Gymnasium's vector environments check it (a numpy bool
+    array of shape (n,) with at least one set: ``TypeError`` for the type, ``ValueError`` for the rest),
+    or None without one. Other options are ignored, as :class:`BlockerEnv` ignores them."""
+    if options is None or "reset_mask" not in options:
+        return None
+    mask = options["reset_mask"]
+    if not isinstance(mask, np.ndarray):
+        raise TypeError(f"options['reset_mask'] must be a numpy array, got {type(mask).__name__}")
+    if mask.dtype != np.bool_:
+        raise TypeError(f"options['reset_mask'] must have dtype bool, got {mask.dtype}")
+    if mask.shape != (n,):
+        raise ValueError(f"options['reset_mask'] must have shape ({n},), got {mask.shape}")
+    if not mask.any():
+        raise ValueError("options['reset_mask'] must set at least one world")
+    return np.ascontiguousarray(mask)
 
 
 def _autoreset_mode(mode: object) -> AutoresetMode:
@@ -137,7 +169,5 @@ def _autoreset_mode(mode: object) -> AutoresetMode:
     try:
         member = AutoresetMode(mode)
     except ValueError:
-        raise ValueError(f"autoreset_mode must be AutoresetMode.SAME_STEP or NEXT_STEP, got {mode!r}") from None
-    if member not in _AUTORESET:
-        raise ValueError(f"VectorBlockerEnv does not support {member} (SAME_STEP or NEXT_STEP)")
+        raise ValueError(f"autoreset_mode must be an AutoresetMode (SAME_STEP, NEXT_STEP, DISABLED), got {mode!r}") from None
     return member
