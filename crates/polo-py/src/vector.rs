@@ -30,7 +30,8 @@ const MIN_WORLDS_PER_THREAD: usize = 16;
 /// trial's last observation; the next one ignores the world's action and returns the new trial's first
 /// observation, reward 0, neither terminated nor truncated); `disabled`, when `reset_worlds` names it
 /// (stepping it before is an error). Trial k of world i after `reset(seed)` is the Rust game's trial
-/// of seed `seed + i + k * N`; `reset_worlds` with a seed restarts world i's count at `seed + i`.
+/// of seed `seed + i + k * N`; `reset_worlds` with a seed `s` for world i restarts its count there
+/// (trial k: `s + k * N`).
 #[pyclass(module = "fishpolo._core", unsendable)]
 pub struct VectorCore {
     games: Vec<Match>,
@@ -148,23 +149,28 @@ impl VectorCore {
     /// Resets world i to the trial of seed `seed + i`; returns the observations, shape (N, OBSERVATION_LEN).
     /// The seeds must not pass 2**64 - 1 (later trials' seeds wrap modulo 2**64).
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        self.check_seed(seed)?;
+        let last = self.games.len().saturating_sub(1) as u64;
+        if seed.checked_add(last).is_none() {
+            return Err(value_error(format!(
+                "seed {seed} + {last} (the last world's) passes 2**64 - 1"
+            )));
+        }
         for i in 0..self.games.len() {
-            self.restart(i, seed)?;
+            self.restart(i, seed.wrapping_add(i as u64))?;
         }
         self.observations(py)
     }
 
     /// Starts a new trial in each world `i` where `mask[i]` (bool, shape (N,), at least one set): the
-    /// trial of seed `seed + i` (its trial count restarting there) with a seed, else the world's next
-    /// trial. The other worlds are left as they are, mid-trial or ended. Returns every world's
-    /// observation, shape (N, OBSERVATION_LEN).
-    #[pyo3(signature = (mask, seed = None))]
+    /// trial of seed `seeds[i]` (the world's trial count restarting there) where one is given, else
+    /// the world's next trial. The other worlds are left as they are, mid-trial or ended. Returns every
+    /// world's observation, shape (N, OBSERVATION_LEN).
+    #[pyo3(signature = (mask, seeds = None))]
     fn reset_worlds<'py>(
         &mut self,
         py: Python<'py>,
         mask: PyReadonlyArray1<'py, bool>,
-        seed: Option<u64>,
+        seeds: Option<Vec<Option<u64>>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let mask = mask.as_slice().map_err(|e| value_error(e.to_string()))?;
         let n = self.games.len();
@@ -177,11 +183,15 @@ impl VectorCore {
         if !mask.contains(&true) {
             return Err(value_error("reset_mask must set at least one world"));
         }
-        if let Some(seed) = seed {
-            self.check_seed(seed)?;
+        let seeds = seeds.unwrap_or_else(|| vec![None; n]);
+        if seeds.len() != n {
+            return Err(value_error(format!(
+                "seeds must name one seed (or None) per world: {n}, got {}",
+                seeds.len()
+            )));
         }
         for i in (0..n).filter(|&i| mask[i]) {
-            match seed {
+            match seeds[i] {
                 Some(seed) => self.restart(i, seed)?,
                 None => {
                     let mut trial = Trial {
@@ -281,20 +291,9 @@ impl VectorCore {
 }
 
 impl VectorCore {
-    /// Refuses a seed whose last world's (`seed + N - 1`) would pass 2**64 - 1.
-    fn check_seed(&self, seed: u64) -> PyResult<()> {
-        let last = self.games.len().saturating_sub(1) as u64;
-        if seed.checked_add(last).is_none() {
-            return Err(value_error(format!(
-                "seed {seed} + {last} (the last world's) passes 2**64 - 1"
-            )));
-        }
-        Ok(())
-    }
-
-    /// Starts world `i` on the trial of seed `seed + i`, its trial 0.
+    /// Starts world `i` on the trial of seed `seed`, its trial 0.
     fn restart(&mut self, i: usize, seed: u64) -> PyResult<()> {
-        self.bases[i] = seed.wrapping_add(i as u64);
+        self.bases[i] = seed;
         self.episodes[i] = 0;
         self.pending[i] = false;
         self.games[i].reset(self.bases[i], false).map_err(to_py)

@@ -316,10 +316,33 @@ def test_bad_vector_settings():
     with pytest.raises(ValueError, match="at most"):
         fishpolo._core.VectorCore(fishpolo.MAX_VECTOR_WORLDS + 1)
     vec = fishpolo.VectorBlockerEnv(2)
-    with pytest.raises(ValueError):
-        vec.reset(seed=[1, 2])
+    for seeds in ([1], [1, 2, 3], [1, -2], [True, 2], [1.5, 2], "12", 2.0):
+        with pytest.raises(ValueError):
+            vec.reset(seed=seeds)
     with pytest.raises(ValueError):
         vec.reset(seed=-1)
+    with pytest.raises(ValueError, match="one seed"):
+        vec._core.reset_worlds(np.array([True, True]), [1])
+
+
+def test_a_seed_list_gives_each_world_its_own_trials():
+    n, seeds = 3, [70, 2**64 - 1, 5]
+    vec = fishpolo.VectorBlockerEnv(n, max_steps=6, threads=1)
+    obs, info = vec.reset(seed=seeds)
+    assert info["seed"].tolist() == seeds
+    for i, s in enumerate(seeds):
+        assert obs[i].tobytes() == fishpolo.BlockerEnv(max_steps=6).reset(seed=s)[0].tobytes()
+    for _ in range(6):
+        vec.step(np.full(n, 2))
+    # Trial k of world i is seeds[i] + k * N (modulo 2**64).
+    assert vec._core.seeds() == [(s + n) % 2**64 for s in seeds]
+    # None: that world starts its next trial; with a mask only the masked worlds move.
+    obs, info = vec.reset(seed=[None, 9, 11], options={"reset_mask": np.array([True, True, False])})
+    assert info["seed"].tolist() == [70 + 2 * n, 9, 5 + n]
+    # Gymnasium's own sync vector env takes the same list (seed i for env i).
+    sync = gymnasium.make_vec("fishpolo/Blocker-v0", num_envs=n, vectorization_mode="sync", max_steps=6)
+    native = fishpolo.VectorBlockerEnv(n, max_steps=6, threads=1)
+    assert sync.reset(seed=[3, 1, 4])[0].tobytes() == native.reset(seed=[3, 1, 4])[0].tobytes()
 
 
 def test_vector_seeds_must_not_wrap_and_settings_are_integers():

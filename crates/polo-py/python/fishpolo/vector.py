@@ -37,10 +37,13 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
     game's trial of seed ``s + i + k * N`` modulo 2**64 (``s`` = 0 without a seed; ``s + N - 1`` must
     not pass 2**64 - 1).
 
-    ``reset(options={"reset_mask": mask})`` (in any mode; ``mask`` a bool array of shape (N,) with at
-    least one set, as Gymnasium's vector environments take it) starts a new trial in the masked worlds
-    only: each world's next trial without a seed, trial ``s + i`` (world i's count restarting there)
-    with ``seed=s``. It returns every world's observation, the others' unchanged.
+    ``reset(seed=[s_0, ..., s_{N-1}])`` (Gymnasium's per-environment seeds) starts world i on the
+    trial of seed ``s_i``, its later trials ``s_i + k * N``; a ``None`` entry gives that world its next
+    trial. ``reset(options={"reset_mask": mask})`` (in any mode; ``mask`` a bool array of shape (N,)
+    with at least one set, as Gymnasium's vector environments take it) starts a new trial in the masked
+    worlds only: each world's next trial without a seed, trial ``s + i`` (world i's count restarting
+    there) with ``seed=s``, ``s_i`` with a list. It returns every world's observation, the others'
+    unchanged.
 
     ``num_envs`` is an integer in [1, ``fishpolo.MAX_VECTOR_WORLDS``] (65 536; a world takes about
     10 KB), ``threads`` an integer >= 0 (threads the system refuses to start leave their worlds to the
@@ -92,16 +95,23 @@ class VectorBlockerEnv(VectorEnv[npt.NDArray[np.float64], Array, Array]):
     ) -> tuple[npt.NDArray[np.float64], dict[str, Any]]:
         if self._closed:
             raise ClosedEnvironmentError("reset() on a closed VectorBlockerEnv")
-        if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
-            raise ValueError("VectorBlockerEnv.reset takes one integer seed (world i plays seed + i)")
         mask = _reset_mask(options, self.num_envs)
-        chosen = None if seed is None else _actions.seed(seed, "seed (world i plays seed + i)")
-        if chosen is not None and chosen + self.num_envs - 1 > _actions.MAX_SEED:
-            raise ValueError(f"seed + num_envs - 1 must not pass 2**64 - 1 (world i plays seed + i), got seed {seed}")
-        if mask is None:
-            obs = self._core.reset(0 if chosen is None else chosen)
+        if isinstance(seed, (list, tuple)):
+            seeds = _world_seeds(seed, self.num_envs)
+            obs = self._core.reset_worlds(np.ones(self.num_envs, dtype=bool) if mask is None else mask, seeds)
         else:
-            obs = self._core.reset_worlds(mask, chosen)
+            if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
+                raise ValueError("VectorBlockerEnv.reset takes an integer seed (world i plays seed + i) or a list")
+            first = None if seed is None else _actions.seed(seed, "seed (world i plays seed + i)")
+            if first is not None and first + self.num_envs - 1 > _actions.MAX_SEED:
+                raise ValueError(f"seed + num_envs - 1 must not pass 2**64 - 1 (world i plays seed + i), got seed {seed}")
+            if mask is None:
+                obs = self._core.reset(0 if first is None else first)
+            else:
+                each: list[int | None] | None = None
+                if first is not None:
+                    each = [first + i for i in range(self.num_envs)]
+                obs = self._core.reset_worlds(mask, each)
         return obs, {"seed": np.array(self._core.seeds(), dtype=np.uint64)}
 
     def step(self, actions: Array) -> tuple[npt.NDArray[np.float64], Array, Array, Array, dict[str, Any]]:
@@ -144,6 +154,13 @@ _AUTORESET = {
     AutoresetMode.NEXT_STEP: "next_step",
     AutoresetMode.DISABLED: "disabled",
 }
+
+
+def _world_seeds(seeds: list[int | None] | tuple[int | None, ...], n: int) -> list[int | None]:
+    """A seed list of ``reset``: one integer seed or None per world."""
+    if len(seeds) != n:
+        raise ValueError(f"a seed list names one seed (or None) per world: {n}, got {len(seeds)}")
+    return [None if s is None else _actions.seed(s, f"seed of world {i}") for i, s in enumerate(seeds)]
 
 
 def _reset_mask(options: dict[str, Any] | None, n: int) -> npt.NDArray[np.bool_] | None:
