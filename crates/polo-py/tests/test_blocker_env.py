@@ -11,6 +11,7 @@ from gymnasium.error import ClosedEnvironmentError, ResetNeeded
 from gymnasium.utils.env_checker import check_env
 
 import fishpolo
+from rust_replay import play_beside_rust
 
 SHORT = 300
 
@@ -81,17 +82,9 @@ def test_equals_the_rust_game(seed):
     """The env's trial is the Rust game's run_trial with a blocker playing the same actions."""
     actions = [(i // 9) % 5 for i in range(SHORT)]
     rust = fishpolo.run_trial(seed, actions=actions, max_steps=SHORT)
-    env = fishpolo.BlockerEnv(max_steps=SHORT)
-    env.reset(seed=seed)
-    rewards = []
-    for i, a in enumerate(actions):
-        assert env.core.observed_poses().tobytes() == rust["observed"][i].tobytes()
-        _, r, terminated, truncated, info = env.step(a)
-        rewards.append(r)
-        if terminated or truncated:
-            break
+    rewards, info = play_beside_rust(fishpolo.BlockerEnv(max_steps=SHORT), seed, actions, rust)
     assert len(rewards) == rust["steps"]
-    assert np.array(rewards).tobytes() == rust["rewards"].tobytes()
+    assert rewards.tobytes() == rust["rewards"].tobytes()
     assert info["goal"] == rust["goal"]
 
 

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import fishpolo
+from rust_replay import play_beside_rust
 
 SHORT = 200
 COARSE = 0.02
@@ -27,15 +28,8 @@ def test_a_coarse_env_is_the_coarse_rust_game_and_differs_from_the_default():
     rust = fishpolo.run_trial(seed, actions=actions, max_steps=SHORT, substep=COARSE)
     default = fishpolo.run_trial(seed, actions=actions, max_steps=SHORT)
     env = fishpolo.BlockerEnv(max_steps=SHORT, substep=COARSE)
-    env.reset(seed=seed)
-    rewards = []
-    for i, a in enumerate(actions):
-        assert env.core.observed_poses().tobytes() == rust["observed"][i].tobytes()
-        _, r, terminated, truncated, _ = env.step(a)
-        rewards.append(r)
-        if terminated or truncated:
-            break
-    assert np.array(rewards).tobytes() == rust["rewards"].tobytes()
+    rewards, _ = play_beside_rust(env, seed, actions, rust)
+    assert rewards.tobytes() == rust["rewards"].tobytes()
     # The same start, then another trajectory.
     assert rust["observed"][0].tobytes() == default["observed"][0].tobytes()
     steps = min(rust["steps"], default["steps"])
