@@ -193,15 +193,7 @@ impl VectorCore {
         for i in (0..n).filter(|&i| mask[i]) {
             match seeds[i] {
                 Some(seed) => self.restart(i, seed)?,
-                None => {
-                    let mut trial = Trial {
-                        base: self.bases[i],
-                        episode: &mut self.episodes[i],
-                        pending: &mut self.pending[i],
-                    };
-                    *trial.pending = false;
-                    trial.start_next(&mut self.games[i], n).map_err(to_py)?;
-                }
+                None => self.start_next(i)?,
             }
         }
         self.observations(py)
@@ -297,6 +289,18 @@ impl VectorCore {
         self.episodes[i] = 0;
         self.pending[i] = false;
         self.games[i].reset(self.bases[i], false).map_err(to_py)
+    }
+
+    /// Starts world `i`'s next trial, as an autoreset would.
+    fn start_next(&mut self, i: usize) -> PyResult<()> {
+        let n = self.games.len();
+        self.pending[i] = false;
+        let mut trial = Trial {
+            base: self.bases[i],
+            episode: &mut self.episodes[i],
+            pending: &mut self.pending[i],
+        };
+        trial.start_next(&mut self.games[i], n).map_err(to_py)
     }
 
     /// Every world's observation, shape (N, OBSERVATION_LEN).
@@ -503,8 +507,8 @@ impl<'a> Rows<'a> {
 }
 
 /// The worlds of a step and their autoreset state: world k is `games[k]`, with the seed of its trial
-/// 0 `bases[k]`, its trial counter `episodes[k]` and `pending[k]` (its trial ended in the last step
-/// and starts anew in this one).
+/// 0 `bases[k]`, its trial counter `episodes[k]` and `pending[k]` (its trial ended and its next one
+/// has not started: it starts in this step with `next_step`, at `reset_worlds` with `disabled`).
 struct Worlds<'a> {
     games: &'a mut [Match],
     bases: &'a [u64],
