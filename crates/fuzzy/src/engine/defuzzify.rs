@@ -3,7 +3,7 @@
 
 use crate::norms::{Aggregation, Implication, SNorm, TNorm};
 use crate::output::{FiredTerm, OutputVariable};
-use crate::tolerance::{is_eq, is_gt, is_le, is_lt};
+use crate::tolerance::{is_eq, is_ge, is_gt, is_le, is_lt};
 
 use super::quadrature;
 use super::shape::Context;
@@ -57,20 +57,29 @@ impl FuzzyOutput<'_> {
         let (min, max) = self.var.range;
         match self.var.defuzzifier {
             EngineDefuzzifier::Centroid { resolution } => match mode {
-                IntegralMode::Sampled => self.sampled_centroid(resolution),
-                IntegralMode::Exact => self.exact_centroid(),
+                IntegralMode::Exact if self.is_fuzzy_set(resolution) => {
+                    // An aggregate of zero area (a zero-width rectangle or triangle) has no exact
+                    // centroid; fuzzylite's sampling gives it a value when a sample lands on it.
+                    let c = self.exact_centroid();
+                    if c.is_nan() {
+                        self.sampled_centroid(resolution)
+                    } else {
+                        c
+                    }
+                }
+                _ => self.sampled_centroid(resolution),
             },
             EngineDefuzzifier::Bisector { resolution } => match mode {
-                IntegralMode::Exact => self
+                IntegralMode::Exact if self.is_fuzzy_set(resolution) => self
                     .with_linear(|agg| agg.pieces().and_then(|p| rightmost_bisector(&p)))
                     .unwrap_or_else(|| self.sampled_bisector(resolution)),
-                IntegralMode::Sampled => self.sampled_bisector(resolution),
+                _ => self.sampled_bisector(resolution),
             },
             EngineDefuzzifier::SmallestOfMaximum { resolution } => {
-                self.first_maximum(resolution, |i, dx| min + (i as f64 + 0.5) * dx)
+                self.scan_maximum(resolution, min, is_gt)
             }
             EngineDefuzzifier::LargestOfMaximum { resolution } => {
-                self.first_maximum(resolution, |i, dx| max - (i as f64 + 0.5) * dx)
+                self.scan_maximum(resolution, max, is_ge)
             }
             EngineDefuzzifier::MeanOfMaximum { resolution } => self.mean_of_maximum(resolution),
             EngineDefuzzifier::WeightedAverage(t) => {
@@ -139,15 +148,19 @@ impl FuzzyOutput<'_> {
         (left_area * x_right + right_area * x_left) / (left_area + right_area)
     }
 
-    /// The first sample (in `x_at` order) of strictly greatest degree.
-    fn first_maximum(&self, resolution: usize, x_at: impl Fn(usize, f64) -> f64) -> f64 {
+    /// fuzzylite's smallest and largest of maximum: the samples are scanned from the left, and a sample
+    /// becomes the answer when `better(y, best)` (`is_gt` for the smallest, `is_ge` for the largest); the
+    /// search starts at `start` (the range's minimum or maximum) with degree -1, so a `Function` or
+    /// `Linear` term whose every sample lies below -1 gives that end. With `is_ge` the best degree follows
+    /// a slope that falls by less than the 1e-6 tolerance per sample, as fuzzylite's does.
+    fn scan_maximum(&self, resolution: usize, start: f64, better: fn(f64, f64) -> bool) -> f64 {
         let (min, max) = self.var.range;
         let dx = (max - min) / resolution as f64;
-        let (mut best_x, mut best_y) = (x_at(0, dx), -1.0);
+        let (mut best_x, mut best_y) = (start, -1.0);
         for i in 0..resolution {
-            let x = x_at(i, dx);
+            let x = min + (i as f64 + 0.5) * dx;
             let y = self.membership(x);
-            if is_gt(y, best_y) {
+            if better(y, best_y) {
                 (best_x, best_y) = (x, y);
             }
         }
@@ -174,6 +187,25 @@ impl FuzzyOutput<'_> {
             }
         }
         0.5 * (largest + smallest)
+    }
+
+    /// True when every fired degree and every fired term's membership lies in [0, 1], so the aggregate is a
+    /// fuzzy set with a well-defined area. A `Function`, `Linear` or `Constant` term, a height above 1 or a
+    /// degree from value terms can leave [0, 1]; then the implication's formula can have a pole (Einstein
+    /// and Hamacher products) or the area can vanish or turn negative, no integral is meaningful, and exact
+    /// mode returns fuzzylite's sampled value instead. Terms that cannot leave [0, 1] are not evaluated; the
+    /// others are checked at fuzzylite's sample points.
+    fn is_fuzzy_set(&self, resolution: usize) -> bool {
+        let unit = |d: f64| (0.0..=1.0).contains(&d);
+        let (min, max) = self.var.range;
+        let dx = (max - min) / resolution as f64;
+        self.fired.iter().all(|a| {
+            let term = &self.var.terms[a.term];
+            unit(a.degree)
+                && (super::sparse::is_proper(term)
+                    || (0..resolution)
+                        .all(|i| unit(term.membership(min + (i as f64 + 0.5) * dx, self.ctx))))
+        })
     }
 
     /// Runs `f` on the piecewise-linear aggregate when one exists for these fired terms.

@@ -27,7 +27,7 @@ mod variable;
 
 pub use activation::{Activation, Comparison};
 pub use defuzzify::IntegralMode;
-pub use function::{Formula, FormulaError, FuzzyliteOps, Source};
+pub use function::{Formula, FormulaError, Source};
 pub use quadrature::{MAX_INTERVALS, REL_TOL};
 pub use rule::{
     Antecedent, Conclusion, EngineRule, Hedge, MAX_ANTECEDENT_DEPTH, Proposition, VariableRef,
@@ -96,9 +96,11 @@ pub struct Engine {
     offsets: Vec<usize>,
     linear: Vec<Option<OutputVariable>>,
     sparse: Vec<Option<SparseIndex>>,
-    /// Per output: fired entries of one term merge into the largest degree as they fire (max aggregation
-    /// and an integral defuzzifier: the maximum of `T(mu, s_i)` is `T(mu, max s_i)` for every monotone
-    /// T-norm, and the degree chained rules read is that maximum too).
+    /// Per output: fired entries of one term merge into the largest degree as they fire (max aggregation,
+    /// an integral defuzzifier and terms whose degrees lie in [0, 1]: the maximum of `T(mu, s_i)` is
+    /// `T(mu, max s_i)` for every T-norm, all monotone on [0, 1], and the degree chained rules read is that
+    /// maximum too). Only degrees in [0, 1] merge: beyond it a T-norm need not be monotone (the drastic
+    /// product of a plateau of 1 and 2 is 0, and of 1 and 0.5 is 0.5).
     merges: Vec<bool>,
     /// Per block: the order in which its rules fire cannot change any result (every conclusion merges).
     order_free: Vec<bool>,
@@ -134,7 +136,11 @@ impl Engine {
             .collect();
         let merges: Vec<bool> = outputs
             .iter()
-            .map(|o| o.defuzzifier.resolution().is_some() && o.aggregation == Some(SNorm::Max))
+            .map(|o| {
+                o.defuzzifier.resolution().is_some()
+                    && o.aggregation == Some(SNorm::Max)
+                    && o.terms.iter().all(sparse::is_proper)
+            })
             .collect();
         let order_free = blocks
             .iter()
@@ -452,7 +458,10 @@ impl Engine {
         state: &mut EngineState,
     ) {
         let fired = &mut state.fired[o];
-        let same = |a: &&mut Activated| a.term == term && a.implication == implication;
+        let unit = |d: f64| (0.0..=1.0).contains(&d);
+        let same = |a: &&mut Activated| {
+            a.term == term && a.implication == implication && unit(a.degree) && unit(degree)
+        };
         match fired.iter_mut().find(same).filter(|_| self.merges[o]) {
             Some(a) => a.degree = a.degree.max(degree),
             None => fired.push(Activated {

@@ -230,77 +230,80 @@ fn z_fall(x: f64, start: f64, end: f64) -> f64 {
     }
 }
 
-fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
+// The shapes below take the height `h` and apply it where fuzzylite's formula does (`h * (x - a) / (b - a)`
+// is `(h * (x - a)) / (b - a)` in C++), so that a height other than 1 rounds as in fuzzylite.
+
+fn triangle(x: f64, a: f64, b: f64, c: f64, h: f64) -> f64 {
     if is_lt(x, a) || is_gt(x, c) {
-        0.0
+        h * 0.0
     } else if is_eq(x, b) {
-        1.0
+        h
     } else if is_lt(x, b) {
         if a == f64::NEG_INFINITY {
-            1.0
+            h
         } else {
-            (x - a) / (b - a)
+            h * (x - a) / (b - a)
         }
     } else if c == f64::INFINITY {
-        1.0
+        h
     } else {
-        (c - x) / (c - b)
+        h * (c - x) / (c - b)
     }
 }
 
-fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64, h: f64) -> f64 {
     if is_lt(x, a) || is_gt(x, d) {
-        0.0
+        h * 0.0
     } else if is_lt(x, b) {
         if a == f64::NEG_INFINITY {
-            1.0
+            h
         } else {
-            ((x - a) / (b - a)).min(1.0)
+            h * ((x - a) / (b - a)).min(1.0)
         }
     } else if is_le(x, c) {
-        1.0
+        h
     } else if is_lt(x, d) {
         if d == f64::INFINITY {
-            1.0
+            h
         } else {
-            (d - x) / (d - c)
+            h * (d - x) / (d - c)
         }
     } else if d == f64::INFINITY {
-        1.0
+        h
     } else {
-        0.0
+        h * 0.0
     }
 }
 
-fn ramp(x: f64, start: f64, end: f64) -> f64 {
+fn ramp(x: f64, start: f64, end: f64, h: f64) -> f64 {
     if is_eq(start, end) {
-        0.0
+        h * 0.0
     } else if is_lt(start, end) {
         if is_le(x, start) {
-            0.0
+            h * 0.0
         } else if is_ge(x, end) {
-            1.0
+            h
         } else {
-            (x - start) / (end - start)
+            h * (x - start) / (end - start)
         }
     } else if is_ge(x, start) {
-        0.0
+        h * 0.0
     } else if is_le(x, end) {
-        1.0
+        h
     } else {
-        (start - x) / (start - end)
+        h * (start - x) / (start - end)
     }
 }
 
-fn concave(x: f64, inflection: f64, end: f64) -> f64 {
+fn concave(x: f64, inflection: f64, end: f64, h: f64) -> f64 {
     if is_le(inflection, end) {
         if is_lt(x, end) {
-            return (end - inflection) / (2.0 * end - inflection - x);
+            return h * (end - inflection) / (2.0 * end - inflection - x);
         }
     } else if is_gt(x, end) {
-        return (inflection - end) / (inflection - 2.0 * end + x);
+        return h * (inflection - end) / (inflection - 2.0 * end + x);
     }
-    1.0
+    h
 }
 
 fn discrete(x: f64, points: &[(f64, f64)]) -> f64 {
@@ -311,16 +314,17 @@ fn discrete(x: f64, points: &[(f64, f64)]) -> f64 {
     if is_ge(x, last.0) {
         return last.1;
     }
-    // First point with a larger x (an upper bound), then its predecessor.
-    let upper = points.partition_point(|p| p.0 <= x);
-    let (hi, lo) = (points[upper], points[upper - 1]);
-    if is_eq(x, hi.0) {
-        hi.1
-    } else if is_eq(x, lo.0) {
-        lo.1
-    } else {
-        scale(x, lo.0, hi.0, lo.1, hi.1)
+    // fuzzylite's binary searches: the first point at or after x (a `lower_bound`, compared exactly) gives
+    // its y when x is tolerantly equal to it; otherwise x interpolates between that point's predecessor and
+    // the first point after x (an `upper_bound`). Between two points of one x (a jump) the later one's
+    // predecessor is the earlier, so a point just past a jump reads the jump's upper end.
+    let lower = points.partition_point(|p| p.0 < x);
+    if is_eq(x, points[lower].0) {
+        return points[lower].1;
     }
+    let upper = points.partition_point(|p| p.0 <= x);
+    let (lo, hi) = (points[lower - 1], points[upper]);
+    scale(x, lo.0, hi.0, lo.1, hi.1)
 }
 
 fn linear(coefficients: &[f64], inputs: &[f64]) -> f64 {
@@ -332,32 +336,33 @@ fn linear(coefficients: &[f64], inputs: &[f64]) -> f64 {
 }
 
 impl Shape {
-    /// The shape's value at `x` before the height is applied.
-    fn unit_membership(&self, x: f64, ctx: Context<'_>) -> f64 {
+    /// The shape's value at `x` with height `h` (which the value terms `Constant`, `Linear` and
+    /// `Function` ignore), with the height applied where fuzzylite's expression applies it.
+    fn membership_with_height(&self, x: f64, h: f64, ctx: Context<'_>) -> f64 {
         use std::f64::consts::PI;
         match self {
             Self::Bell {
                 center,
                 width,
                 slope,
-            } => 1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope)),
+            } => h * (1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope))),
             Self::Binary { start, direction } => {
                 let on = (direction > start && is_ge(x, *start))
                     || (direction < start && is_le(x, *start));
-                f64::from(u8::from(on))
+                h * f64::from(u8::from(on))
             }
-            Self::Concave { inflection, end } => concave(x, *inflection, *end),
+            Self::Concave { inflection, end } => concave(x, *inflection, *end, h),
             Self::Constant { value } => *value,
             Self::Cosine { center, width } => {
                 if is_lt(x, center - 0.5 * width) || is_gt(x, center + 0.5 * width) {
-                    0.0
+                    h * 0.0
                 } else {
-                    0.5 * (1.0 + (2.0 / width * PI * (x - center)).cos())
+                    h * 0.5 * (1.0 + (2.0 / width * PI * (x - center)).cos())
                 }
             }
-            Self::Discrete { points } => discrete(x, points),
+            Self::Discrete { points } => h * discrete(x, points),
             Self::Function(f) => f.evaluate(x, ctx),
-            Self::Gaussian { mean, sd } => (-(x - mean) * (x - mean) / (2.0 * sd * sd)).exp(),
+            Self::Gaussian { mean, sd } => h * (-(x - mean) * (x - mean) / (2.0 * sd * sd)).exp(),
             Self::GaussianProduct {
                 mean_a,
                 sd_a,
@@ -374,7 +379,7 @@ impl Shape {
                 } else {
                     1.0
                 };
-                a * b
+                h * a * b
             }
             Self::Linear { coefficients } => linear(coefficients, ctx.inputs),
             Self::PiShape {
@@ -382,29 +387,35 @@ impl Shape {
                 top_left,
                 top_right,
                 bottom_right,
-            } => s_rise(x, *bottom_left, *top_left) * z_fall(x, *top_right, *bottom_right),
-            Self::Ramp { start, end } => ramp(x, *start, *end),
+            } => h * s_rise(x, *bottom_left, *top_left) * z_fall(x, *top_right, *bottom_right),
+            Self::Ramp { start, end } => ramp(x, *start, *end, h),
             Self::Rectangle { start, end } => {
-                f64::from(u8::from(!(is_lt(x, *start) || is_gt(x, *end))))
+                h * f64::from(u8::from(!(is_lt(x, *start) || is_gt(x, *end))))
             }
-            Self::Sigmoid { inflection, slope } => sigmoid(x, *inflection, *slope),
+            Self::Sigmoid { inflection, slope } => h / (1.0 + (-slope * (x - inflection)).exp()),
             Self::SigmoidDifference {
                 left,
                 rising,
                 falling,
                 right,
-            } => (sigmoid(x, *left, *rising) - sigmoid(x, *right, *falling)).abs(),
+            } => h * (sigmoid(x, *left, *rising) - sigmoid(x, *right, *falling)).abs(),
             Self::SigmoidProduct {
                 left,
                 rising,
                 falling,
                 right,
-            } => sigmoid(x, *left, *rising) * sigmoid(x, *right, *falling),
-            Self::Spike { center, width } => (-(10.0 / width * (x - center)).abs()).exp(),
-            Self::SShape { start, end } => s_rise(x, *start, *end),
-            Self::Trapezoid { a, b, c, d } => trapezoid(x, *a, *b, *c, *d),
-            Self::Triangle { a, b, c } => triangle(x, *a, *b, *c),
-            Self::ZShape { start, end } => z_fall(x, *start, *end),
+            } => {
+                // fuzzylite's expression, `h / (a b)`, not the product of the two sigmoids: the two round
+                // differently in the last bit, which a Hamacher sum or a Tsukamoto inverse can amplify.
+                let a = 1.0 + (-rising * (x - left)).exp();
+                let b = 1.0 + (-falling * (x - right)).exp();
+                h / (a * b)
+            }
+            Self::Spike { center, width } => h * (-(10.0 / width * (x - center)).abs()).exp(),
+            Self::SShape { start, end } => h * s_rise(x, *start, *end),
+            Self::Trapezoid { a, b, c, d } => trapezoid(x, *a, *b, *c, *d, h),
+            Self::Triangle { a, b, c } => triangle(x, *a, *b, *c, h),
+            Self::ZShape { start, end } => h * z_fall(x, *start, *end),
         }
     }
 
@@ -521,12 +532,7 @@ impl EngineTerm {
         if x.is_nan() && !self.shape.ignores_height() {
             return f64::NAN;
         }
-        let mu = self.shape.unit_membership(x, ctx);
-        if self.shape.ignores_height() {
-            mu
-        } else {
-            self.height * mu
-        }
+        self.shape.membership_with_height(x, self.height, ctx)
     }
 
     /// The x where a monotonic term reaches `w` (fuzzylite's `tsukamoto`); other terms give
@@ -664,8 +670,17 @@ fn not_nan(what: &str, values: &[(&str, f64)]) -> Result<(), FuzzyError> {
 fn validate(shape: &Shape) -> Result<(), FuzzyError> {
     let w = shape.class_name();
     match shape {
+        // fuzzylite's own usage is `Binary start inf` (or `-inf`): only the direction's side of the start
+        // matters, so an infinite direction is valid.
         Shape::Binary { start, direction } => {
-            all_finite(w, &[("start", *start), ("direction", *direction)])
+            all_finite(w, &[("start", *start)])?;
+            if direction.is_nan() {
+                return Err(FuzzyError::InvalidParameters {
+                    what: w.to_owned(),
+                    reason: "parameter `direction` must be a number or +-inf, got NaN".into(),
+                });
+            }
+            Ok(())
         }
         Shape::Concave { inflection, end } => {
             all_finite(w, &[("inflection", *inflection), ("end", *end)])

@@ -46,7 +46,7 @@ pub(crate) struct SparseIndex {
 }
 
 /// True when a term's degree is in [0, 1] and depends on x only, so a zero degree annihilates a conjunction.
-fn is_proper(term: &EngineTerm) -> bool {
+pub(crate) fn is_proper(term: &EngineTerm) -> bool {
     let unit_valued = match &term.shape {
         Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function(_) => false,
         Shape::Discrete { points } => points.iter().all(|p| (0.0..=1.0).contains(&p.1)),
