@@ -58,12 +58,13 @@ pub fn scale(x: f64, from_min: f64, from_max: f64, to_min: f64, to_max: f64) -> 
     (to_max - to_min) / (from_max - from_min) * (x - from_min) + to_min
 }
 
-/// `x` clamped to `[min, max]` with the tolerant comparisons (fuzzylite's `Op::bound`).
+/// `x` clamped to `[min, max]` (fuzzylite's `Op::bound`, which lock-range uses). Unlike the other
+/// functions here it compares exactly, as fuzzylite's does: a value 1e-7 beyond the range is clamped.
 #[inline]
 pub fn bound(x: f64, min: f64, max: f64) -> f64 {
-    if is_gt(x, max) {
+    if x > max {
         max
-    } else if is_lt(x, min) {
+    } else if x < min {
         min
     } else {
         x

@@ -150,6 +150,7 @@ parity!(
     functions,
     hedges,
     input_terms,
+    lock_range_exact,
     locks,
     maxima_scans,
     merge_beyond_unit,
