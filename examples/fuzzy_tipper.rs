@@ -14,7 +14,7 @@
 //! cargo run --release --example fuzzy_tipper
 //! ```
 
-use fuzzy::fll::{CentroidImport, FllOptions};
+use fuzzy::fll::{CentroidImport, MamdaniImportOptions};
 use fuzzy::{
     Aggregation, Atom, Connective, Consequent, Implication, InferenceSettings, LinguisticVariable,
     MamdaniSystem, MembershipFunction, OutputVariable, Rule, SNorm, TNorm, Term,
@@ -126,10 +126,10 @@ fn tipper_in_code() -> Result<MamdaniSystem, fuzzy::FuzzyError> {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let coded = tipper_in_code()?;
-    let imported = fuzzy::fll::import(TIPPER_FLL, FllOptions::default())?.system;
-    let sampled = fuzzy::fll::import(
+    let imported = fuzzy::fll::import_mamdani(TIPPER_FLL, MamdaniImportOptions::default())?.system;
+    let sampled = fuzzy::fll::import_mamdani(
         TIPPER_FLL,
-        FllOptions {
+        MamdaniImportOptions {
             centroid: CentroidImport::Sampled,
         },
     )?

@@ -7,7 +7,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fuzzy::engine::IntegralMode;
-use fuzzy::fll::{EngineImportOptions, import_engine};
+use fuzzy::fll::{EngineImportOptions, import_with};
 use fuzzy::{
     CircularPartition, Defuzzifier, InferenceSettings, LinguisticVariable, MamdaniSystem,
     OutputVariable, Partition, ProductPartition, ProductRuleBase, Rule, RuspiniPartition, Term,
@@ -215,7 +215,7 @@ fn bench_imported_blocker(c: &mut Criterion) {
         ("c_fll_blocker_engine_exact", IntegralMode::Exact),
         ("c_fll_blocker_engine_sampled_100", IntegralMode::Sampled),
     ] {
-        let engine = import_engine(
+        let engine = import_with(
             &text,
             EngineImportOptions {
                 mode,

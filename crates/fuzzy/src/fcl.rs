@@ -1,7 +1,7 @@
 //! IEC 61131-7 Fuzzy Control Language `.fcl` files (with fuzzylite's extensions) into a
 //! fuzzylite-compatible [`Engine`], as fuzzylite 6 reads them.
 //!
-//! [`import_engine`] gives the same engine as [`fll::import_engine`](crate::fll::import_engine) on
+//! [`import_with`] gives the same engine as [`fll::import_with`](crate::fll::import_with) on
 //! fuzzylite's own conversion of the file (`fuzzylite -i FILE.fcl -of fll`). Like fuzzylite, it reads one
 //! statement per line (a trailing `;` is dropped) and drops comments after `//` and lines starting with
 //! `#`; it also drops IEC `(* ... *)` comments, which fuzzylite refuses.
@@ -51,7 +51,7 @@
 //! END_RULEBLOCK
 //! END_FUNCTION_BLOCK
 //! ";
-//! let engine = fuzzy::fcl::import_engine(fcl, Default::default())?;
+//! let engine = fuzzy::fcl::import(fcl)?;
 //! let tip = engine.evaluate(&[9.0])?[0].unwrap();
 //! assert!(tip > 20.0);
 //! # Ok::<(), fuzzy::FuzzyError>(())
@@ -68,8 +68,14 @@ use crate::fll::shapes::TermDecl;
 use crate::norms::{SNorm, TNorm};
 use crate::span::Span;
 
+/// Reads an IEC 61131-7 `.fcl` text into an [`Engine`] with the default [`EngineImportOptions`], as fuzzylite
+/// reads it; errors carry the line and column.
+pub fn import(text: &str) -> Result<Engine, FuzzyError> {
+    import_with(text, EngineImportOptions::default())
+}
+
 /// Reads an `.fcl` text; errors are [`FuzzyError::Fcl`] with the line and column.
-pub fn import_engine(text: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
+pub fn import_with(text: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
     read(text)
         .and_then(|doc| doc.build(options))
         .map_err(FuzzyError::into_fcl)

@@ -1,7 +1,7 @@
 //! MATLAB Fuzzy Logic Toolbox `.fis` files (and fuzzylite's extensions of them) into a fuzzylite-compatible
 //! [`Engine`], as fuzzylite 6 reads them.
 //!
-//! [`import_engine`] gives the same engine as [`fll::import_engine`](crate::fll::import_engine) on
+//! [`import_with`] gives the same engine as [`fll::import_with`](crate::fll::import_with) on
 //! fuzzylite's own conversion of the file (`fuzzylite -i FILE.fis -of fll`):
 //!
 //! - `[System]`: `Name`; `AndMethod`, `OrMethod`, `ImpMethod` (`min`, `prod`, `max`, `probor`, `sum`,
@@ -55,7 +55,7 @@
 //! 1, 1 (1) : 1
 //! 2, 2 (1) : 1
 //! ";
-//! let engine = fuzzy::fis::import_engine(fis, Default::default())?;
+//! let engine = fuzzy::fis::import(fis)?;
 //! let tip = engine.evaluate(&[9.0])?[0].unwrap();
 //! assert!(tip > 20.0);
 //! # Ok::<(), fuzzy::FuzzyError>(())
@@ -73,8 +73,14 @@ use crate::norms::{SNorm, TNorm};
 use crate::span::Span;
 use crate::tolerance::is_eq;
 
+/// Reads a MATLAB `.fis` text into an [`Engine`] with the default [`EngineImportOptions`], as fuzzylite
+/// reads it; errors carry the line and column.
+pub fn import(text: &str) -> Result<Engine, FuzzyError> {
+    import_with(text, EngineImportOptions::default())
+}
+
 /// Reads a `.fis` text; errors are [`FuzzyError::Fis`] with the line and column.
-pub fn import_engine(text: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
+pub fn import_with(text: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
     read(text)
         .and_then(|doc| doc.build(options))
         .map_err(FuzzyError::into_fis)

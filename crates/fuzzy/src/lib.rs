@@ -21,9 +21,11 @@
 //! terms fall back to the midpoint rule with [`OutputVariable::fallback_resolution`] samples (the
 //! [`engine::Engine`] uses adaptive quadrature instead).
 //!
-//! FLL: [`fll::import_engine`] reads any fuzzylite 6 engine; [`fll::import`] and [`fll::export`] read and
-//! write the Mamdani subset as a [`MamdaniSystem`]. [`fis::import_engine`] and [`fcl::import_engine`] read
-//! MATLAB `.fis` and IEC 61131-7 `.fcl` files into the same [`engine::Engine`], as fuzzylite reads them.
+//! FLL, the front door: [`fll::import`] reads any fuzzylite 6 engine (Mamdani, Takagi-Sugeno, Tsukamoto,
+//! hybrid) into an [`engine::Engine`] that reproduces fuzzylite 6.0's outputs; [`fis::import`] and
+//! [`fcl::import`] read MATLAB `.fis` and IEC 61131-7 `.fcl` files into the same engine, as fuzzylite reads
+//! them (`import_with` in each module takes options). [`fll::import_mamdani`] and [`fll::export`] read and
+//! write the Mamdani subset as a [`MamdaniSystem`] (its docs list what that subset leaves out).
 //!
 //! No rule fired: every evaluation returns the output's configured default, or `None`; never NaN.
 //!

@@ -2,12 +2,12 @@
 //! sparse evaluation, properties of norms, hedges and Tsukamoto inverses, typed errors, no panics.
 
 use fuzzy::engine::{Context, EngineTerm, Hedge, IntegralMode, Shape};
-use fuzzy::fll::{EngineImportOptions, import_engine};
+use fuzzy::fll::{EngineImportOptions, import_with};
 use fuzzy::{FuzzyError, SNorm, TNorm};
 use proptest::prelude::*;
 
 fn engine(text: &str, mode: IntegralMode) -> fuzzy::engine::Engine {
-    import_engine(
+    import_with(
         text,
         EngineImportOptions {
             mode,
@@ -96,7 +96,7 @@ fn huge_ranges_give_finite_centroids_and_too_huge_ones_a_typed_error() {
     // Centroid of the triangle clipped to the range [-1e200, 1e200]: between its peak and the range end.
     assert!(out.is_finite() && out > 0.0 && out < 1e200, "{out}");
     let too_big = text.replace("range: -1e200 1e200", "range: -1e301 1e301");
-    assert!(import_engine(&too_big, EngineImportOptions::default()).is_err());
+    assert!(import_with(&too_big, EngineImportOptions::default()).is_err());
 }
 
 /// A 3-input engine with a full rule table; `activation` decides whether it runs sparsely.
@@ -209,7 +209,7 @@ proptest! {
 
     #[test]
     fn random_text_never_panics(text in "[A-Za-z0-9:#. ()\\-\n]{0,300}") {
-        let _ = import_engine(&text, EngineImportOptions::default());
+        let _ = import_with(&text, EngineImportOptions::default());
     }
 
     #[test]
@@ -222,7 +222,7 @@ proptest! {
         let at = at.min(t.len());
         t.splice(at..at, insert.chars());
         let s: String = t.into_iter().collect();
-        if let Ok(e) = import_engine(&s, EngineImportOptions::default()) {
+        if let Ok(e) = import_with(&s, EngineImportOptions::default()) {
             let n = e.inputs().len();
             let _ = e.evaluate(&vec![0.3; n]);
         }
@@ -230,7 +230,7 @@ proptest! {
 }
 
 fn error_at(text: &str) -> (usize, usize, String) {
-    match import_engine(text, EngineImportOptions::default()) {
+    match import_with(text, EngineImportOptions::default()) {
         Err(FuzzyError::Fll {
             line,
             column,
@@ -243,7 +243,7 @@ fn error_at(text: &str) -> (usize, usize, String) {
 #[test]
 fn bad_files_give_typed_errors_at_the_right_place() {
     let good = one_term("Triangle 1 4 8", "Centroid", "100");
-    assert!(import_engine(&good, EngineImportOptions::default()).is_ok());
+    assert!(import_with(&good, EngineImportOptions::default()).is_ok());
     let (line, col, msg) = error_at(&good.replace("Triangle 1 4 8", "Hexagon 1 4 8"));
     assert_eq!((line, col), (10, 11), "{msg}");
     assert!(msg.contains("Hexagon"), "{msg}");
@@ -304,7 +304,7 @@ fn activation_parameter_counts_are_fuzzylites() {
         let text = good.replace("activation: General", &format!("activation: {method}"));
         if ok {
             assert!(
-                import_engine(&text, EngineImportOptions::default()).is_ok(),
+                import_with(&text, EngineImportOptions::default()).is_ok(),
                 "{method}"
             );
         } else {
@@ -402,4 +402,41 @@ fn long_rules_import_and_report_columns_at_their_end() {
     ));
     assert_eq!((line, col), (16, 30 + 200_001 * 11), "{msg}");
     assert!(msg.contains("no term `q`"), "{msg}");
+}
+
+/// An output's range is checked only where it enters the computation, as fuzzylite reads it: an integral
+/// defuzzifier needs `min < max`; a weighted one takes any finite range (fuzzylite's `juggler` example
+/// declares `range: 0.000 0.000`), and with lock-range `min <= max`.
+#[test]
+fn output_ranges_are_checked_only_where_they_enter() {
+    let weighted = |range: &str, lock: bool| {
+        format!(
+            "Engine: e\nInputVariable: a\n  range: 0 1\n  term: up Ramp 0 1\nOutputVariable: y\n  range: {range}\n  \
+             lock-range: {lock}\n  aggregation: none\n  defuzzifier: WeightedAverage TakagiSugeno\n  default: nan\n  \
+             term: t Linear 2 1\nRuleBlock: r\n  conjunction: none\n  implication: none\n  activation: General\n  \
+             rule: if a is up then y is t\n"
+        )
+    };
+    for range in ["0 0", "2 -2", "-1e300 1e300"] {
+        let e = import_with(&weighted(range, false), EngineImportOptions::default())
+            .unwrap_or_else(|e| panic!("range {range}: {e}"));
+        // y = 2 a + 1 at a = 0.5, whatever the declared range.
+        assert_eq!(e.evaluate(&[0.5]).unwrap()[0], Some(2.0), "range {range}");
+    }
+    let pinned = fuzzy::fll::import(&weighted("0.5 0.5", true)).unwrap();
+    assert_eq!(pinned.evaluate(&[0.5]).unwrap()[0], Some(0.5));
+    let (line, _, msg) = error_at(&weighted("2 -2", true));
+    assert_eq!(line, 5, "{msg}");
+    assert!(msg.contains("lock-range"), "{msg}");
+    // Not finite: refused where the number is read (the range's line); too large: at the variable.
+    for (range, at) in [("0 nan", 6), ("0 inf", 6), ("0 2e300", 5)] {
+        let (line, _, msg) = error_at(&weighted(range, false));
+        assert_eq!(line, at, "range {range}: {msg}");
+    }
+    let integral = one_term("Triangle 1 4 8", "Centroid", "100");
+    for range in ["0 0", "10 0"] {
+        let (line, _, msg) = error_at(&integral.replace("range: 0 10", &format!("range: {range}")));
+        assert_eq!(line, 5, "{msg}");
+        assert!(msg.contains("min < max"), "{msg}");
+    }
 }

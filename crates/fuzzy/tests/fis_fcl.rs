@@ -29,9 +29,9 @@ fn options(mode: IntegralMode, bad_rules: BadRules) -> EngineImportOptions {
 fn import(name: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
     let text = read(name);
     if name.ends_with(".fis") {
-        fuzzy::fis::import_engine(&text, options)
+        fuzzy::fis::import_with(&text, options)
     } else {
-        fuzzy::fcl::import_engine(&text, options)
+        fuzzy::fcl::import_with(&text, options)
     }
 }
 
@@ -105,7 +105,7 @@ fn the_engine_equals_the_fll_import_of_fuzzylites_conversion() {
         for mode in [IntegralMode::Sampled, IntegralMode::Exact] {
             let o = options(mode, BadRules::Skip);
             let direct = import(name, o).unwrap();
-            let converted = fuzzy::fll::import_engine(&read(&format!("{name}.fll")), o).unwrap();
+            let converted = fuzzy::fll::import_with(&read(&format!("{name}.fll")), o).unwrap();
             assert_eq!(direct, converted, "{name}");
         }
     }
@@ -220,7 +220,7 @@ fn rules_fuzzylite_keeps_unloaded_are_an_error_by_default() {
 }
 
 fn fis_error(text: &str) -> (usize, usize, String) {
-    match fuzzy::fis::import_engine(text, EngineImportOptions::default()) {
+    match fuzzy::fis::import_with(text, EngineImportOptions::default()) {
         Err(FuzzyError::Fis {
             line,
             column,
@@ -231,7 +231,7 @@ fn fis_error(text: &str) -> (usize, usize, String) {
 }
 
 fn fcl_error(text: &str) -> (usize, usize, String) {
-    match fuzzy::fcl::import_engine(text, EngineImportOptions::default()) {
+    match fuzzy::fcl::import_with(text, EngineImportOptions::default()) {
         Err(FuzzyError::Fcl {
             line,
             column,
@@ -265,7 +265,7 @@ MF1='b':'trimf',[0 0.5 1]
 
 #[test]
 fn bad_fis_files_give_typed_errors_at_the_right_place() {
-    assert!(fuzzy::fis::import_engine(FIS, EngineImportOptions::default()).is_ok());
+    assert!(fuzzy::fis::import_with(FIS, EngineImportOptions::default()).is_ok());
     let cases: &[(&str, &str, (usize, usize), &str)] = &[
         ("'trimf'", "'hexmf'", (12, 10), "hexmf"),
         ("[0 0.5 1]", "[0 0.5]", (12, 10), "expects 3"),
@@ -340,7 +340,7 @@ END_FUNCTION_BLOCK
 
 #[test]
 fn bad_fcl_files_give_typed_errors_at_the_right_place() {
-    assert!(fuzzy::fcl::import_engine(FCL, EngineImportOptions::default()).is_ok());
+    assert!(fuzzy::fcl::import_with(FCL, EngineImportOptions::default()).is_ok());
     let cases: &[(&str, &str, (usize, usize), &str)] = &[
         ("Triangle 0 0.5 1", "Hexagon 0 0.5 1", (10, 13), "Hexagon"),
         ("Triangle 0 0.5 1", "Triangle 0 0.5", (10, 13), "expects 3"),
@@ -381,16 +381,16 @@ fn iec_comments_are_dropped() {
     let text = FCL
         .replace("VAR_INPUT", "(* inputs,\n over two lines *) VAR_INPUT")
         .replace("ACCU : MAX;", "ACCU : MAX; (* aggregation *) // and more");
-    let a = fuzzy::fcl::import_engine(&text, EngineImportOptions::default()).unwrap();
-    let b = fuzzy::fcl::import_engine(FCL, EngineImportOptions::default()).unwrap();
+    let a = fuzzy::fcl::import_with(&text, EngineImportOptions::default()).unwrap();
+    let b = fuzzy::fcl::import_with(FCL, EngineImportOptions::default()).unwrap();
     assert_eq!(a, b);
 }
 
 proptest! {
     #[test]
     fn random_text_never_panics(text in "[A-Za-z0-9:=#%.,;'()\\[\\] \\-\n]{0,300}") {
-        let _ = fuzzy::fis::import_engine(&text, EngineImportOptions::default());
-        let _ = fuzzy::fcl::import_engine(&text, EngineImportOptions::default());
+        let _ = fuzzy::fis::import_with(&text, EngineImportOptions::default());
+        let _ = fuzzy::fcl::import_with(&text, EngineImportOptions::default());
     }
 
     #[test]
@@ -403,7 +403,7 @@ proptest! {
         t.splice(at..at, insert.chars());
         let s: String = t.into_iter().collect();
         let o = options(IntegralMode::Exact, BadRules::Skip);
-        let r = if name.ends_with(".fis") { fuzzy::fis::import_engine(&s, o) } else { fuzzy::fcl::import_engine(&s, o) };
+        let r = if name.ends_with(".fis") { fuzzy::fis::import_with(&s, o) } else { fuzzy::fcl::import_with(&s, o) };
         if let Ok(e) = r {
             let n = e.inputs().len();
             let _ = e.evaluate(&vec![0.3; n]);
@@ -419,7 +419,7 @@ fn fis_codes_read_as_fuzzylite_writes_them() {
     let rules = |line: &str| {
         let text = FIS.replace("1, 1 (1) : 1", &format!("{line}\n1, 1 (0.9999995) : 1"));
         let skip = options(IntegralMode::Exact, BadRules::Skip);
-        fuzzy::fis::import_engine(&text, skip).unwrap().blocks()[0]
+        fuzzy::fis::import_with(&text, skip).unwrap().blocks()[0]
             .rules
             .clone()
     };

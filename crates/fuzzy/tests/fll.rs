@@ -2,7 +2,7 @@
 
 use std::f64::consts::PI;
 
-use fuzzy::fll::{self, CentroidImport, FllOptions};
+use fuzzy::fll::{self, CentroidImport, MamdaniImportOptions};
 use fuzzy::{
     Aggregation, Atom, CircularPartition, Connective, Consequent, Defuzzifier, FuzzyError,
     Implication, InferenceSettings, LinguisticVariable, MamdaniSystem, MembershipFunction,
@@ -67,7 +67,7 @@ RuleBlock: main
 
 #[test]
 fn hand_written_file_with_every_supported_element() {
-    let e = fll::import(EVERYTHING, FllOptions::default()).unwrap();
+    let e = fll::import_mamdani(EVERYTHING, MamdaniImportOptions::default()).unwrap();
     assert_eq!(e.name, "everything");
     let s = &e.system;
     assert_eq!(
@@ -200,14 +200,16 @@ RuleBlock: mamdani
 #[test]
 fn centroid_100_exact_or_as_fuzzylite_samples_it() {
     let text = OBSTACLE.replace("AlgebraicProduct", "Minimum");
-    let exact = fll::import(&text, FllOptions::default()).unwrap().system;
+    let exact = fll::import_mamdani(&text, MamdaniImportOptions::default())
+        .unwrap()
+        .system;
     // obstacle = 0.25: right clipped at 0.75, left at 0.25. By hand: mu = 0.25 on [0, 0.25], y on
     // [0.25, 0.75], 0.75 on [0.75, 1]: area 1/2, moment 59/192, centroid 59/96.
     let y = exact.evaluate(&[0.25]).unwrap()[0].unwrap();
     assert!((y - 59.0 / 96.0).abs() < 1e-15, "{y}");
-    let sampled = fll::import(
+    let sampled = fll::import_mamdani(
         &text,
-        FllOptions {
+        MamdaniImportOptions {
             centroid: CentroidImport::Sampled,
         },
     )
@@ -232,7 +234,9 @@ fn centroid_100_exact_or_as_fuzzylite_samples_it() {
         "sampling differs from the exact value"
     );
     // Product implication (the file as written) works too.
-    let larsen = fll::import(OBSTACLE, FllOptions::default()).unwrap().system;
+    let larsen = fll::import_mamdani(OBSTACLE, MamdaniImportOptions::default())
+        .unwrap()
+        .system;
     assert_eq!(larsen.settings().implication, Implication::Product);
     assert!(larsen.evaluate(&[0.25]).unwrap()[0].unwrap() > 0.5);
 }
@@ -265,7 +269,7 @@ RuleBlock:
   Rule: if level is LOW then valve is OPEN
   Rule: if level is HIGH then valve is CLOSE
 ";
-    let e = fll::import(legacy, FllOptions::default()).unwrap();
+    let e = fll::import_mamdani(legacy, MamdaniImportOptions::default()).unwrap();
     assert_eq!(e.name, "old-style");
     assert_eq!(e.system.settings().implication, Implication::Product);
     assert_eq!(e.system.outputs()[0].fallback_resolution(), 200);
@@ -279,7 +283,7 @@ RuleBlock:
 }
 
 fn import_err(text: &str) -> (usize, usize, String) {
-    match fll::import(text, FllOptions::default()) {
+    match fll::import_mamdani(text, MamdaniImportOptions::default()) {
         Err(FuzzyError::Fll {
             line,
             column,
@@ -553,7 +557,7 @@ proptest! {
     #[test]
     fn export_then_import_is_lossless(sys in any_system(), mode in prop_oneof![Just(CentroidImport::Exact), Just(CentroidImport::Sampled)]) {
         let text = fll::export("engine_1", &sys).unwrap();
-        let back = fll::import(&text, FllOptions { centroid: mode }).unwrap();
+        let back = fll::import_mamdani(&text, MamdaniImportOptions { centroid: mode }).unwrap();
         prop_assert_eq!(&back.name, "engine_1");
         if mode == CentroidImport::Sampled {
             // In sampled mode exact centroids come back sampled at their fallback resolution; the rest is equal.
@@ -575,7 +579,7 @@ proptest! {
 
     #[test]
     fn random_text_never_panics(text in "[A-Za-z0-9:#. \\-\n]{0,300}") {
-        let _ = fll::import(&text, FllOptions::default());
+        let _ = fll::import_mamdani(&text, MamdaniImportOptions::default());
     }
 
     #[test]
@@ -586,7 +590,7 @@ proptest! {
         if text.is_char_boundary(a) && text.is_char_boundary(b) {
             text.replace_range(a..b, &insert);
         }
-        let _ = fll::import(&text, FllOptions::default());
+        let _ = fll::import_mamdani(&text, MamdaniImportOptions::default());
     }
 }
 
@@ -658,7 +662,9 @@ fn learned_blocker_table_exports_and_evaluates_identically() {
     let sys = base.to_mamdani(&names).unwrap();
     assert_eq!(sys.rules().len(), 5184 - 5184usize.div_ceil(11));
     let text = fll::export("blocker", &sys).unwrap();
-    let back = fll::import(&text, FllOptions::default()).unwrap().system;
+    let back = fll::import_mamdani(&text, MamdaniImportOptions::default())
+        .unwrap()
+        .system;
     assert_eq!(back, sys);
     let mut k = 0u32;
     for i in 0..200 {

@@ -38,9 +38,9 @@ fn fuzzylite(args: &[&str]) -> Option<String> {
 
 fn import(path: &Path, text: &str, options: EngineImportOptions) -> Result<Engine, String> {
     let r = if path.extension().is_some_and(|x| x == "fis") {
-        fuzzy::fis::import_engine(text, options)
+        fuzzy::fis::import_with(text, options)
     } else {
-        fuzzy::fcl::import_engine(text, options)
+        fuzzy::fcl::import_with(text, options)
     };
     r.map_err(|e| e.to_string())
 }
@@ -65,7 +65,7 @@ fn check(path: &Path) -> Result<String, String> {
     };
     let fll = fuzzylite(&["-i", p, "-if", format, "-of", "fll", "-decimals", "17"])
         .ok_or("fuzzylite cannot convert it")?;
-    let converted = fuzzy::fll::import_engine(&fll, options).map_err(|e| format!("FLL: {e}"))?;
+    let converted = fuzzy::fll::import_with(&fll, options).map_err(|e| format!("FLL: {e}"))?;
     let differs = (converted != engine).then(|| first_difference(&engine, &converted));
     let values = match engine.inputs().len() {
         1 => "101",
@@ -175,4 +175,82 @@ fn fuzzylite_examples_import_and_reproduce() {
         }
     }
     println!("{good} of {} examples import and reproduce", all.len());
+}
+
+/// Every `.fll` example that fuzzylite ships with its dataset (`ENGINE.fld` beside it), read by the front
+/// door `fuzzy::fll::import_with` in sampled mode and compared row by row with the outputs Debian's
+/// fuzzylite 6.0 computes on the dataset's inputs (`fuzzylite -i ENGINE.fll -d ENGINE.fld -of fld`; the
+/// shipped datasets were written by other builds, a few 1e-9 apart).
+/// `FUZZYLITE_EXAMPLES=DIR` reads another folder, such as the `examples/` of fuzzylite's 6.0 sources, whose
+/// 39 engines with datasets include `takagi-sugeno/matlab/juggler.fll` (a zero-width output range and
+/// repeated term names, both taken as fuzzylite takes them):
+/// `FUZZYLITE_EXAMPLES=DIR cargo test -p fuzzy --release --test fuzzylite_examples -- --ignored --nocapture`.
+#[test]
+#[ignore = "needs fuzzylite's examples installed"]
+fn fll_examples_with_datasets_reproduce_fuzzylite() {
+    fn fll_files(dir: &Path, out: &mut Vec<PathBuf>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                fll_files(&p, out);
+            } else if p.extension().is_some_and(|x| x == "fll") && p.with_extension("fld").exists()
+            {
+                out.push(p);
+            }
+        }
+    }
+    let root = std::env::var("FUZZYLITE_EXAMPLES").unwrap_or_else(|_| EXAMPLES.to_owned());
+    let mut all = Vec::new();
+    fll_files(Path::new(&root), &mut all);
+    all.sort();
+    assert!(
+        !all.is_empty(),
+        "no .fll examples with datasets under {root}"
+    );
+    let mut failed = Vec::new();
+    for path in &all {
+        let name = path
+            .strip_prefix(&root)
+            .unwrap_or(path)
+            .display()
+            .to_string();
+        let text = std::fs::read_to_string(path).expect("readable example");
+        let p = path.to_str().expect("utf-8 path");
+        let dataset = path.with_extension("fld");
+        let d = dataset.to_str().expect("utf-8 path");
+        let Some(fld) = fuzzylite(&["-i", p, "-d", d, "-of", "fld", "-decimals", "12"]) else {
+            println!("FAIL {name}: fuzzylite cannot evaluate it");
+            failed.push(name);
+            continue;
+        };
+        // fuzzylite logs its warnings (obsolete keys such as `accumulation:`) on the same stream.
+        let fld: String = fld
+            .lines()
+            .filter(|l| !l.starts_with(" ("))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let options = EngineImportOptions {
+            mode: IntegralMode::Sampled,
+            bad_rules: BadRules::Error,
+        };
+        let result = fuzzy::fll::import_with(&text, options)
+            .map_err(|e| e.to_string())
+            .and_then(|engine| compare(&engine, &fld));
+        match result {
+            Ok(()) => println!("ok   {name}"),
+            Err(e) => {
+                println!("FAIL {name}: {e}");
+                failed.push(name);
+            }
+        }
+    }
+    println!(
+        "{} of {} engines with datasets reproduce fuzzylite",
+        all.len() - failed.len(),
+        all.len()
+    );
+    assert!(failed.is_empty(), "not reproduced: {failed:?}");
 }

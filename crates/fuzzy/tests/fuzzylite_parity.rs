@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use fuzzy::engine::{EngineDefuzzifier, IntegralMode};
-use fuzzy::fll::{BadRules, EngineImportOptions, import_engine};
+use fuzzy::fll::{BadRules, EngineImportOptions, import_with};
 
 /// Sampled mode against fuzzylite: agreement to 1e-9 (relative beyond magnitude 1).
 const SAMPLED_TOLERANCE: f64 = 1e-9;
@@ -58,7 +58,7 @@ fn check(
 ) {
     let dir = fixtures();
     let text = std::fs::read_to_string(dir.join(format!("{name}.fll"))).expect("fll");
-    let engine = import_engine(&text, options).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let engine = import_with(&text, options).unwrap_or_else(|e| panic!("{name}: {e}"));
     let (header, rows) = read_fld(&dir.join(format!("{name}.fld")));
     let n_in = engine.inputs().len();
     assert_eq!(
@@ -166,6 +166,7 @@ parity!(
     term_rounding,
     ties,
     weighted_automatic,
+    weighted_ranges,
 );
 
 /// Rules fuzzylite cannot read (empty or unfinished antecedents, unknown variables and terms), under
@@ -194,7 +195,7 @@ mod skipped_rules {
     #[test]
     fn an_error_by_default() {
         let text = std::fs::read_to_string(fixtures().join("skipped_rules.fll")).expect("fll");
-        match import_engine(&text, EngineImportOptions::default()) {
+        match import_with(&text, EngineImportOptions::default()) {
             Err(fuzzy::FuzzyError::Fll { line, column, .. }) => {
                 assert_eq!((line, column), (28, 13))
             }

@@ -5,7 +5,7 @@
 //! every enabled rule block activates its rules in order (a rule whose antecedent names an output variable
 //! reads what the rules fired so far gave that output's term), then every enabled output is defuzzified,
 //! falling back to its default (or, with lock-previous, its last value) when no rule fired.
-//! [`fll::import_engine`](crate::fll::import_engine) builds one from an FLL file.
+//! [`fll::import_with`](crate::fll::import_with) builds one from an FLL file.
 //!
 //! Results are `Option<f64>`: `None` where fuzzylite gives NaN (no rule fired and no default, or an
 //! aggregate of zero area). [`IntegralMode::Sampled`] reproduces fuzzylite's sampled centroid, bisector
@@ -23,7 +23,7 @@ mod quadrature;
 mod rule;
 mod shape;
 mod sparse;
-mod variable;
+pub(crate) mod variable;
 
 pub use activation::{Activation, Comparison};
 pub use defuzzify::IntegralMode;

@@ -5,8 +5,7 @@ use crate::error::FuzzyError;
 
 use super::RuleBlock;
 use super::rule::{Antecedent, EngineRule, MAX_ANTECEDENT_DEPTH, VariableRef};
-use super::shape::EngineTerm;
-use super::variable::{EngineInput, EngineOutput, check_engine_range};
+use super::variable::{EngineInput, EngineOutput, check_engine_range, check_output_range};
 
 pub(super) fn engine(
     inputs: &[EngineInput],
@@ -14,10 +13,11 @@ pub(super) fn engine(
     blocks: &[RuleBlock],
 ) -> Result<(), FuzzyError> {
     let mut names: Vec<&str> = Vec::new();
-    for (name, range, terms) in inputs
+    // Term names may repeat within a variable, as in fuzzylite: rules refer to the first of them.
+    for name in inputs
         .iter()
-        .map(|v| (&v.name, v.range, &v.terms))
-        .chain(outputs.iter().map(|v| (&v.name, v.range, &v.terms)))
+        .map(|v| &v.name)
+        .chain(outputs.iter().map(|v| &v.name))
     {
         if names.contains(&name.as_str()) {
             return Err(FuzzyError::DuplicateName {
@@ -26,8 +26,17 @@ pub(super) fn engine(
             });
         }
         names.push(name);
-        check_engine_range(&format!("variable `{name}`"), range)?;
-        unique_terms(name, terms)?;
+    }
+    for v in inputs {
+        check_engine_range(&format!("variable `{}`", v.name), v.range)?;
+    }
+    for o in outputs {
+        check_output_range(
+            &format!("variable `{}`", o.name),
+            o.range,
+            o.defuzzifier.resolution().is_some(),
+            o.lock_range,
+        )?;
     }
     for o in outputs {
         output(o)?;
@@ -37,18 +46,6 @@ pub(super) fn engine(
             let what = format!("rule block {b}, rule {r}");
             rule_refs(&what, rule, inputs, outputs)?;
             operators(&what, block, rule, outputs)?;
-        }
-    }
-    Ok(())
-}
-
-fn unique_terms(var: &str, terms: &[EngineTerm]) -> Result<(), FuzzyError> {
-    for (i, t) in terms.iter().enumerate() {
-        if terms[..i].iter().any(|o| o.name == t.name) {
-            return Err(FuzzyError::DuplicateName {
-                what: format!("terms of `{var}`"),
-                name: t.name.clone(),
-            });
         }
     }
     Ok(())

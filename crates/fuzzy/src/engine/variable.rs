@@ -105,6 +105,41 @@ pub struct EngineOutput {
     pub lock_previous: bool,
 }
 
+/// Checks an output's range where it enters the computation, as fuzzylite accepts it otherwise.
+///
+/// An integral defuzzifier (centroid, bisector, maxima) integrates over the range: `min < max`. A
+/// weighted one (weighted average or sum: Takagi-Sugeno, Tsukamoto) never reads it except to clamp with
+/// lock-range, so any finite range is taken (fuzzylite's `juggler` example declares `range: 0.000 0.000`);
+/// with lock-range the clamp needs `min <= max`.
+pub(crate) fn check_output_range(
+    what: &str,
+    (min, max): (f64, f64),
+    integral: bool,
+    lock_range: bool,
+) -> Result<(), FuzzyError> {
+    if integral {
+        return check_range(what, min, max);
+    }
+    crate::error::finite(what, "min", min)?;
+    crate::error::finite(what, "max", max)?;
+    if min.abs().max(max.abs()) > crate::error::MAX_RANGE_MAGNITUDE {
+        return Err(FuzzyError::invalid(
+            what,
+            format!(
+                "range [{min}, {max}] exceeds +-{:e}",
+                crate::error::MAX_RANGE_MAGNITUDE
+            ),
+        ));
+    }
+    if lock_range && min > max {
+        return Err(FuzzyError::invalid(
+            what,
+            format!("lock-range needs min <= max, got [{min}, {max}]"),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks a variable's range: finite, `min < max`, and small enough that the integrals of the centroid
 /// cannot overflow (|bounds| <= 1e300).
 pub(crate) fn check_engine_range(what: &str, (min, max): (f64, f64)) -> Result<(), FuzzyError> {

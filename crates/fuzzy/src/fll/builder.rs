@@ -9,7 +9,7 @@ use crate::settings::InferenceSettings;
 use crate::variable::{LinguisticVariable, Term};
 
 use super::lexer::{Pos, err};
-use super::parser::{BlockBuilder, FllEngine, RawTerm, VarBuilder};
+use super::parser::{BlockBuilder, MamdaniImport, RawTerm, VarBuilder};
 use super::rules::parse_rule;
 
 pub(super) fn build(
@@ -17,7 +17,7 @@ pub(super) fn build(
     inputs: Vec<VarBuilder>,
     outputs: Vec<VarBuilder>,
     blocks: Vec<BlockBuilder>,
-) -> Result<FllEngine, FuzzyError> {
+) -> Result<MamdaniImport, FuzzyError> {
     let mut settings = InferenceSettings::default();
     let mut aggregation = None::<Aggregation>;
     for o in &outputs {
@@ -78,7 +78,7 @@ pub(super) fn build(
     }
     let system = MamdaniSystem::new(ins, outs, rules, settings)
         .map_err(|e| err(1, 1, format!("inconsistent engine: {e}")))?;
-    Ok(FllEngine { name, system })
+    Ok(MamdaniImport { name, system })
 }
 
 /// Records `next` in `seen`, failing at `next`'s position if an earlier statement chose another value:
@@ -152,7 +152,7 @@ fn build_output(v: VarBuilder) -> Result<OutputVariable, FuzzyError> {
                 p.line,
                 p.col,
                 "fuzzylite evaluates WeightedAverage over a monotonic term (Ramp, Sigmoid) as Tsukamoto, \
-                 which a Mamdani system cannot represent: read this file with `fll::import_engine`",
+                 which a Mamdani system cannot represent: read this file with `fll::import_with`",
             )),
             RawTerm::Mf(mf) => Ok(Term::new(n, mf)),
             RawTerm::Constant(c) if weighted => MembershipFunction::singleton(c)

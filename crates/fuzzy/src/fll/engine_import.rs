@@ -15,7 +15,7 @@ use super::lexer::{
 use super::rule_tree::{Names, parse_engine_rule};
 use super::shapes::{TermDecl, term_decl};
 
-/// Options of [`import_engine`].
+/// Options of [`import_with`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct EngineImportOptions {
     /// How centroids and bisectors are computed.
@@ -24,7 +24,7 @@ pub struct EngineImportOptions {
     pub bad_rules: BadRules,
 }
 
-/// What [`import_engine`] does with a rule whose text it cannot read (an empty or unfinished antecedent,
+/// What [`import_with`] does with a rule whose text it cannot read (an empty or unfinished antecedent,
 /// an unknown variable, term or hedge, a stray word).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BadRules {
@@ -105,8 +105,40 @@ enum Section {
     Block,
 }
 
-/// Reads an FLL engine with everything fuzzylite 6 writes; errors carry the line and column.
-pub fn import_engine(text: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
+/// Reads any fuzzylite 6 engine (FLL) into an [`Engine`] with the default [`EngineImportOptions`]:
+/// the front door of the FuzzyLite Language. Errors are [`FuzzyError::Fll`] with the line and column.
+///
+/// ```
+/// let engine = fuzzy::fll::import(
+///     "Engine: dimmer
+/// InputVariable: ambient
+///   range: 0.000 1.000
+///   term: DARK Triangle 0.000 0.250 0.500
+///   term: BRIGHT Triangle 0.500 0.750 1.000
+/// OutputVariable: power
+///   range: 0.000 0.000
+///   defuzzifier: WeightedAverage TakagiSugeno
+///   default: nan
+///   term: LOW Constant 0.250
+///   term: HIGH Linear 1.000 0.000
+/// RuleBlock:
+///   conjunction: none
+///   rule: if ambient is DARK then power is HIGH
+///   rule: if ambient is BRIGHT then power is LOW",
+/// )?;
+/// // At 0.25 only DARK fires: HIGH = 1.0 x ambient. The output's range (0, 0) does not enter a
+/// // Takagi-Sugeno output, so fuzzylite accepts it, and so does this importer.
+/// let power = engine.evaluate(&[0.25])?[0].expect("a rule fired");
+/// assert!((power - 0.25).abs() < 1e-12);
+/// # Ok::<(), fuzzy::FuzzyError>(())
+/// ```
+pub fn import(text: &str) -> Result<Engine, FuzzyError> {
+    import_with(text, EngineImportOptions::default())
+}
+
+/// Reads any fuzzylite 6 engine (FLL) into an [`Engine`] with the given options (sampled or exact
+/// integration, what to do with a rule that does not parse); errors carry the line and column.
+pub fn import_with(text: &str, options: EngineImportOptions) -> Result<Engine, FuzzyError> {
     let mut doc = Doc::default();
     let mut section = Section::None;
     for (i, raw) in text.lines().enumerate() {
@@ -261,6 +293,26 @@ impl VarDecl {
         Ok(range)
     }
 
+    /// An output's range, checked only where it enters the computation (see
+    /// [`check_output_range`](crate::engine::variable::check_output_range)).
+    fn output_range(&self, integral: bool) -> Result<(f64, f64), FuzzyError> {
+        let range = self.range.ok_or_else(|| {
+            err(
+                self.pos.line,
+                self.pos.col,
+                format!("`{}` has no range", self.name),
+            )
+        })?;
+        crate::engine::variable::check_output_range(
+            &format!("variable `{}`", self.name),
+            range,
+            integral,
+            self.lock_range,
+        )
+        .map_err(|e| err(self.pos.line, self.pos.col, e.to_string()))?;
+        Ok(range)
+    }
+
     fn term_names(&self) -> Vec<&str> {
         self.terms.iter().map(|t| t.name.as_str()).collect()
     }
@@ -269,18 +321,9 @@ impl VarDecl {
         &self,
         resolve: &dyn Fn(&str) -> Option<Source>,
     ) -> Result<Vec<crate::engine::EngineTerm>, FuzzyError> {
-        let mut out: Vec<crate::engine::EngineTerm> = Vec::new();
-        for t in &self.terms {
-            if out.iter().any(|o| o.name == t.name) {
-                return Err(err(
-                    t.line,
-                    t.kind_col,
-                    format!("duplicate term `{}` in `{}`", t.name, self.name),
-                ));
-            }
-            out.push(t.build(resolve)?);
-        }
-        Ok(out)
+        // Duplicate term names are kept, as fuzzylite keeps them: a rule naming one means the first
+        // (fuzzylite's `Variable::getTerm`), which is how its `juggler` example's nine rules read.
+        self.terms.iter().map(|t| t.build(resolve)).collect()
     }
 
     fn build_output(
@@ -303,7 +346,7 @@ impl VarDecl {
         }
         Ok(EngineOutput {
             name: self.name.clone(),
-            range: self.range()?,
+            range: self.output_range(defuzzifier.resolution().is_some())?,
             terms: self.build_terms(resolve)?,
             enabled: self.enabled,
             lock_range: self.lock_range,

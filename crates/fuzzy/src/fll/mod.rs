@@ -1,19 +1,24 @@
 //! The FuzzyLite Language (FLL): read and write fuzzylite's text format.
 //!
-//! - [`import_engine`] reads any fuzzylite 6 engine into a fuzzylite-compatible
-//!   [`Engine`](crate::engine::Engine): every term kind, norm, hedge, activation method and defuzzifier,
-//!   parentheses and mixed `and`/`or` in rules, chained rules, disabled blocks and variables, lock-previous.
-//! - [`import`] reads an FLL engine into a [`MamdaniSystem`](crate::MamdaniSystem); anything `fuzzy` cannot
-//!   represent (other activation methods, hedges other than `not`, Takagi-Sugeno linear outputs, disabled
-//!   blocks, `lock-previous`, mixed `and`/`or` or parentheses in one antecedent, a `WeightedAverage` over
-//!   `Ramp` or `Sigmoid` terms, which fuzzylite evaluates as Tsukamoto) is a
-//!   [`FuzzyError::Fll`](crate::FuzzyError::Fll) naming the line and column, never a panic.
-//! - [`export`] writes any Mamdani system as FLL that fuzzylite reads; `import(export(s))` gives `s` back,
-//!   except two equivalent forms FLL cannot tell apart: a one-atom `or` rule comes back as `and`, and a
-//!   `WeightedAverage` output's fallback resolution (unused by that defuzzifier) comes back as the default.
+//! - [`import`] (and [`import_with`] for options) reads any fuzzylite 6 engine into a
+//!   fuzzylite-compatible [`Engine`](crate::engine::Engine): every term kind, norm, hedge, activation
+//!   method and defuzzifier, Mamdani, Takagi-Sugeno, Tsukamoto and hybrid engines, parentheses and mixed
+//!   `and`/`or` in rules, chained rules, disabled blocks and variables, lock-range and lock-previous. It
+//!   reproduces fuzzylite 6.0's outputs (`docs/fuzzy.md` has the comparison). Start here.
+//! - [`import_mamdani`] reads the Mamdani subset into a [`MamdaniSystem`](crate::MamdaniSystem), the
+//!   crate's own piecewise-linear controller (exact centroids, sparse rule bases, [`export`] back to FLL).
+//!   It leaves out, as a [`FuzzyError::Fll`](crate::FuzzyError::Fll) naming the line and column, what a
+//!   `MamdaniSystem` cannot represent: activation methods other than `General`, hedges other than `not`,
+//!   Takagi-Sugeno `Linear` / `Constant` / `Function` outputs, disabled blocks or variables,
+//!   `lock-previous`, chained rules, mixed `and`/`or` or parentheses in one antecedent, a
+//!   `WeightedAverage` over `Ramp` or `Sigmoid` terms (which fuzzylite evaluates as Tsukamoto).
+//! - [`export`] writes any Mamdani system as FLL that fuzzylite reads; `import_mamdani(export(s))` gives
+//!   `s` back, except two equivalent forms FLL cannot tell apart: a one-atom `or` rule comes back as
+//!   `and`, and a `WeightedAverage` output's fallback resolution (unused by that defuzzifier) comes back
+//!   as the default.
 //!
 //! [`fis`](crate::fis) and [`fcl`](crate::fcl) read MATLAB and IEC 61131-7 files into the same declarations
-//! [`import_engine`] builds, so every format shares its terms, norms, defuzzifiers and checks.
+//! [`import`] builds, so every format shares its terms, norms, defuzzifiers and checks.
 //!
 //! Older files (fuzzylite 5) are read too: `Term:` / `Rule:` keys, `accumulation:`, `lock-valid:` and
 //! `activation: Minimum` meaning the implication.
@@ -29,7 +34,7 @@
 //! the exact centroid (default) and [`Defuzzifier::SampledCentroid`](crate::Defuzzifier) at the file's
 //! resolution, which reproduces fuzzylite's numbers. Export writes an exact centroid as
 //! `Centroid <fallback resolution>` and a sampled one as `Centroid <resolution>` followed by the comment
-//! `# sampled`, which fuzzylite ignores and [`import`] honours, so round trips are lossless in either mode.
+//! `# sampled`, which fuzzylite ignores and [`import_mamdani`] honours, so round trips are lossless in either mode.
 
 mod builder;
 pub(crate) mod engine_import;
@@ -41,9 +46,29 @@ mod rule_words;
 mod rules;
 pub(crate) mod shapes;
 
-pub use engine_import::{BadRules, EngineImportOptions, import_engine};
+pub use engine_import::{BadRules, EngineImportOptions, import, import_with};
 pub use export::export;
-pub use parser::{CentroidImport, FllEngine, FllOptions, import};
+pub use parser::{CentroidImport, MamdaniImport, MamdaniImportOptions, import_mamdani};
+
+/// The complete route's former name.
+#[deprecated(
+    since = "0.1.0",
+    note = "use `fll::import` (default options) or `fll::import_with`"
+)]
+pub fn import_engine(
+    text: &str,
+    options: EngineImportOptions,
+) -> Result<crate::engine::Engine, crate::error::FuzzyError> {
+    import_with(text, options)
+}
+
+/// The Mamdani subset's former options name.
+#[deprecated(since = "0.1.0", note = "renamed `MamdaniImportOptions`")]
+pub type FllOptions = MamdaniImportOptions;
+
+/// The Mamdani subset's former result name.
+#[deprecated(since = "0.1.0", note = "renamed `MamdaniImport`")]
+pub type FllEngine = MamdaniImport;
 
 /// Marker comment after a sampled centroid's resolution.
 pub(crate) const SAMPLED_MARK: &str = "sampled";

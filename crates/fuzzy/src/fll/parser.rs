@@ -1,4 +1,4 @@
-//! FLL parsing for [`import`]: statements into variable and rule-block builders (Mamdani systems).
+//! FLL parsing for [`import_mamdani`]: statements into variable and rule-block builders (Mamdani systems).
 
 use crate::error::FuzzyError;
 use crate::membership::MembershipFunction;
@@ -23,16 +23,16 @@ pub enum CentroidImport {
     Sampled,
 }
 
-/// Import options.
+/// Options of [`import_mamdani`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct FllOptions {
+pub struct MamdaniImportOptions {
     /// How `Centroid` defuzzifiers are read; a `# sampled` comment after the resolution always means sampled.
     pub centroid: CentroidImport,
 }
 
-/// An imported engine: its name and the Mamdani system.
+/// What [`import_mamdani`] reads: the engine's name and its Mamdani system.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FllEngine {
+pub struct MamdaniImport {
     /// The `Engine:` name (empty if the file has none).
     pub name: String,
     /// The controller.
@@ -88,8 +88,19 @@ impl VarBuilder {
     }
 }
 
-/// Reads an FLL engine. See the [module docs](super) for what is supported.
-pub fn import(text: &str, options: FllOptions) -> Result<FllEngine, FuzzyError> {
+/// Reads the Mamdani subset of FLL into a [`MamdaniSystem`], the crate's own piecewise-linear
+/// controller (exact centroids, sparse product rule bases, [`export`](super::export) back to FLL).
+///
+/// A named subset: it refuses, as [`FuzzyError::Fll`] naming the line and column, what a
+/// [`MamdaniSystem`] cannot represent: activation methods other than `General`, hedges other than `not`,
+/// Takagi-Sugeno `Linear` / `Constant` / `Function` outputs, disabled blocks or variables, `lock-previous`,
+/// mixed `and` / `or` or parentheses in one antecedent, chained rules, and a `WeightedAverage` over `Ramp`
+/// or `Sigmoid` terms (fuzzylite evaluates those as Tsukamoto). To read any fuzzylite 6 engine, use
+/// [`import`](super::import).
+pub fn import_mamdani(
+    text: &str,
+    options: MamdaniImportOptions,
+) -> Result<MamdaniImport, FuzzyError> {
     let mut name = String::new();
     let mut inputs: Vec<VarBuilder> = Vec::new();
     let mut outputs: Vec<VarBuilder> = Vec::new();
@@ -140,7 +151,7 @@ fn section_entry(
     outputs: &mut [VarBuilder],
     blocks: &mut [BlockBuilder],
     st: &Statement<'_>,
-    options: FllOptions,
+    options: MamdaniImportOptions,
 ) -> Result<(), FuzzyError> {
     let (line, key_col) = (st.pos.line, st.pos.col);
     match section {
@@ -177,7 +188,7 @@ fn variable_entry(
     value: &[Tok<'_>],
     comment: &str,
     pos: Pos,
-    options: FllOptions,
+    options: MamdaniImportOptions,
 ) -> Result<(), FuzzyError> {
     let line = pos.line;
     let end = pos.col + key.len() + 1;
@@ -261,7 +272,7 @@ fn term(line: usize, value: &[Tok<'_>], end: usize) -> Result<(String, RawTerm),
             line,
             kind.col,
             format!(
-                "{} terms (Takagi-Sugeno outputs) are not supported here: use `fll::import_engine`",
+                "{} terms (Takagi-Sugeno outputs) are not supported here: use `fll::import_with`",
                 kind.text
             ),
         )),
@@ -361,7 +372,7 @@ fn defuzzifier(
     value: &[Tok<'_>],
     end: usize,
     comment: &str,
-    options: FllOptions,
+    options: MamdaniImportOptions,
 ) -> Result<(Defuzzifier, Option<usize>, Pos), FuzzyError> {
     let Some(kind) = value.first() else {
         return Err(err(line, end, "`defuzzifier` needs a value"));
