@@ -5,7 +5,7 @@
 //! one. Mamdani inference with min implication, max aggregation and the exact centroid.
 //!
 //! The same controller is built twice, once in code and once from FuzzyLite Language (FLL) text with
-//! `fuzzy::fll::import`, and both are evaluated on a grid of ratings: they must give the same tips. The
+//! `fuzzy::fll::import_mamdani`, and both are evaluated on a grid of ratings: they must give the same tips. The
 //! last column is the centroid as fuzzylite computes it (midpoint rule, 200 samples, as the FLL file
 //! asks; `CentroidImport::Sampled`) and its difference from the exact one: the sampling error the exact
 //! centroid removes.

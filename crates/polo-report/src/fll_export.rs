@@ -61,7 +61,7 @@ fn fll_output(output: OutputVariable) -> Result<OutputVariable, StrategyError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fuzzy::fll::{MamdaniImportOptions, import};
+    use fuzzy::fll::{MamdaniImportOptions, import_mamdani};
     use rand::rngs::Xoshiro256PlusPlus;
     use rand::{RngExt, SeedableRng};
     use strategies::Vec2;
@@ -94,7 +94,7 @@ mod tests {
             .count();
         assert_eq!(rules, policy.rules());
 
-        let engine = import(&text, MamdaniImportOptions::default()).unwrap();
+        let engine = import_mamdani(&text, MamdaniImportOptions::default()).unwrap();
         let encoder = StateEncoder::new(policy.state.clone()).unwrap();
         let controller = BlockerController::new(&encoder, &policy.greedy).unwrap();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
