@@ -14,6 +14,8 @@
 //! - [`selection`]: the end of training: the learned rules and FORWARD, with the support distances and
 //!   the blocking point's shifts, played on shared training scenarios, adopted only with evidence
 //!   against the interceptor.
+//! - [`options`]: options (BLOCK, PUSH, SHADOW, SCREEN, HOLD) chosen every k control steps from a few
+//!   continuous features, by a fixed option or a Takagi-Sugeno rule table; the options policy file.
 //! - [`brains`]: the learning blocker, the controller blocker and the baselines (none, random, hand-coded).
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
@@ -23,6 +25,7 @@ pub mod brains;
 pub mod controller;
 pub mod heading;
 pub mod learning;
+pub mod options;
 pub mod policy;
 pub mod selection;
 pub mod shipped;
@@ -45,6 +48,11 @@ pub use brains::{
 pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 pub use learning::{Credit, LearningBlocker, LearningSetup, TrialRewards, Variant};
+pub use options::{
+    BlockerOption, Choice, DecisionRecord, FixedOption, OptionChooser, OptionFeatures, OptionSet,
+    OptionsBlocker, OptionsConfig, OptionsPolicy, ParameterBox, PartitionConfig, RulePartition,
+    TsMode, TsOptionController,
+};
 pub use policy::{POLICY_FILE_KIND, Policy, RuleBuilding};
 pub use selection::{Candidate, Confirmation, PolicySearch, PolicySelection, select_policy};
 pub use shipped::{
