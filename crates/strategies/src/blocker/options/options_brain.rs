@@ -167,3 +167,13 @@ impl BlockerBrain for OptionsBlocker {
         Some(Box::new(self.try_clone()?))
     }
 }
+
+impl std::fmt::Debug for OptionsBlocker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OptionsBlocker")
+            .field("config", &self.config)
+            .field("current", &self.current)
+            .field("steps", &self.steps)
+            .finish_non_exhaustive()
+    }
+}
