@@ -667,14 +667,18 @@ fn fixed_option_probe() {
         let c =
             PairedComparison::new(&option.name(), &results, "interceptor", &interceptor).unwrap();
         let wins = results.iter().filter(|r| r.won()).count();
+        let p = if c.mcnemar_p < 0.001 {
+            "< 0.001".to_owned()
+        } else {
+            format!("{:.3}", c.mcnemar_p)
+        };
         println!(
-            "| always {} | {:.3} | {:+.3} ({:+.3}, {:+.3}) | {:.3} |",
+            "| always {} | {:.3} | {:+.3} ({:+.3}, {:+.3}) | {p} |",
             option.name(),
             wins as f64 / 300.0,
             c.difference,
             c.ci95.0,
             c.ci95.1,
-            c.mcnemar_p
         );
         if index == INTERCEPTOR_OPTION {
             assert_eq!((c.first_only, c.second_only), (0, 0));

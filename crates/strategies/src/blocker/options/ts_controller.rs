@@ -288,7 +288,8 @@ fn check_shape(rules: usize, options: usize) -> Result<(), StrategyError> {
 
 /// At least one active rule, with a positive total strength.
 fn check_active(activation: &SparseActivation) -> Result<(), StrategyError> {
-    if activation.is_empty() || !(activation.total() > 0.0) {
+    let total = activation.total();
+    if activation.is_empty() || total.is_nan() || total <= 0.0 {
         return Err(StrategyError::Empty {
             what: "the active Takagi-Sugeno rules",
         });
