@@ -685,3 +685,38 @@ fn fixed_option_probe() {
         }
     }
 }
+
+#[test]
+fn options_kinds_parse_and_build_their_brains() {
+    use strategies::blocker::options::OptionsKind;
+    let game = GameConfig::default();
+    for kind in [
+        OptionsKind::Fixed(0),
+        OptionsKind::Fixed(9),
+        OptionsKind::Policy,
+    ] {
+        assert_eq!(kind.name().parse::<OptionsKind>().unwrap(), kind);
+    }
+    for bad in ["option:", "option:x", "policy", "option:-1"] {
+        assert!(
+            matches!(
+                bad.parse::<OptionsKind>(),
+                Err(StrategyError::UnknownChoice { .. })
+            ),
+            "{bad}"
+        );
+    }
+    assert!(matches!(
+        OptionsKind::Policy.brain(None, &game),
+        Err(StrategyError::PolicyMissing { .. })
+    ));
+    assert!(OptionsKind::Fixed(10).brain(None, &game).is_err());
+    // option:0 and the policy's interceptor start are the interceptor.
+    let policy =
+        OptionsPolicy::interceptor(OptionsConfig::default(), TsMode::BlockPoint, &game).unwrap();
+    for kind in [OptionsKind::Fixed(0), OptionsKind::Policy] {
+        let mut brain = kind.brain(Some(&policy), &game).unwrap();
+        let a = run_trial(&game, brain.as_mut(), 11, true).unwrap();
+        assert_same_trial(&a, &interceptor_trial(&game, 11), &kind.name());
+    }
+}

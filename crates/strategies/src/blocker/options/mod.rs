@@ -9,7 +9,8 @@
 //! - [`chooser`], [`decision`]: the chooser interface, the fixed chooser and the decision log.
 //! - [`ts_controller`], [`parameter_box`]: the zero-order Takagi-Sugeno controller and its search box.
 //! - [`config`], [`options_brain`]: the options blocker.
-//! - [`options_policy`]: the options policy file.
+//! - [`options_policy`], [`options_kind`]: the options policy file, and naming an options blocker
+//!   to play.
 //!
 //! The option set's first option is the interceptor, so a blocker that always chooses it, and each
 //! controller's starting point, play the hand-coded interceptor trial for trial (tested). See
@@ -23,6 +24,7 @@ pub mod features;
 pub mod option;
 pub mod option_set;
 pub mod options_brain;
+pub mod options_kind;
 pub mod options_policy;
 pub mod parameter_box;
 pub mod partition;
@@ -38,6 +40,7 @@ pub use features::{
 pub use option::{BlockerOption, MAX_LATERAL, MAX_SCREEN_OFFSET, MAX_STANDOFF, ShadowLine};
 pub use option_set::{INTERCEPTOR_OPTION, MAX_OPTIONS, OptionSet};
 pub use options_brain::OptionsBlocker;
+pub use options_kind::OptionsKind;
 pub use options_policy::{OPTIONS_POLICY_FILE_KIND, OptionsPolicy};
 pub use parameter_box::ParameterBox;
 pub use partition::{MAX_TERMS, PartitionConfig, RulePartition};
