@@ -720,3 +720,97 @@ fn options_kinds_parse_and_build_their_brains() {
         assert_same_trial(&a, &interceptor_trial(&game, 11), &kind.name());
     }
 }
+
+/// What a learning chooser would see, shared with the test.
+#[derive(Default)]
+struct Seen {
+    choices: Vec<OptionFeatures>,
+    ended: Vec<(
+        strategies::blocker::DecisionRecord,
+        OptionFeatures,
+        Option<strategies::TrialEnd>,
+    )>,
+    steps: u32,
+    trials_ended: u32,
+}
+
+struct Spy {
+    seen: std::sync::Arc<std::sync::Mutex<Seen>>,
+    next: usize,
+}
+
+impl strategies::blocker::OptionChooser for Spy {
+    fn choose(
+        &mut self,
+        features: &OptionFeatures,
+        _activation: &SparseActivation,
+        options: &OptionSet,
+        _rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<strategies::blocker::Choice, StrategyError> {
+        self.seen.lock().unwrap().choices.push(*features);
+        // Cycle through the interceptor and PUSH, so decisions differ.
+        self.next = (self.next + 5) % 10;
+        Ok(strategies::blocker::Choice {
+            option: self.next,
+            play: options.get(self.next)?,
+        })
+    }
+
+    fn step_feedback(&mut self, _step: &strategies::StepFeedback<'_>) -> Result<(), StrategyError> {
+        self.seen.lock().unwrap().steps += 1;
+        Ok(())
+    }
+
+    fn decision_ended(
+        &mut self,
+        record: &strategies::blocker::DecisionRecord,
+        next: &OptionFeatures,
+        end: Option<strategies::TrialEnd>,
+    ) -> Result<(), StrategyError> {
+        self.seen.lock().unwrap().ended.push((*record, *next, end));
+        Ok(())
+    }
+
+    fn end_trial(&mut self) {
+        self.seen.lock().unwrap().trials_ended += 1;
+    }
+}
+
+#[test]
+fn a_learning_chooser_sees_every_decision_end_with_the_next_features() {
+    let game = GameConfig::default();
+    let seen = std::sync::Arc::new(std::sync::Mutex::new(Seen::default()));
+    let spy = Spy {
+        seen: seen.clone(),
+        next: 0,
+    };
+    let config = OptionsConfig {
+        decision_steps: 7,
+        ..OptionsConfig::default()
+    };
+    let mut brain = OptionsBlocker::new(config, Box::new(spy), &game).unwrap();
+    let report = run_trial(&game, &mut brain, 5, false).unwrap();
+    let log = brain.last_trial_decisions().to_vec();
+    let seen = seen.lock().unwrap();
+    assert_eq!(seen.steps, report.steps);
+    assert_eq!(seen.trials_ended, 1);
+    assert_eq!(log.len() as u32, report.steps.div_ceil(7));
+    assert_eq!(seen.ended.len(), log.len());
+    assert_eq!(seen.choices.len(), log.len());
+    for (i, (record, next, end)) in seen.ended.iter().enumerate() {
+        assert_eq!(*record, log[i]);
+        assert_eq!(record.choice.option, if i % 2 == 0 { 5 } else { 0 });
+        if i + 1 < log.len() {
+            assert_eq!(*end, None);
+            assert_eq!(*next, log[i + 1].features);
+            assert_eq!(record.duration, 7);
+        } else {
+            let expected = if report.outcome.is_goal() {
+                strategies::TrialEnd::Goal
+            } else {
+                strategies::TrialEnd::TimeLimit
+            };
+            assert_eq!(*end, Some(expected));
+        }
+    }
+}

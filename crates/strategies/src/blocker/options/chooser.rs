@@ -44,14 +44,18 @@ pub trait OptionChooser {
         Ok(())
     }
 
-    /// Called when a decision has run its course: at the next decision (`end` `None`) or on the trial's
-    /// last step (`end` `Some`). An SMDP learner updates here.
+    /// Called when a decision has run its course, before anything else happens: at the next decision,
+    /// just before [`choose`](Self::choose) (`end` `None`), or on the trial's last step (`end`
+    /// `Some`: a goal is terminal, the time limit a truncation). `next` are the features of the
+    /// observation it ended at (the next decision's, or the trial's last): what an SMDP learner
+    /// bootstraps from.
     ///
     /// # Errors
     /// A learner's error; the game stops the trial.
     fn decision_ended(
         &mut self,
         _record: &DecisionRecord,
+        _next: &OptionFeatures,
         _end: Option<TrialEnd>,
     ) -> Result<(), StrategyError> {
         Ok(())

@@ -88,12 +88,14 @@ impl OptionsBlocker {
         })
     }
 
+    /// Ends the running decision at `features` and takes the next one from them.
     fn decide(
         &mut self,
         obs: &Observation,
         rng: &mut Xoshiro256PlusPlus,
     ) -> Result<(), StrategyError> {
         let features = OptionFeatures::from_observation(obs, self.player.gate())?;
+        self.close(&features, None)?;
         let activation = self.partition.activate(&features)?;
         let choice = self
             .chooser
@@ -108,12 +110,12 @@ impl OptionsBlocker {
         Ok(())
     }
 
-    /// Ends the running decision, if any, telling the chooser.
-    fn close(&mut self, end: Option<TrialEnd>) -> Result<(), StrategyError> {
+    /// Ends the running decision, if any, at `next`, telling the chooser.
+    fn close(&mut self, next: &OptionFeatures, end: Option<TrialEnd>) -> Result<(), StrategyError> {
         match self.current.take() {
             Some(record) => {
                 self.log.push(record);
-                self.chooser.decision_ended(&record, end)
+                self.chooser.decision_ended(&record, next, end)
             }
             None => Ok(()),
         }
@@ -130,7 +132,6 @@ impl BlockerBrain for OptionsBlocker {
             .current
             .is_none_or(|d| d.duration >= self.config.decision_steps);
         if due {
-            self.close(None)?;
             self.decide(obs, rng)?;
         }
         let Some(record) = self.current.as_mut() else {
@@ -147,7 +148,11 @@ impl BlockerBrain for OptionsBlocker {
     fn feedback(&mut self, step: &StepFeedback<'_>) -> Result<(), StrategyError> {
         self.chooser.step_feedback(step)?;
         match step.end {
-            Some(end) => self.close(Some(end)),
+            Some(end) => {
+                let last =
+                    OptionFeatures::from_observation(&step.after.observed, self.player.gate())?;
+                self.close(&last, Some(end))
+            }
             None => Ok(()),
         }
     }
