@@ -1,7 +1,7 @@
 //! How each option turns an observation into the blocker's gait command, every control step.
 //!
 //! The steering is the workspace's own: point-to-point swimming ([`swim_to`]) with the interceptor's
-//! settings, the blocking point and its shift of [`crate::blocker::blocking_point`], and for PUSH the
+//! settings, the blocking point and its shift of [`blocking_point`](mod@crate::blocker::blocking_point), and for PUSH the
 //! game's attacker strategy, as the support mode plays it.
 
 use polo_sim::math::closest_on_segment;
