@@ -814,3 +814,34 @@ fn a_learning_chooser_sees_every_decision_end_with_the_next_features() {
         }
     }
 }
+
+/// The cost of the options machinery, for `docs/blocker.md`: plays seeds 1..=N (N from
+/// `FISHPOLO_OPTIONS_TRIALS`, default 2) with the blocker named by `FISHPOLO_OPTIONS_BRAIN`
+/// (`interceptor`, `fixed`, `preferences`, `blockpoint`; all four play the same trajectories) and
+/// prints their steps. Run under `valgrind --tool=callgrind` with N = 1 and N = 2: the difference is
+/// the second trial alone (set-up excluded), and its difference from `interceptor`, over the trial's
+/// decisions, is the cost of one decision.
+#[test]
+#[ignore = "measurement, run under callgrind"]
+fn options_overhead_probe() {
+    let game = GameConfig::default();
+    let which = std::env::var("FISHPOLO_OPTIONS_BRAIN").unwrap_or_else(|_| "interceptor".into());
+    let mut brain: Box<dyn strategies::player::BlockerBrain> = match which.as_str() {
+        "interceptor" => Box::new(InterceptorBlocker::new(InterceptorConfig::default()).unwrap()),
+        "fixed" => Box::new(options_blocker(FixedOption(INTERCEPTOR_OPTION))),
+        mode => {
+            let mode = if mode == "preferences" {
+                TsMode::Preferences
+            } else {
+                TsMode::BlockPoint
+            };
+            let policy = OptionsPolicy::interceptor(OptionsConfig::default(), mode, &game).unwrap();
+            policy.boxed_brain(&game).unwrap()
+        }
+    };
+    let trials: u64 = std::env::var("FISHPOLO_OPTIONS_TRIALS").map_or(2, |n| n.parse().unwrap());
+    let steps: Vec<u32> = (1..=trials)
+        .map(|seed| run_trial(&game, brain.as_mut(), seed, false).unwrap().steps)
+        .collect();
+    println!("{which}: steps {steps:?}");
+}
