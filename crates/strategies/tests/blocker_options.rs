@@ -845,3 +845,23 @@ fn options_overhead_probe() {
         .collect();
     println!("{which}: steps {steps:?}");
 }
+
+fn pose_in_tank() -> impl Strategy<Value = Pose> {
+    (-1.5..1.5_f64, -1.0..1.0_f64, -10.0..10.0_f64).prop_map(|(x, y, h)| Pose::new(x, y, h))
+}
+
+proptest! {
+    #[test]
+    fn features_of_poses_in_the_tank_lie_in_their_ranges(
+        a in pose_in_tank(),
+        b in pose_in_tank(),
+        d in pose_in_tank(),
+        disk in (-1.5..1.5_f64, -1.0..1.0_f64).prop_map(|(x, y)| Vec2::new(x, y)),
+    ) {
+        let f = OptionFeatures::from_observation(&observation(a, b, d, disk), Vec2::new(1.5, 0.0)).unwrap();
+        for (i, (v, (lo, hi))) in f.to_array().iter().zip(FEATURE_RANGES).enumerate() {
+            prop_assert!(lo <= *v && *v <= hi, "feature {i} = {v} outside [{lo}, {hi}]");
+        }
+        prop_assert!(f.defender_heading_to_disk > -PI);
+    }
+}
