@@ -15,6 +15,22 @@
 //! The option set's first option is the interceptor, so a blocker that always chooses it, and each
 //! controller's starting point, play the hand-coded interceptor trial for trial (tested). See
 //! `docs/blocker.md`, "Options and the fuzzy option controller".
+//!
+//! ```
+//! use strategies::blocker::options::{OptionsConfig, OptionsPolicy, TsMode, TsOptionController};
+//! use strategies::game::{GameConfig, run_trial};
+//!
+//! let game = GameConfig::default();
+//! // The continuous controller's starting point: every rule blocks at 0.45 m, no shift.
+//! let policy = OptionsPolicy::interceptor(OptionsConfig::default(), TsMode::BlockPoint, &game)?;
+//! let bounds = TsOptionController::parameter_box(TsMode::BlockPoint, 64, 10)?;
+//! assert!(bounds.contains(policy.controller.params()));
+//! let mut brain = policy.brain(&game)?;
+//! let report = run_trial(&game, &mut brain, 1, false)?;
+//! let decisions = brain.last_trial_decisions();
+//! assert_eq!(decisions.iter().map(|d| d.duration).sum::<u32>(), report.steps);
+//! # Ok::<(), strategies::StrategyError>(())
+//! ```
 
 pub mod behaviour;
 pub mod chooser;
