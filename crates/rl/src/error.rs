@@ -119,6 +119,39 @@ pub enum RlError {
         /// The largest size accepted (bytes).
         limit: u64,
     },
+    /// A list has another length than the one it must match (scores per candidate, features per
+    /// dimension, ...).
+    #[error("{what}: {found} given, {expected} expected")]
+    LengthMismatch {
+        /// What the list holds.
+        what: &'static str,
+        /// The length required.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A set that must hold at least one element is empty (no dimensions, no candidates, no samples).
+    #[error("{0}: at least one is needed")]
+    Empty(&'static str),
+    /// A box dimension with a non-finite bound or `lo > hi`.
+    #[error("invalid bounds [{lo}, {hi}] in dimension {dimension}: need finite lo <= hi")]
+    InvalidBounds {
+        /// The offending dimension.
+        dimension: usize,
+        /// Its lower bound.
+        lo: f64,
+        /// Its upper bound.
+        hi: f64,
+    },
+    /// An optimiser was asked for candidates after its budget of trial-equivalents was spent.
+    #[error("budget of {limit} trial-equivalents spent")]
+    BudgetSpent {
+        /// The budget's limit (trial-equivalents).
+        limit: f64,
+    },
+    /// Scores were told to an optimiser that has no candidates waiting for them (`tell` without `ask`).
+    #[error("no candidates are waiting for scores: call ask() first")]
+    NothingAsked,
     /// An error about the contents of a file, with the file's path.
     #[error("{}: {source}", path.display())]
     InFile {

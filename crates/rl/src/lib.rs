@@ -100,19 +100,29 @@ struct ReadmeDoctests;
 
 mod action;
 mod activation;
+mod budget;
+mod cem;
 pub mod checked;
 mod cliff_walking;
+mod control_variate;
 mod double_q;
 mod error;
 mod exploration;
+mod final_choice;
 mod fuzzy_q;
+mod gaussian;
 mod learner;
 mod learner_config;
+mod linear_sarsa;
 mod n_step;
+mod optimiser;
+mod parameter_box;
 pub mod persist;
 pub mod policy_search;
 mod q_learning;
 mod q_table;
+mod race;
+mod random_search;
 mod sarsa;
 mod schedule;
 pub mod selection;
@@ -120,26 +130,39 @@ mod semi_markov;
 mod shaping;
 mod stats;
 mod td0;
+mod tile_coding;
 mod traces;
 mod transition;
 mod v_table;
 
 pub use action::Action;
 pub use activation::{Activation, ActivationIter, FuzzyActivation, WEIGHT_SUM_TOLERANCE};
+pub use budget::{Budget, BudgetPoint, trial_equivalents};
+pub use cem::{Cem, CemConfig};
 pub use cliff_walking::{CliffWalking, GridStep};
+pub use control_variate::{ControlVariateEstimate, control_variate};
 pub use double_q::double_q_update;
 pub use error::{Result, RlError};
 pub use exploration::Exploration;
+pub use final_choice::{FinalChoice, choose_final};
 pub use fuzzy_q::{fuzzy_q_td_error, fuzzy_q_update, fuzzy_q_value, fuzzy_state_value};
+pub use gaussian::standard_normal;
 pub use learner::Learner;
 pub use learner_config::{Algorithm, LearnerConfig, Traces};
+pub use linear_sarsa::{
+    LINEAR_SARSA_FILE, LinearSarsa, LinearSarsaConfig, MAX_LINEAR_WEIGHTS, OptionEnd, TraceRule,
+};
 pub use n_step::NStepBuffer;
+pub use optimiser::AskTell;
+pub use parameter_box::{BoundaryRule, ParameterBox};
 pub use policy_search::{
     PairedGain, PairedSelection, chain_parents, confirmation_chain, select_paired,
     select_paired_nested,
 };
 pub use q_learning::{q_learning_td_error, q_learning_update};
 pub use q_table::{MAX_TABLE_ENTRIES, QTable};
+pub use race::{Race, RaceBound};
+pub use random_search::RandomSearch;
 pub use sarsa::{expected_sarsa_td_error, expected_sarsa_update, sarsa_td_error, sarsa_update};
 pub use schedule::{Clock, Monotonicity, Schedule};
 pub use selection::{
@@ -150,6 +173,7 @@ pub use semi_markov::{HoldReturn, discount_over, discounted_sum};
 pub use shaping::potential_shaping;
 pub use stats::{LearnerStats, TdErrorStats};
 pub use td0::td0_update;
+pub use tile_coding::{MAX_TILE_FEATURES, TileCoder, TileDimension};
 pub use traces::TRACE_CUTOFF;
 pub use transition::Transition;
 pub use v_table::VTable;
