@@ -75,7 +75,8 @@ pub struct LinearSarsaConfig {
     /// Number of options (actions), `>= 1`.
     pub actions: usize,
     /// Normalised step size in `(0, 1]`: the fraction of the TD error by which one update moves the
-    /// value updated. Its clock counts episodes or decisions.
+    /// value updated. Its clock counts episodes or decisions; the `n` of
+    /// [`Schedule::VisitPower`] counts decisions (shared features have no per-entry visit count).
     pub alpha: Schedule,
     /// Discount per primitive step, in `[0, 1]`; an option of `tau` steps bootstraps with `gamma^tau`.
     pub gamma: f64,
@@ -83,7 +84,8 @@ pub struct LinearSarsaConfig {
     pub lambda: f64,
     /// Accumulating or replacing traces.
     pub traces: TraceRule,
-    /// How options are chosen by [`LinearSarsa::act`]; its clock counts episodes or decisions.
+    /// How options are chosen by [`LinearSarsa::act`]; its clock counts episodes or decisions (and
+    /// a visit count, decisions).
     pub exploration: Exploration,
     /// Initial value of every weight of each option (one per option, finite): the initial
     /// `Q(phi, a)` when the activation's weights sum to 1.
@@ -316,7 +318,7 @@ impl LinearSarsa {
         let parameter = self
             .config
             .exploration
-            .parameter(self.episodes, self.decisions, 0)
+            .parameter(self.episodes, self.decisions, self.decisions)
             .unwrap_or(0.0);
         self.config.exploration.select(&values, parameter, rng)
     }
@@ -354,7 +356,7 @@ impl LinearSarsa {
         };
         let delta = hold.reward() + bootstrap - self.value_unchecked(phi, action);
         let norm: f64 = phi.iter().map(|(_, w)| w * w).sum();
-        let alpha = self.config.alpha.value(self.episodes, self.decisions, 0);
+        let alpha = self.config.alpha.value(self.episodes, self.decisions, self.decisions);
         let step = if norm > 0.0 { alpha / norm } else { 0.0 } * delta;
         if !step.is_finite() {
             return Err(RlError::NonFiniteUpdate { td_error: delta });

@@ -35,7 +35,7 @@ pub struct TileDimension {
 
 /// A tile coder: maps a point of a few continuous features to `tilings` active feature indices.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "TileCoderData")]
+#[serde(try_from = "TileCoderData", into = "TileCoderData")]
 pub struct TileCoder {
     dimensions: Vec<TileDimension>,
     tilings: usize,
@@ -43,10 +43,19 @@ pub struct TileCoder {
 }
 
 /// The serialised form of a [`TileCoder`], validated on the way back in.
-#[derive(Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 struct TileCoderData {
     dimensions: Vec<TileDimension>,
     tilings: usize,
+}
+
+impl From<TileCoder> for TileCoderData {
+    fn from(coder: TileCoder) -> Self {
+        Self {
+            dimensions: coder.dimensions,
+            tilings: coder.tilings,
+        }
+    }
 }
 
 impl TryFrom<TileCoderData> for TileCoder {
