@@ -74,7 +74,7 @@ pub struct LinearSarsaConfig {
     pub features: usize,
     /// Number of options (actions), `>= 1`.
     pub actions: usize,
-    /// Normalised step size in `(0, 1]`: the fraction of the TD error by which one update moves the
+    /// Normalised step size in `[0, 1]`: the fraction of the TD error by which one update moves the
     /// value updated. Its clock counts episodes or decisions; the `n` of
     /// [`Schedule::VisitPower`] counts decisions (shared features have no per-entry visit count).
     pub alpha: Schedule,
@@ -110,7 +110,7 @@ impl LinearSarsaConfig {
             });
         }
         self.alpha
-            .validate_within("alpha", f64::MIN_POSITIVE, 1.0, "must be in (0, 1]")?;
+            .validate_within("alpha", 0.0, 1.0, "must be in [0, 1]")?;
         check_range("gamma", self.gamma, 0.0, 1.0, "must be in [0, 1]")?;
         check_range("lambda", self.lambda, 0.0, 1.0, "must be in [0, 1]")?;
         self.exploration.validate()?;
@@ -356,7 +356,10 @@ impl LinearSarsa {
         };
         let delta = hold.reward() + bootstrap - self.value_unchecked(phi, action);
         let norm: f64 = phi.iter().map(|(_, w)| w * w).sum();
-        let alpha = self.config.alpha.value(self.episodes, self.decisions, self.decisions);
+        let alpha = self
+            .config
+            .alpha
+            .value(self.episodes, self.decisions, self.decisions);
         let step = if norm > 0.0 { alpha / norm } else { 0.0 } * delta;
         if !step.is_finite() {
             return Err(RlError::NonFiniteUpdate { td_error: delta });

@@ -6,9 +6,21 @@ use rl::{Activation, RlError, TileCoder, TileDimension};
 fn coder(tilings: usize) -> TileCoder {
     TileCoder::new(
         vec![
-            TileDimension { lo: -1.2, hi: 0.5, intervals: 8 },
-            TileDimension { lo: -0.07, hi: 0.07, intervals: 8 },
-            TileDimension { lo: -std::f64::consts::PI, hi: std::f64::consts::PI, intervals: 4 },
+            TileDimension {
+                lo: -1.2,
+                hi: 0.5,
+                intervals: 8,
+            },
+            TileDimension {
+                lo: -0.07,
+                hi: 0.07,
+                intervals: 8,
+            },
+            TileDimension {
+                lo: -std::f64::consts::PI,
+                hi: std::f64::consts::PI,
+                intervals: 4,
+            },
         ],
         tilings,
     )
@@ -82,7 +94,10 @@ fn the_activation_weighs_each_tile_one_over_tilings() {
     };
     assert_eq!(fuzzy.pairs().len(), 8);
     assert!(fuzzy.pairs().iter().all(|&(_, w)| w == 0.125));
-    assert!(matches!(coder(1).activation(&[0.0, 0.0, 0.0]).unwrap(), Activation::Crisp(_)));
+    assert!(matches!(
+        coder(1).activation(&[0.0, 0.0, 0.0]).unwrap(),
+        Activation::Crisp(_)
+    ));
 }
 
 #[test]
@@ -92,8 +107,16 @@ fn displacements_are_asymmetric() {
     // one tiling's corner does not cross the others' corners at the same point.
     let coder = TileCoder::new(
         vec![
-            TileDimension { lo: 0.0, hi: 1.0, intervals: 1 },
-            TileDimension { lo: 0.0, hi: 1.0, intervals: 1 },
+            TileDimension {
+                lo: 0.0,
+                hi: 1.0,
+                intervals: 1,
+            },
+            TileDimension {
+                lo: 0.0,
+                hi: 1.0,
+                intervals: 1,
+            },
         ],
         4,
     )
@@ -111,18 +134,33 @@ fn bad_inputs_are_typed_errors() {
     let coder = coder(4);
     assert!(matches!(
         coder.active(&[f64::NAN, 0.0, 0.0]),
-        Err(RlError::InvalidParameter { name: "feature", .. })
+        Err(RlError::InvalidParameter {
+            name: "feature",
+            ..
+        })
     ));
-    assert!(matches!(coder.active(&[0.0, 0.0]), Err(RlError::LengthMismatch { .. })));
+    assert!(matches!(
+        coder.active(&[0.0, 0.0]),
+        Err(RlError::LengthMismatch { .. })
+    ));
     let d = |lo, hi, intervals| TileDimension { lo, hi, intervals };
     assert!(matches!(TileCoder::new(vec![], 4), Err(RlError::Empty(_))));
-    assert!(matches!(TileCoder::new(vec![d(1.0, 0.0, 4)], 4), Err(RlError::InvalidBounds { .. })));
+    assert!(matches!(
+        TileCoder::new(vec![d(1.0, 0.0, 4)], 4),
+        Err(RlError::InvalidBounds { .. })
+    ));
     assert!(matches!(
         TileCoder::new(vec![d(0.0, f64::INFINITY, 4)], 4),
         Err(RlError::InvalidBounds { .. })
     ));
-    assert!(matches!(TileCoder::new(vec![d(0.0, 1.0, 0)], 4), Err(RlError::InvalidParameter { .. })));
-    assert!(matches!(TileCoder::new(vec![d(0.0, 1.0, 4)], 0), Err(RlError::InvalidParameter { .. })));
+    assert!(matches!(
+        TileCoder::new(vec![d(0.0, 1.0, 0)], 4),
+        Err(RlError::InvalidParameter { .. })
+    ));
+    assert!(matches!(
+        TileCoder::new(vec![d(0.0, 1.0, 4)], 0),
+        Err(RlError::InvalidParameter { .. })
+    ));
     assert!(matches!(
         TileCoder::new(vec![d(0.0, 1.0, 1 << 20); 3], 2),
         Err(RlError::InvalidShape { .. })
@@ -136,7 +174,15 @@ fn a_coder_round_trips_through_serde_and_refuses_a_corrupt_one() {
     let (back, _): (TileCoder, usize) =
         bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).unwrap();
     assert_eq!(back, coder);
-    let bad = TileCoder::new(vec![TileDimension { lo: 0.0, hi: 1.0, intervals: 2 }], 2).unwrap();
+    let bad = TileCoder::new(
+        vec![TileDimension {
+            lo: 0.0,
+            hi: 1.0,
+            intervals: 2,
+        }],
+        2,
+    )
+    .unwrap();
     let mut bytes = bincode::serde::encode_to_vec(&bad, bincode::config::standard()).unwrap();
     // The last byte is the tilings count (varint 2); zero tilings must be refused.
     *bytes.last_mut().unwrap() = 0;
