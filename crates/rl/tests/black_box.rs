@@ -381,3 +381,40 @@ fn bad_inputs_are_typed_errors() {
         Err(RlError::InvalidParameter { .. })
     ));
 }
+
+mod boundary_properties {
+    use proptest::prelude::*;
+    use rl::{BoundaryRule, ParameterBox};
+
+    fn box_and_point() -> impl Strategy<Value = (f64, f64, f64)> {
+        (-10.0..10.0f64, 0.0..5.0f64, -100.0..100.0f64)
+            .prop_map(|(lo, width, x)| (lo, lo + width, x))
+    }
+
+    proptest! {
+        #[test]
+        fn both_rules_bring_any_point_inside_and_leave_inside_points_alone((lo, hi, x) in box_and_point()) {
+            let bounds = ParameterBox::new(vec![lo], vec![hi]).unwrap();
+            for rule in [BoundaryRule::Clamp, BoundaryRule::Reflect] {
+                let mut point = [x];
+                bounds.bring_inside(rule, &mut point);
+                prop_assert!(bounds.contains(&point), "{rule:?}: {x} -> {}", point[0]);
+                if (lo..=hi).contains(&x) {
+                    prop_assert_eq!(point[0], x);
+                }
+            }
+        }
+
+        #[test]
+        fn reflection_is_a_mirror_just_outside((lo, hi, x) in box_and_point()) {
+            let width = hi - lo;
+            prop_assume!(width > 1e-3);
+            // A point within one width below the box lands as far inside as it was outside.
+            let depth = (x.abs() % 1.0) * width;
+            let bounds = ParameterBox::new(vec![lo], vec![hi]).unwrap();
+            let mut point = [lo - depth];
+            bounds.bring_inside(BoundaryRule::Reflect, &mut point);
+            prop_assert!((point[0] - (lo + depth)).abs() < 1e-9);
+        }
+    }
+}

@@ -49,8 +49,8 @@ fn chain_q_random() -> Vec<[f64; 3]> {
     let mut q = vec![[0.0; 3]; CHAIN];
     for _ in 0..10_000 {
         let previous = q.clone();
-        for s in 0..CHAIN {
-            for (a, option) in OPTIONS.iter().enumerate() {
+        for (s, row) in q.iter_mut().enumerate() {
+            for (entry, option) in row.iter_mut().zip(&OPTIONS) {
                 let next = s + option.advance;
                 let future = if next < CHAIN {
                     previous[next].iter().sum::<f64>() / 3.0
@@ -58,7 +58,7 @@ fn chain_q_random() -> Vec<[f64; 3]> {
                     0.0
                 };
                 let h = hold(option.rewards);
-                q[s][a] = h.reward() + h.bootstrap_discount() * future;
+                *entry = h.reward() + h.bootstrap_discount() * future;
             }
         }
     }
