@@ -1,4 +1,5 @@
-//! `rl`: seeded, deterministic tabular reinforcement learning.
+//! `rl`: seeded, deterministic reinforcement learning: tabular learners and generic learners over
+//! features and parameters.
 //!
 //! - State activations: a crisp index or a sparse fuzzy list of `(index, weight)` summing to 1
 //!   ([`Activation`]); the crate knows nothing of where the weights come from.
@@ -18,6 +19,12 @@
 //! - A [`Learner`] tying them together, and [`persist`] to save and load it in the checked, atomic
 //!   file format of [`checked`] (also used by `strategies` for policies and checkpoints).
 //! - A textbook environment to try them on: Sutton & Barto's [`CliffWalking`] (Example 6.6).
+//! - Generic learners over continuous features and parameters, with no knowledge of the game:
+//!   a [`TileCoder`] (Sutton & Barto section 9.5.4), SMDP Sarsa(lambda) with linear features over
+//!   options ([`LinearSarsa`], truncation bootstrapped as [`OptionEnd::Truncated`]), and ask/tell
+//!   black-box optimisers over a [`ParameterBox`] ([`Cem`], the noisy cross-entropy method;
+//!   [`RandomSearch`], its baseline) with [`Budget`]s in trial-equivalents, a paired
+//!   [`choose_final`], [`Race`]s on shared scenarios and the [`control_variate`] estimator.
 //!
 //! Same seed, same inputs, same bits: nothing here reads a clock, the OS entropy, or a hash map order.
 //!

@@ -329,7 +329,8 @@ impl LinearSarsa {
     ///
     /// # Errors
     /// [`RlError::StateOutOfRange`] / [`RlError::ActionOutOfRange`] for bad indices (here or in
-    /// `end`), [`RlError::InvalidParameter`] for a hold of zero steps, [`RlError::NonFiniteUpdate`]
+    /// `end`), [`RlError::InvalidParameter`] for a hold of zero steps or one accumulated with another
+    /// gamma (its discount is not `gamma^steps`), [`RlError::NonFiniteUpdate`]
     /// when the update would make a weight non-finite.
     pub fn learn(
         &mut self,
@@ -340,6 +341,15 @@ impl LinearSarsa {
     ) -> Result<f64> {
         self.check(phi, action)?;
         let discount = discount_over(self.config.gamma, hold.steps())?;
+        // A hold accumulated with another gamma would discount its rewards and its bootstrap
+        // inconsistently; the product of gammas and the power differ only by rounding.
+        if (hold.bootstrap_discount() - discount).abs() > 1e-9 * discount + 1e-300 {
+            return Err(RlError::InvalidParameter {
+                name: "hold gamma",
+                value: hold.bootstrap_discount(),
+                reason: "the hold was accumulated with another gamma than the learner's",
+            });
+        }
         let bootstrap = match end {
             OptionEnd::Continue {
                 next: state,

@@ -467,6 +467,15 @@ fn bad_inputs_are_typed_errors_and_change_nothing() {
         learner.learn(&s0, 0, &HoldReturn::new(), OptionEnd::Terminal),
         Err(RlError::InvalidParameter { .. })
     ));
+    let mut other_gamma = HoldReturn::new();
+    other_gamma.push(1.0, 0.5).unwrap();
+    assert!(matches!(
+        learner.learn(&s0, 0, &other_gamma, OptionEnd::Terminal),
+        Err(RlError::InvalidParameter {
+            name: "hold gamma",
+            ..
+        })
+    ));
     // A NaN reward never reaches the learner: the hold refuses it.
     assert!(matches!(
         HoldReturn::new().push(f64::NAN, GAMMA),
