@@ -304,7 +304,9 @@ fn mountain_car_episode(
     let mut a = learner.act(&phi, rng).unwrap();
     for t in 1..=CAP {
         let goal = car.step(a);
-        let h = hold(&[-1.0]);
+        // Undiscounted, as the learner (gamma 1).
+        let mut h = HoldReturn::new();
+        h.push(-1.0, 1.0).unwrap();
         if goal {
             learner.learn(&phi, a, &h, OptionEnd::Terminal).unwrap();
             return t;
@@ -482,7 +484,7 @@ fn bad_inputs_are_typed_errors_and_change_nothing() {
         Err(RlError::InvalidParameter { .. })
     ));
     let mut huge = HoldReturn::new();
-    huge.push(f64::MAX, 1.0).unwrap();
+    huge.push(f64::MAX, GAMMA).unwrap();
     let mut big = LinearSarsa::new(LinearSarsaConfig {
         initial_values: vec![-f64::MAX; 3],
         ..chain_config(0.5, TraceRule::Replacing)
