@@ -542,3 +542,65 @@ fn same_seed_same_bits() {
     };
     assert_eq!(run(), run());
 }
+
+mod tabular_equivalence {
+    use proptest::prelude::*;
+    use rl::{
+        Activation, Exploration, HoldReturn, LinearSarsa, LinearSarsaConfig, OptionEnd, QTable,
+        Schedule, TraceRule, sarsa_update,
+    };
+
+    /// A transition of a 4-state, 2-action problem: state, action, reward, next (state, action) or
+    /// terminal.
+    fn transition() -> impl Strategy<Value = (usize, usize, f64, Option<(usize, usize)>)> {
+        (
+            0usize..4,
+            0usize..2,
+            -5.0..5.0f64,
+            proptest::option::of((0usize..4, 0usize..2)),
+        )
+            .prop_map(|(s, a, r, next)| (s, a, r, next))
+    }
+
+    proptest! {
+        #[test]
+        fn one_hot_features_without_traces_are_tabular_sarsa_bit_for_bit(
+            steps in proptest::collection::vec(transition(), 1..40),
+            alpha in 0.01..1.0f64,
+            gamma in 0.0..1.0f64,
+        ) {
+            let config = LinearSarsaConfig {
+                features: 4,
+                actions: 2,
+                alpha: Schedule::constant(alpha),
+                gamma,
+                lambda: 0.0,
+                traces: TraceRule::Replacing,
+                exploration: Exploration::Greedy,
+                initial_values: vec![0.0; 2],
+            };
+            let mut linear = LinearSarsa::new(config).unwrap();
+            let mut table = QTable::new(4, 2).unwrap();
+            for (s, a, r, next) in steps {
+                let mut hold = HoldReturn::new();
+                hold.push(r, gamma).unwrap();
+                let next_phi = next.map(|(n, _)| Activation::crisp(n));
+                let end = match (&next_phi, next) {
+                    (Some(phi), Some((_, b))) => OptionEnd::Continue { next: phi, next_action: b },
+                    _ => OptionEnd::Terminal,
+                };
+                let d1 = linear.learn(&Activation::crisp(s), a, &hold, end).unwrap();
+                let d2 = sarsa_update(&mut table, s, a, r, next, alpha, gamma).unwrap();
+                prop_assert_eq!(d1.to_bits(), d2.to_bits());
+            }
+            for s in 0..4 {
+                for a in 0..2 {
+                    prop_assert_eq!(
+                        linear.weight(a, s).unwrap().to_bits(),
+                        table.get(s, a).unwrap().to_bits()
+                    );
+                }
+            }
+        }
+    }
+}
