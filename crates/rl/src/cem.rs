@@ -38,6 +38,11 @@ pub struct CemConfig {
     pub extra_noise: f64,
     /// Generations over which the added noise falls linearly to 0, `> 0`.
     pub noise_generations: f64,
+    /// Elites of the previous generation asked again, after the incumbent, at most
+    /// [`CemConfig::elites`]: re-scored on the new generation's scenarios, they compete with the new
+    /// samples for elite places, so a point that was elite for a lucky score must earn its place
+    /// again, and a truly good one is not lost to one unlucky generation. 0: plain CEM.
+    pub reevaluated_elites: usize,
     /// How samples outside the box are brought in.
     pub boundary: BoundaryRule,
     /// Seed of the method's own random stream.
@@ -52,6 +57,7 @@ impl Default for CemConfig {
             smoothing: 0.7,
             extra_noise: 0.1,
             noise_generations: 20.0,
+            reevaluated_elites: 0,
             boundary: BoundaryRule::Reflect,
             seed: 0,
         }
@@ -92,6 +98,13 @@ impl CemConfig {
             f64::MAX,
             "must be >= 0",
         )?;
+        if self.reevaluated_elites > self.elites() {
+            return Err(RlError::InvalidParameter {
+                name: "reevaluated_elites",
+                value: self.reevaluated_elites as f64,
+                reason: "at most the number of elites",
+            });
+        }
         check_range(
             "noise_generations",
             self.noise_generations,
@@ -121,6 +134,8 @@ pub struct Cem {
     budget: Budget,
     generation: u64,
     pending: Vec<Vec<f64>>,
+    /// The previous generation's best points, asked again (see [`CemConfig::reevaluated_elites`]).
+    kept_elites: Vec<Vec<f64>>,
 }
 
 impl Cem {
@@ -168,6 +183,7 @@ impl Cem {
             budget: Budget::new(budget)?,
             generation: 0,
             pending: Vec::new(),
+            kept_elites: Vec::new(),
         })
     }
 
@@ -205,12 +221,17 @@ impl Cem {
         point
     }
 
-    /// Indices of the elites among the population's `scores`: best first, ties to the earlier sample.
+    /// Indices of the elites among the scored points: best first, ties to the earlier point.
     fn elite_indices(&self, scores: &[f64]) -> Vec<usize> {
         let mut order: Vec<usize> = (0..scores.len()).collect();
         order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
         order.truncate(self.config.elites());
         order
+    }
+
+    /// The elites of the last generation that the next `ask` re-asks, best first.
+    pub fn kept_elites(&self) -> &[Vec<f64>] {
+        &self.kept_elites
     }
 
     fn refit(&mut self, elites: &[&Vec<f64>]) {
@@ -234,7 +255,8 @@ impl Cem {
 }
 
 impl AskTell for Cem {
-    /// The incumbent (the current mean) first, then `population` samples.
+    /// The incumbent (the current mean) first, then the kept elites of the last generation (if
+    /// [`CemConfig::reevaluated_elites`] > 0), then `population` samples.
     fn ask(&mut self) -> Result<Vec<Vec<f64>>> {
         if self.budget.is_spent() {
             return Err(RlError::BudgetSpent {
@@ -243,6 +265,7 @@ impl AskTell for Cem {
         }
         let mut candidates = Vec::with_capacity(self.config.population + 1);
         candidates.push(self.mean.clone());
+        candidates.extend(self.kept_elites.iter().cloned());
         for _ in 0..self.config.population {
             candidates.push(self.sample());
         }
@@ -255,9 +278,15 @@ impl AskTell for Cem {
         self.budget.charge(costs)?;
         let pending = std::mem::take(&mut self.pending);
         self.budget.record(self.mean.clone(), scores[0]);
+        // Kept elites and new samples compete on the same scenarios.
         let elites = self.elite_indices(&scores[1..]);
         let elite_points: Vec<&Vec<f64>> = elites.iter().map(|&i| &pending[i + 1]).collect();
         self.refit(&elite_points);
+        self.kept_elites = elite_points
+            .iter()
+            .take(self.config.reevaluated_elites)
+            .map(|&p| p.clone())
+            .collect();
         self.generation += 1;
         Ok(())
     }

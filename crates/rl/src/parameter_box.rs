@@ -124,6 +124,10 @@ impl ParameterBox {
 
 /// `x` folded into `[lo, hi]` by mirroring at the bounds: the reflection has period `2 (hi - lo)`.
 fn reflect(x: f64, lo: f64, hi: f64) -> f64 {
+    // Inside points stay bit-identical: the folding arithmetic below would round them.
+    if (lo..=hi).contains(&x) {
+        return x;
+    }
     let width = hi - lo;
     if width <= 0.0 || !x.is_finite() {
         return x.clamp(lo, hi);

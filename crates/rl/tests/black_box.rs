@@ -418,3 +418,85 @@ mod boundary_properties {
         }
     }
 }
+
+#[test]
+fn kept_elites_are_asked_again_and_compete_with_the_new_samples() {
+    let problem = Quadratic::sphere(4);
+    let config = CemConfig {
+        reevaluated_elites: 2,
+        seed: 3,
+        ..CemConfig::default()
+    };
+    let mut c = Cem::new(config, problem.bounds(), vec![0.0; 4], &[2.0; 4], 1000.0).unwrap();
+    let first = c.ask().unwrap();
+    assert_eq!(first.len(), 21);
+    let scores: Vec<f64> = first.iter().map(|x| problem.score(x, &[0.0; 4])).collect();
+    c.tell(&scores, &[1.0; 21]).unwrap();
+    // The two best samples (not the incumbent) are kept, best first.
+    let mut order: Vec<usize> = (1..21).collect();
+    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
+    assert_eq!(
+        c.kept_elites(),
+        &[first[order[0]].clone(), first[order[1]].clone()]
+    );
+    let second = c.ask().unwrap();
+    assert_eq!(second.len(), 23);
+    assert_eq!(&second[1..3], c.kept_elites());
+    let too_many = CemConfig {
+        reevaluated_elites: 5,
+        ..CemConfig::default()
+    };
+    assert!(matches!(
+        Cem::new(too_many, problem.bounds(), vec![0.0; 4], &[2.0; 4], 10.0),
+        Err(RlError::InvalidParameter {
+            name: "reevaluated_elites",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn re_evaluating_elites_still_converges_on_independent_noise() {
+    // Without common random numbers (every candidate its own scenarios) a lucky sample's score
+    // decides the refit; re-evaluated elites must repeat it. Measured here (it does not help on this
+    // problem: the kept elites sit near the mean and shrink the refit variance); both must converge
+    // from a start regret of 10 per seed.
+    let problem = Quadratic::sphere(10);
+    let independent = |optimiser: &mut Cem, seed: u64| {
+        let mut k = seed * 1_000_003;
+        while !optimiser.is_done() {
+            let candidates = optimiser.ask().unwrap();
+            let scores: Vec<f64> = candidates
+                .iter()
+                .map(|x| {
+                    k += 1;
+                    problem.score(x, &problem.scenario(k))
+                })
+                .collect();
+            optimiser
+                .tell(&scores, &vec![1.0; candidates.len()])
+                .unwrap();
+        }
+    };
+    let (mut plain, mut kept) = (0.0, 0.0);
+    for seed in 1..=5 {
+        for (reevaluated_elites, total) in [(0, &mut plain), (2, &mut kept)] {
+            let config = CemConfig {
+                reevaluated_elites,
+                seed,
+                ..CemConfig::default()
+            };
+            let mut c =
+                Cem::new(config, problem.bounds(), vec![0.0; 10], &[2.0; 10], 6000.0).unwrap();
+            independent(&mut c, seed);
+            *total += problem.regret(c.incumbent());
+        }
+    }
+    eprintln!(
+        "total regret over 5 seeds, independent noise: plain {plain:.3}, 2 elites re-evaluated {kept:.3}"
+    );
+    assert!(
+        plain < 10.0 && kept < 10.0,
+        "total regret: kept {kept} plain {plain}"
+    );
+}
