@@ -1,9 +1,4 @@
 //! Budgets in trial-equivalents, and the learning-curve log of an optimiser.
-//!
-//! One full trial (an episode played to its end) costs 1. A shorter evaluation costs its simulated
-//! steps over the steps of a full trial, so a rollout branched from a saved mid-trial state for 300
-//! steps, in a game of 3000-step trials, costs 0.1. Comparing learners at equal budget then counts every
-//! simulated step, candidate evaluations and confirmations included.
 
 use serde::{Deserialize, Serialize};
 
@@ -37,6 +32,13 @@ pub struct BudgetPoint {
 }
 
 /// A budget of trial-equivalents: evaluations are charged to it until it is spent.
+///
+/// Budgets in trial-equivalents, and the learning-curve log of an optimiser.
+///
+/// One full trial (an episode played to its end) costs 1. A shorter evaluation costs its simulated
+/// steps over the steps of a full trial, so a rollout branched from a saved mid-trial state for 300
+/// steps, in a game of 3000-step trials, costs 0.1. Comparing learners at equal budget then counts every
+/// simulated step, candidate evaluations and confirmations included.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Budget {
     limit: f64,

@@ -1,18 +1,4 @@
-//! The noisy cross-entropy method over a box of continuous parameters.
-//!
-//! The cross-entropy method (Rubinstein 1999; de Boer, Kroese, Mannor and Rubinstein, "A tutorial on
-//! the cross-entropy method", Ann. Oper. Res. 2005) keeps a diagonal Gaussian over the parameters,
-//! samples a population, and refits the Gaussian to the best-scoring fraction (the elites), smoothed
-//! with the previous fit. Szita and Lorincz ("Learning Tetris using the noisy cross-entropy method",
-//! Neural Computation 2006, section 3) showed that the refit variance collapses before the optimum is
-//! reached when scores are noisy, and cured it by adding a decreasing amount of noise `Z_t` to the
-//! variance at each generation; [`CemConfig::extra_noise`] is that noise, as a fraction of the initial
-//! variance, decreasing linearly to 0 over [`CemConfig::noise_generations`].
-//!
-//! Each `ask` returns the current mean first, then the population: the mean is the incumbent, and
-//! scoring it on the same scenarios as the population gives a fresh, paired estimate of it at every
-//! generation (re-evaluation of the incumbent), logged in the [`Budget`]. Its score takes no part in
-//! the refit, so the method is standard CEM on the other candidates.
+//! The noisy cross-entropy method over a box of continuous parameters. See [`Cem`].
 
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -122,6 +108,24 @@ impl CemConfig {
 }
 
 /// The noisy cross-entropy method, driven by [`AskTell`].
+///
+/// The noisy cross-entropy method over a box of continuous parameters.
+///
+/// The cross-entropy method (Rubinstein 1999; de Boer, Kroese, Mannor and Rubinstein, "A tutorial on
+/// the cross-entropy method", Ann. Oper. Res. 2005) keeps a diagonal Gaussian over the parameters,
+/// samples a population, and refits the Gaussian to the best-scoring fraction (the elites), smoothed
+/// with the previous fit. Szita and Lorincz ("Learning Tetris using the noisy cross-entropy method",
+/// Neural Computation 2006, section 3) showed that the refit variance collapses before the optimum is
+/// reached when scores are noisy, and cured it by adding a decreasing amount of noise `Z_t` to the
+/// variance at each generation; [`CemConfig::extra_noise`] is that noise, as a fraction of the initial
+/// variance, decreasing linearly to 0 over [`CemConfig::noise_generations`].
+///
+/// Each `ask` returns the current mean first, then the population: the mean is the incumbent, and
+/// scoring it on the same scenarios as the population gives a fresh, paired estimate of it at every
+/// generation (re-evaluation of the incumbent), logged in the [`Budget`]. Its score takes no part in
+/// the refit, so the method is standard CEM on the other candidates (with
+/// [`CemConfig::reevaluated_elites`] > 0, the last generation's best points are asked again after it
+/// and compete with the new samples for elite places).
 #[derive(Debug, Clone)]
 pub struct Cem {
     config: CemConfig,

@@ -1,15 +1,4 @@
 //! The control-variate estimator of a mean: subtracting a correlated quantity of known mean.
-//!
-//! To estimate `E[Y]` from samples `y_k`, given with each a sample `x_k` of a quantity whose mean
-//! `E[X]` is known, the estimator `mean_k (y_k - c (x_k - E[X]))` is unbiased for any fixed `c`, and its
-//! variance `Var(Y) - 2 c Cov(X, Y) + c^2 Var(X)` is smallest at `c* = Cov(X, Y) / Var(X)`, where it
-//! is `(1 - rho^2) Var(Y)`, `rho` the correlation of `X` and `Y` (Glasserman, *Monte Carlo Methods in
-//! Financial Engineering*, 2003, section 4.1). Here `c` is estimated by least squares from the same
-//! samples, which adds a bias of order `1/n`.
-//!
-//! In reinforcement learning `Y` is a noisy return and `X` a learned value estimate whose mean is known
-//! (for example the value of the start state, averaged over the start distribution): the part of the
-//! outcome the value estimate predicts is removed from the noise.
 
 use serde::{Deserialize, Serialize};
 
@@ -35,6 +24,19 @@ pub struct ControlVariateEstimate {
 }
 
 /// The control-variate estimate of `E[Y]` from paired samples `y[k]`, `x[k]` and the known mean
+///
+/// The control-variate estimator of a mean: subtracting a correlated quantity of known mean.
+///
+/// To estimate `E[Y]` from samples `y_k`, given with each a sample `x_k` of a quantity whose mean
+/// `E[X]` is known, the estimator `mean_k (y_k - c (x_k - E[X]))` is unbiased for any fixed `c`, and its
+/// variance `Var(Y) - 2 c Cov(X, Y) + c^2 Var(X)` is smallest at `c* = Cov(X, Y) / Var(X)`, where it
+/// is `(1 - rho^2) Var(Y)`, `rho` the correlation of `X` and `Y` (Glasserman, *Monte Carlo Methods in
+/// Financial Engineering*, 2003, section 4.1). Here `c` is estimated by least squares from the same
+/// samples, which adds a bias of order `1/n`.
+///
+/// In reinforcement learning `Y` is a noisy return and `X` a learned value estimate whose mean is known
+/// (for example the value of the start state, averaged over the start distribution): the part of the
+/// outcome the value estimate predicts is removed from the noise.
 /// `x_mean` of `X`.
 ///
 /// # Errors

@@ -1,38 +1,4 @@
-//! SMDP Sarsa(lambda) with linear function approximation over sparse features, one weight vector per
-//! option.
-//!
-//! The value of option `a` in a state with features `phi` (an [`Activation`]: binary tiles of weight
-//! `1 / tilings`, fuzzy firing strengths, or one crisp index) is `Q(phi, a) = sum_i w[a][i] phi_i`.
-//! An option started in `phi`, held for `tau` primitive steps with rewards `r_0 .. r_(tau-1)`
-//! ([`HoldReturn`]: `R = sum_j gamma^j r_j`), and followed by option `a'` in `phi'`, gives the SMDP
-//! Sarsa TD error (Sutton, Precup and Singh, "Between MDPs and semi-MDPs", Artificial Intelligence
-//! 1999; the learner of Keepaway, Stone, Sutton and Kuhlmann, Adaptive Behavior 2005)
-//!
-//! `delta = R + gamma^tau Q(phi', a') - Q(phi, a)`,
-//!
-//! and every weight moves by `alpha_n delta e`, `e` the eligibility traces (Sutton and Barto,
-//! *Reinforcement Learning: An Introduction*, 2nd ed. 2018, section 12.7). Traces of option `a` grow
-//! by `phi` when `a` is taken in `phi` (accumulating) or are raised to `phi` with the other options'
-//! traces of those features cleared (replacing, Singh and Sutton 1996), and decay by
-//! `gamma^tau lambda` per decision, so a decision `m` steps and `n` decisions back is credited with
-//! `gamma^m lambda^n`.
-//!
-//! The step size is normalised: `alpha_n = alpha / ||phi||^2`, so that one update moves `Q(phi, a)`
-//! by the fraction `alpha` of the TD error whatever the features (Sutton and Barto section 9.6,
-//! eq. 9.19: `alpha = (tau E[x^T x])^-1`). With tile coding this is the textbook `alpha / tilings`
-//! per tile.
-//!
-//! How an episode ends matters ([`OptionEnd`]):
-//! - **Terminal**: the task ended (goal, loss); nothing follows, the target is `R`.
-//! - **Truncated**: a time limit stopped the episode in a state that has a future. The target
-//!   bootstraps from that state as a continuing transition would (`R + gamma^tau Q(phi', a')`),
-//!   then the traces are cleared. Treating the cap as terminal would teach that running out of time
-//!   is worth 0 (Pardo, Tavakoli, Levdik and Kormushev, "Time limits in reinforcement learning",
-//!   ICML 2018; Sutton and Barto section 3.4 on episodes cut off for practical reasons).
-//!
-//! Weights start at a caller-chosen value per option ([`LinearSarsaConfig::initial_values`]): with
-//! features summing to 1 every state then starts with `Q(phi, a) = initial_values[a]`, so a learner can
-//! start from a known-good option (a bonus on it) instead of from indifference.
+//! SMDP Sarsa(lambda) with linear features over options: [`LinearSarsa`] (design in its docs).
 
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -156,7 +122,41 @@ pub enum OptionEnd<'a> {
     },
 }
 
-/// SMDP Sarsa(lambda) over sparse linear features. See the [module documentation](self).
+/// SMDP Sarsa(lambda) with linear function approximation over sparse features, one weight vector per
+/// option.
+///
+/// The value of option `a` in a state with features `phi` (an [`Activation`]: binary tiles of weight
+/// `1 / tilings`, fuzzy firing strengths, or one crisp index) is `Q(phi, a) = sum_i w[a][i] phi_i`.
+/// An option started in `phi`, held for `tau` primitive steps with rewards `r_0 .. r_(tau-1)`
+/// ([`HoldReturn`]: `R = sum_j gamma^j r_j`), and followed by option `a'` in `phi'`, gives the SMDP
+/// Sarsa TD error (Sutton, Precup and Singh, "Between MDPs and semi-MDPs", Artificial Intelligence
+/// 1999; the learner of Keepaway, Stone, Sutton and Kuhlmann, Adaptive Behavior 2005)
+///
+/// `delta = R + gamma^tau Q(phi', a') - Q(phi, a)`,
+///
+/// and every weight moves by `alpha_n delta e`, `e` the eligibility traces (Sutton and Barto,
+/// *Reinforcement Learning: An Introduction*, 2nd ed. 2018, section 12.7). Traces of option `a` grow
+/// by `phi` when `a` is taken in `phi` (accumulating) or are raised to `phi` with the other options'
+/// traces of those features cleared (replacing, Singh and Sutton 1996), and decay by
+/// `gamma^tau lambda` per decision, so a decision `m` steps and `n` decisions back is credited with
+/// `gamma^m lambda^n`.
+///
+/// The step size is normalised: `alpha_n = alpha / ||phi||^2`, so that one update moves `Q(phi, a)`
+/// by the fraction `alpha` of the TD error whatever the features (Sutton and Barto section 9.6,
+/// eq. 9.19: `alpha = (tau E[x^T x])^-1`). With tile coding this is the textbook `alpha / tilings`
+/// per tile.
+///
+/// How an episode ends matters ([`OptionEnd`]):
+/// - **Terminal**: the task ended (goal, loss); nothing follows, the target is `R`.
+/// - **Truncated**: a time limit stopped the episode in a state that has a future. The target
+///   bootstraps from that state as a continuing transition would (`R + gamma^tau Q(phi', a')`),
+///   then the traces are cleared. Treating the cap as terminal would teach that running out of time
+///   is worth 0 (Pardo, Tavakoli, Levdik and Kormushev, "Time limits in reinforcement learning",
+///   ICML 2018; Sutton and Barto section 3.4 on episodes cut off for practical reasons).
+///
+/// Weights start at a caller-chosen value per option ([`LinearSarsaConfig::initial_values`]): with
+/// features summing to 1 every state then starts with `Q(phi, a) = initial_values[a]`, so a learner can
+/// start from a known-good option (a bonus on it) instead of from indifference.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "LinearSarsaData", into = "LinearSarsaData")]
 pub struct LinearSarsa {

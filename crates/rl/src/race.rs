@@ -1,20 +1,4 @@
-//! Racing: dropping candidates whose paired scores show, with high confidence, that they are worse
-//! than the leader, as scores arrive in batches on scenarios shared by every candidate still running.
-//!
-//! Maron and Moore ("Hoeffding races", NIPS 1993) evaluate all candidates on the same stream of test
-//! points and drop a candidate as soon as a confidence bound shows that it is not the best; Heidrich-
-//! Meisner and Igel ("Hoeffding and Bernstein races for selecting policies in evolutionary direct
-//! policy search", ICML 2009) use such races to spend evaluations where candidates are close. Here the
-//! bound is on the *paired* difference `d_k = s_i,k - s_L,k` between candidate `i` and the leader `L`
-//! on scenario `k`: with common random numbers its spread is much smaller than a single score's, and
-//! the empirical Bernstein bound ([`RaceBound::Bernstein`], Maurer and Pontil, "Empirical Bernstein
-//! bounds and sample variance penalization", COLT 2009, theorem 4) profits from that, where
-//! Hoeffding's ([`RaceBound::Hoeffding`]) sees only the range.
-//!
-//! Candidate `i` is dropped after batch `b` when the upper confidence bound of its mean paired
-//! difference to the leader is below 0. Each test is run at level `delta / (K (K - 1) b (b + 1))` for
-//! `K` candidates, a union bound over the ordered pairs and, since `sum_b 1 / (b (b + 1)) = 1`, over
-//! the batches: the probability that the truly best candidate is ever dropped is at most `delta`.
+//! Racing candidates on shared scenarios: [`Race`] (design in its docs).
 
 use serde::{Deserialize, Serialize};
 
@@ -31,6 +15,24 @@ pub enum RaceBound {
 }
 
 /// A race among candidates scored on shared scenarios, in batches.
+///
+/// Racing: dropping candidates whose paired scores show, with high confidence, that they are worse
+/// than the leader, as scores arrive in batches on scenarios shared by every candidate still running.
+///
+/// Maron and Moore ("Hoeffding races", NIPS 1993) evaluate all candidates on the same stream of test
+/// points and drop a candidate as soon as a confidence bound shows that it is not the best; Heidrich-
+/// Meisner and Igel ("Hoeffding and Bernstein races for selecting policies in evolutionary direct
+/// policy search", ICML 2009) use such races to spend evaluations where candidates are close. Here the
+/// bound is on the *paired* difference `d_k = s_i,k - s_L,k` between candidate `i` and the leader `L`
+/// on scenario `k`: with common random numbers its spread is much smaller than a single score's, and
+/// the empirical Bernstein bound ([`RaceBound::Bernstein`], Maurer and Pontil, "Empirical Bernstein
+/// bounds and sample variance penalization", COLT 2009, theorem 4) profits from that, where
+/// Hoeffding's ([`RaceBound::Hoeffding`]) sees only the range.
+///
+/// Candidate `i` is dropped after batch `b` when the upper confidence bound of its mean paired
+/// difference to the leader is below 0. Each test is run at level `delta / (K (K - 1) b (b + 1))` for
+/// `K` candidates, a union bound over the ordered pairs and, since `sum_b 1 / (b (b + 1)) = 1`, over
+/// the batches: the probability that the truly best candidate is ever dropped is at most `delta`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Race {
     scores: Vec<Vec<f64>>,

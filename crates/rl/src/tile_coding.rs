@@ -1,17 +1,4 @@
-//! Tile coding of a few continuous features (Sutton and Barto, *Reinforcement Learning: An
-//! Introduction*, 2nd ed. 2018, section 9.5.4).
-//!
-//! Each feature `d` has a range `[lo_d, hi_d]` cut into `intervals_d` tiles of width
-//! `w_d = (hi_d - lo_d) / intervals_d`. There are `tilings` such grids, each shifted by a fraction
-//! of a tile: tiling `t` is displaced in dimension `d` by `((2 d + 1) t mod tilings) / tilings` tile
-//! widths. These asymmetric displacements `1, 3, 5, ...` are the ones Miller and Glanz (1996) and
-//! Sutton and Barto (section 9.5.4) recommend: uniform displacements put all tilings' boundaries on
-//! the diagonal and generalise along it. A shifted grid needs one tile more per dimension to cover
-//! the range, so each tiling has `prod_d (intervals_d + 1)` tiles, and tiling `t` owns the feature
-//! indices `[t * that, (t + 1) * that)`.
-//!
-//! A point activates exactly one tile per tiling. Values outside a range count as the range's edge
-//! (clamped), so a state beyond the expected range generalises from the nearest one.
+//! Tile coding of a few continuous features: [`TileCoder`] (design in its docs).
 
 use serde::{Deserialize, Serialize};
 
@@ -34,6 +21,21 @@ pub struct TileDimension {
 }
 
 /// A tile coder: maps a point of a few continuous features to `tilings` active feature indices.
+///
+/// Tile coding of a few continuous features (Sutton and Barto, *Reinforcement Learning: An
+/// Introduction*, 2nd ed. 2018, section 9.5.4).
+///
+/// Each feature `d` has a range `[lo_d, hi_d]` cut into `intervals_d` tiles of width
+/// `w_d = (hi_d - lo_d) / intervals_d`. There are `tilings` such grids, each shifted by a fraction
+/// of a tile: tiling `t` is displaced in dimension `d` by `((2 d + 1) t mod tilings) / tilings` tile
+/// widths. These asymmetric displacements `1, 3, 5, ...` are the ones Miller and Glanz (1996) and
+/// Sutton and Barto (section 9.5.4) recommend: uniform displacements put all tilings' boundaries on
+/// the diagonal and generalise along it. A shifted grid needs one tile more per dimension to cover
+/// the range, so each tiling has `prod_d (intervals_d + 1)` tiles, and tiling `t` owns the feature
+/// indices `[t * that, (t + 1) * that)`.
+///
+/// A point activates exactly one tile per tiling. Values outside a range count as the range's edge
+/// (clamped), so a state beyond the expected range generalises from the nearest one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "TileCoderData", into = "TileCoderData")]
 pub struct TileCoder {
