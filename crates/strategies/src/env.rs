@@ -24,9 +24,9 @@ use crate::error::StrategyError;
 use crate::frame::{DiskFrame, Vec2};
 use crate::game::check_observation;
 use crate::game::{ATTACKER, BLOCKER, BlockerBrain, DEFENDER, GameConfig, TrialState};
+use crate::gate::gate_centre;
 use crate::player::TrialEnd;
 use crate::reward::RewardTracker;
-use crate::training::gate_centre;
 
 /// Number of primitive actions a learning attacker or defender chooses from (paper section V,
 /// actions 0-3): see [`Control::Primitive`].

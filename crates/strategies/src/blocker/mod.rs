@@ -11,10 +11,9 @@
 //! - [`variants`]: a parametric family of hand-written blockers around the interceptor (`cargo xtask
 //!   probe`).
 //! - [`support`]: the support mode (push the disk while the defender is far from it).
-//! - [`selection`]: the end of training: the learned rules and FORWARD, with the support distances and
-//!   the blocking point's shifts, played on shared training scenarios, adopted only with evidence
-//!   against the interceptor.
 //! - [`brains`]: the learning blocker, the controller blocker and the baselines (none, random, hand-coded).
+//!
+//! How the blocker is trained and how the end of training selects its policy is `polo-lab`'s.
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
 
@@ -24,7 +23,6 @@ pub mod controller;
 pub mod heading;
 pub mod learning;
 pub mod policy;
-pub mod selection;
 pub mod shipped;
 pub mod state;
 pub mod support;
@@ -46,10 +44,7 @@ pub use controller::{BlockerController, heading_change_variable};
 pub use heading::{ActionReference, BLOCKER_ACTIONS, HeadingAction, HeadingActionConfig};
 pub use learning::{Credit, LearningBlocker, LearningSetup, TrialRewards, Variant};
 pub use policy::{POLICY_FILE_KIND, Policy, RuleBuilding};
-pub use selection::{Candidate, Confirmation, PolicySearch, PolicySelection, select_policy};
-pub use shipped::{
-    SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy, shipped_train_config,
-};
+pub use shipped::{SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy};
 pub use state::{
     BlockerFrame, JOINT_STATES, ORIENTATION_STATES, POSITION_STATES, ROBOT_STATES, StateConfig,
     StateEncoder,

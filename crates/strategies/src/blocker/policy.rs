@@ -97,7 +97,7 @@ fn decode_any_version(bytes: &[u8]) -> Result<Policy, StrategyError> {
 
 /// Largest lateral shift (m) of the blocking point a policy may hold: more than two body lengths
 /// from the defender's path is no longer blocking it.
-pub(crate) const MAX_BLOCK_LATERAL: f64 = 1.0;
+pub const MAX_BLOCK_LATERAL: f64 = 1.0;
 
 /// How far (m) a policy's gate may lie from the game's before the policy is refused.
 const GATE_TOLERANCE: f64 = 1e-9;
@@ -260,7 +260,7 @@ impl Policy {
     /// a policy learned with another tank length or a mirrored gate would steer against the wrong goal.
     pub fn validate_for(&self, game: &GameConfig) -> Result<(), StrategyError> {
         self.validate()?;
-        let gate = crate::training::gate_centre(game);
+        let gate = crate::gate::gate_centre(game);
         if !(self.gate - gate)
             .abs()
             .cmple(Vec2::splat(GATE_TOLERANCE))
@@ -410,48 +410,5 @@ impl Policy {
         let policy = Self::load(path)?;
         policy.validate_for(game).map_err(|e| e.in_file(path))?;
         Ok(policy)
-    }
-}
-
-/// Results of policies already played on one list of seeds, found by policy equality. A trial is a
-/// pure function of the policy, the game and the seed, so a stored result is the one playing the
-/// policy again would give: the policy selection and the multi-seed study play each distinct policy
-/// once.
-#[derive(Clone, Debug)]
-pub(crate) struct PlayedPolicies<T> {
-    seeds: Vec<u64>,
-    played: Vec<(Policy, T)>,
-}
-
-impl<T> Default for PlayedPolicies<T> {
-    fn default() -> Self {
-        Self {
-            seeds: Vec::new(),
-            played: Vec::new(),
-        }
-    }
-}
-
-impl<T> PlayedPolicies<T> {
-    /// Keeps the stored results only if they were played on `seeds`; otherwise starts over for them.
-    pub(crate) fn keep_for(&mut self, seeds: impl IntoIterator<Item = u64>) {
-        let seeds: Vec<u64> = seeds.into_iter().collect();
-        if seeds != self.seeds {
-            self.seeds = seeds;
-            self.played.clear();
-        }
-    }
-
-    /// The stored result of `policy`.
-    pub(crate) fn get(&self, policy: &Policy) -> Option<&T> {
-        self.played
-            .iter()
-            .find(|(p, _)| p == policy)
-            .map(|(_, result)| result)
-    }
-
-    /// Stores the result of `policy` on the current seeds.
-    pub(crate) fn insert(&mut self, policy: Policy, result: T) {
-        self.played.push((policy, result));
     }
 }

@@ -4,7 +4,7 @@
 //! sees (its own state, the shared flags it reads between items) and the order of the results do not
 //! depend on the thread count; results come back in item order.
 
-use crate::error::StrategyError;
+use crate::error::LabError;
 
 /// One worker's items (index and item, in order) until the worker, or the caller, takes them.
 type LaneCell<T> = std::sync::Mutex<Option<Vec<(usize, T)>>>;
@@ -14,14 +14,14 @@ type LaneCell<T> = std::sync::Mutex<Option<Vec<(usize, T)>>>;
 /// run on the calling thread, with the same results.
 ///
 /// # Errors
-/// [`StrategyError::WorkerPanicked`] naming `task` if a worker panicked (the other workers finish their
+/// [`LabError::WorkerPanicked`] naming `task` if a worker panicked (the other workers finish their
 /// items first).
 pub(crate) fn map_in_order<T, R, F>(
     items: Vec<T>,
     threads: usize,
     task: &'static str,
     job: F,
-) -> Result<Vec<R>, StrategyError>
+) -> Result<Vec<R>, LabError>
 where
     T: Send,
     R: Send,
@@ -82,11 +82,11 @@ where
         }
     });
     if panicked {
-        return Err(StrategyError::WorkerPanicked { task });
+        return Err(LabError::WorkerPanicked { task });
     }
     slots
         .into_iter()
-        .map(|slot| slot.ok_or(StrategyError::Internal("a worker lost a result")))
+        .map(|slot| slot.ok_or(LabError::Internal("a worker lost a result")))
         .collect()
 }
 
@@ -130,7 +130,7 @@ mod tests {
         .unwrap_err();
         assert!(matches!(
             err,
-            StrategyError::WorkerPanicked { task: "evaluation" }
+            LabError::WorkerPanicked { task: "evaluation" }
         ));
     }
 }

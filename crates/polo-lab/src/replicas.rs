@@ -5,10 +5,10 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::blocker::Policy;
-use crate::error::StrategyError;
+use crate::error::LabError;
 use crate::parallel::map_in_order;
 use crate::training::{TrainConfig, Trainer, TrialSummary};
+use strategies::blocker::Policy;
 
 /// How [`run_replicas`] runs.
 #[derive(Clone, Copy, Debug)]
@@ -25,7 +25,7 @@ pub struct ReplicaOptions<'a> {
 /// order across replicas).
 pub type OnTrial<'a> = &'a (dyn Fn(usize, &TrialSummary) + Sync);
 /// Called with a replica after every `checkpoint_every`-th of its trials (unless it just finished).
-pub type OnCheckpoint<'a> = &'a (dyn Fn(&Trainer) -> Result<(), StrategyError> + Sync);
+pub type OnCheckpoint<'a> = &'a (dyn Fn(&Trainer) -> Result<(), LabError> + Sync);
 
 /// Plays every replica to its end, or until `options.stop` is set or a replica fails (the others then
 /// stop after their trial in progress). Returns the error of the first failing replica in replica
@@ -35,9 +35,9 @@ pub fn run_replicas(
     options: &ReplicaOptions<'_>,
     on_trial: OnTrial<'_>,
     on_checkpoint: OnCheckpoint<'_>,
-) -> Result<(), StrategyError> {
+) -> Result<(), LabError> {
     if options.threads == 0 {
-        return Err(StrategyError::ZeroCount { name: "threads" });
+        return Err(LabError::ZeroCount { name: "threads" });
     }
     // Threads the replicas leave idle go to each replica's policy selection.
     let spare = (options.threads / trainers.len().max(1)).max(1);
@@ -68,7 +68,7 @@ fn run_one(
     failed: &AtomicBool,
     on_trial: OnTrial<'_>,
     on_checkpoint: OnCheckpoint<'_>,
-) -> Result<(), StrategyError> {
+) -> Result<(), LabError> {
     let stopped = || options.stop.load(Ordering::SeqCst) || failed.load(Ordering::SeqCst);
     while !trainer.finished() && !stopped() {
         let summary = trainer.run_trial()?;
@@ -95,7 +95,7 @@ pub fn train_replicas(
     seeds: &[u64],
     threads: usize,
     on_trial: OnTrial<'_>,
-) -> Result<Vec<(Policy, Vec<TrialSummary>)>, StrategyError> {
+) -> Result<Vec<(Policy, Vec<TrialSummary>)>, LabError> {
     crate::run_folder::check_seeds(seeds)?;
     let mut trainers = seeds
         .iter()
@@ -122,10 +122,10 @@ pub fn train_replicas(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::game::GameConfig;
     use crate::training::Variant;
     use std::sync::Mutex;
     use std::sync::atomic::AtomicUsize;
+    use strategies::game::GameConfig;
 
     fn short_config() -> TrainConfig {
         let game = GameConfig {
@@ -215,7 +215,7 @@ mod tests {
             checkpoint_every: 1,
         };
         let err = run_replicas(&mut ts, &options, &|_, _| {}, &|_| {
-            Err(StrategyError::io(
+            Err(LabError::io(
                 std::path::Path::new("ckpt"),
                 std::io::Error::other("disk full"),
             ))

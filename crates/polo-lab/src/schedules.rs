@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use rl::{Clock, Exploration, Schedule};
 
-use crate::error::StrategyError;
+use crate::error::LabError;
 use crate::training::LearnerSettings;
 
 /// Largest magnitude of the FORWARD prior (reward units): a trial's total reward is of order 10, so
@@ -47,30 +47,27 @@ pub struct ScheduleRange {
 }
 
 impl FromStr for ScheduleRange {
-    type Err = StrategyError;
+    type Err = LabError;
 
     /// Parses `START:END`, each a finite positive number.
     fn from_str(text: &str) -> Result<Self, Self::Err> {
         let (a, b) = text
             .split_once(':')
-            .ok_or_else(|| StrategyError::UnknownChoice {
+            .ok_or_else(|| LabError::UnknownChoice {
                 what: "schedule range",
                 given: text.to_owned(),
                 expected: "START:END",
             })?;
         let parse = |s: &str, name: &'static str| {
-            let v: f64 = s
-                .trim()
-                .parse()
-                .map_err(|source| StrategyError::NotANumber {
-                    name,
-                    text: s.to_owned(),
-                    source,
-                })?;
+            let v: f64 = s.trim().parse().map_err(|source| LabError::NotANumber {
+                name,
+                text: s.to_owned(),
+                source,
+            })?;
             if v.is_finite() && v > 0.0 {
                 Ok(v)
             } else {
-                Err(StrategyError::parameter(name, v, "finite and > 0"))
+                Err(LabError::parameter(name, v, "finite and > 0"))
             }
         };
         Ok(Self {
@@ -84,10 +81,10 @@ impl ScheduleRange {
     /// Checks that START and END are finite and positive (what parsing guarantees; a range built in
     /// code may hold anything). `name` names the schedule in the error (`alpha`, `gamma`,
     /// `temperature`).
-    pub fn validate(&self, name: &'static str) -> Result<(), StrategyError> {
+    pub fn validate(&self, name: &'static str) -> Result<(), LabError> {
         for v in [self.start, self.end] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(StrategyError::parameter(name, v, "finite and > 0"));
+                return Err(LabError::parameter(name, v, "finite and > 0"));
             }
         }
         Ok(())
@@ -108,9 +105,9 @@ fn decay(range: ScheduleRange, span: f64) -> Schedule {
 }
 
 /// Refuses a decaying schedule whose END lies above its START (it would silently stay at START).
-fn check_decays(name: &'static str, range: ScheduleRange) -> Result<(), StrategyError> {
+fn check_decays(name: &'static str, range: ScheduleRange) -> Result<(), LabError> {
     if range.end > range.start {
-        return Err(StrategyError::RisingDecay {
+        return Err(LabError::RisingDecay {
             name,
             start: range.start,
             end: range.end,
@@ -124,11 +121,11 @@ fn check_decays(name: &'static str, range: ScheduleRange) -> Result<(), Strategy
 /// # Errors
 /// A bound that is not finite and positive ([`ScheduleRange::validate`]), above 1, or an END above
 /// START.
-pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, LabError> {
     range.validate("alpha")?;
     for v in [range.start, range.end] {
         if v > 1.0 {
-            return Err(StrategyError::parameter("alpha", v, "at most 1"));
+            return Err(LabError::parameter("alpha", v, "at most 1"));
         }
     }
     check_decays("alpha", range)?;
@@ -140,11 +137,11 @@ pub fn alpha_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, Stra
 ///
 /// # Errors
 /// A bound that is not finite and positive ([`ScheduleRange::validate`]) or above 1.
-pub fn gamma_ramp(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+pub fn gamma_ramp(range: ScheduleRange, trials: usize) -> Result<Schedule, LabError> {
     range.validate("gamma")?;
     for v in [range.start, range.end] {
         if v > 1.0 {
-            return Err(StrategyError::parameter("gamma", v, "at most 1"));
+            return Err(LabError::parameter("gamma", v, "at most 1"));
         }
     }
     Ok(Schedule::LinearRamp {
@@ -160,7 +157,7 @@ pub fn gamma_ramp(range: ScheduleRange, trials: usize) -> Result<Schedule, Strat
 ///
 /// # Errors
 /// A bound that is not finite and positive ([`ScheduleRange::validate`]), or an END above START.
-pub fn temperature_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, StrategyError> {
+pub fn temperature_decay(range: ScheduleRange, trials: usize) -> Result<Schedule, LabError> {
     range.validate("temperature")?;
     check_decays("temperature", range)?;
     Ok(decay(range, TEMPERATURE_SPAN * trials.max(1) as f64))
@@ -181,10 +178,7 @@ pub struct LearnerOverrides {
 
 impl LearnerSettings {
     /// [`LearnerSettings::for_trials`] with `overrides` applied, each checked.
-    pub fn with_overrides(
-        trials: usize,
-        overrides: &LearnerOverrides,
-    ) -> Result<Self, StrategyError> {
+    pub fn with_overrides(trials: usize, overrides: &LearnerOverrides) -> Result<Self, LabError> {
         let mut settings = Self::for_trials(trials);
         settings.apply_overrides(trials, overrides)?;
         Ok(settings)
@@ -196,7 +190,7 @@ impl LearnerSettings {
         &mut self,
         trials: usize,
         overrides: &LearnerOverrides,
-    ) -> Result<(), StrategyError> {
+    ) -> Result<(), LabError> {
         let settings = self;
         if let Some(range) = overrides.alpha {
             settings.alpha = alpha_decay(range, trials)?;
@@ -215,9 +209,9 @@ impl LearnerSettings {
 
     /// Checks the values the learner does not check itself: the FORWARD prior and initial Q, the
     /// n-step count and the rule thresholds.
-    pub fn validate(&self) -> Result<(), StrategyError> {
+    pub fn validate(&self) -> Result<(), LabError> {
         if self.n_step == 0 {
-            return Err(StrategyError::ZeroCount { name: "n_step" });
+            return Err(LabError::ZeroCount { name: "n_step" });
         }
         self.rules.validate()?;
         for (name, value) in [
@@ -225,7 +219,7 @@ impl LearnerSettings {
             ("initial_q", self.initial_q),
         ] {
             if !value.is_finite() || value.abs() > MAX_FORWARD_PRIOR {
-                return Err(StrategyError::TooLarge {
+                return Err(LabError::TooLarge {
                     name,
                     value,
                     max: MAX_FORWARD_PRIOR,
@@ -261,7 +255,7 @@ pub(crate) fn default_gamma(trials: usize) -> Schedule {
 mod tests {
     use super::*;
 
-    fn range(text: &str) -> Result<ScheduleRange, StrategyError> {
+    fn range(text: &str) -> Result<ScheduleRange, LabError> {
         text.parse()
     }
 
@@ -284,12 +278,12 @@ mod tests {
         let up = range("0.5:2").unwrap();
         assert!(matches!(
             alpha_decay(up, 100),
-            Err(StrategyError::InvalidParameter { name: "alpha", .. })
+            Err(LabError::InvalidParameter { name: "alpha", .. })
         ));
         let hot = range("0.005:50").unwrap();
         assert!(matches!(
             temperature_decay(hot, 100),
-            Err(StrategyError::RisingDecay {
+            Err(LabError::RisingDecay {
                 name: "temperature",
                 ..
             })
@@ -317,7 +311,7 @@ mod tests {
                 temperature_decay(r, 100),
             ] {
                 assert!(
-                    matches!(result, Err(StrategyError::InvalidParameter { .. })),
+                    matches!(result, Err(LabError::InvalidParameter { .. })),
                     "{start}:{end} {result:?}"
                 );
             }
@@ -327,7 +321,7 @@ mod tests {
             };
             assert!(matches!(
                 LearnerSettings::with_overrides(100, &overrides),
-                Err(StrategyError::InvalidParameter {
+                Err(LabError::InvalidParameter {
                     name: "temperature",
                     ..
                 })
@@ -353,7 +347,7 @@ mod tests {
         };
         assert!(matches!(
             LearnerSettings::with_overrides(10, &huge),
-            Err(StrategyError::TooLarge {
+            Err(LabError::TooLarge {
                 name: "forward_prior",
                 ..
             })

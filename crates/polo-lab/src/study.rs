@@ -10,13 +10,13 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::policy::PlayedPolicies;
-use crate::blocker::{BlockerKind, InterceptorVariant, Policy, SHUFFLE_SEED, VariantBlocker};
-use crate::error::StrategyError;
+use crate::error::LabError;
 use crate::evaluation::{EvalRow, PairedComparison, TrialResult, play, play_brains};
-use crate::game::GameConfig;
+use crate::played::PlayedPolicies;
 use crate::training::TrialSummary;
 use crate::trend::TrendLine;
+use strategies::blocker::{BlockerKind, InterceptorVariant, Policy, SHUFFLE_SEED, VariantBlocker};
+use strategies::game::GameConfig;
 
 /// Standard errors a trend must clear to count as rising or falling.
 pub const TREND_SE: f64 = 2.0;
@@ -45,7 +45,7 @@ impl LearningCurve {
     }
 }
 
-fn trend(values: impl Iterator<Item = f64>) -> Result<TrendLine, StrategyError> {
+fn trend(values: impl Iterator<Item = f64>) -> Result<TrendLine, LabError> {
     let points: Vec<(f64, f64)> = values.enumerate().map(|(i, y)| (i as f64, y)).collect();
     TrendLine::fit(&points)
 }
@@ -110,7 +110,7 @@ impl StudyBaseline {
     ///
     /// # Errors
     /// As [`play`].
-    pub fn new(game: GameConfig, seeds: Range<u64>, threads: usize) -> Result<Self, StrategyError> {
+    pub fn new(game: GameConfig, seeds: Range<u64>, threads: usize) -> Result<Self, LabError> {
         let handcoded = play(&game, BlockerKind::HandCoded, None, seeds.clone(), threads)?;
         Ok(Self {
             game,
@@ -123,7 +123,7 @@ impl StudyBaseline {
     }
 
     /// The trials of `policy`'s controller on the seeds, played once per distinct policy.
-    fn play_policy(&mut self, policy: Policy) -> Result<Vec<TrialResult>, StrategyError> {
+    fn play_policy(&mut self, policy: Policy) -> Result<Vec<TrialResult>, LabError> {
         self.played.keep_for(self.seeds.clone());
         if let Some(trials) = self.played.get(&policy) {
             return Ok(trials.clone());
@@ -148,7 +148,7 @@ impl StudyBaseline {
         seed: u64,
         policy: &Policy,
         curve: &LearningCurve,
-    ) -> Result<ReplicaStudy, StrategyError> {
+    ) -> Result<ReplicaStudy, LabError> {
         let policy_index = match self.learned_policies.iter().position(|p| p == policy) {
             Some(i) => i,
             None => {
@@ -225,9 +225,9 @@ impl StudySummary {
     ///
     /// # Errors
     /// No replica.
-    pub fn new(baseline: &StudyBaseline, replicas: &[ReplicaStudy]) -> Result<Self, StrategyError> {
+    pub fn new(baseline: &StudyBaseline, replicas: &[ReplicaStudy]) -> Result<Self, LabError> {
         if replicas.is_empty() {
-            return Err(StrategyError::Empty {
+            return Err(LabError::Empty {
                 what: "the study's replica list",
             });
         }
@@ -280,9 +280,9 @@ pub fn probe(
     seeds: Range<u64>,
     threads: usize,
     progress: &dyn Fn(&str),
-) -> Result<Vec<ProbeRow>, StrategyError> {
+) -> Result<Vec<ProbeRow>, LabError> {
     let Some((reference_name, _)) = family.first() else {
-        return Err(StrategyError::Empty {
+        return Err(LabError::Empty {
             what: "the probe's blocker family",
         });
     };

@@ -13,19 +13,20 @@ use rl::checked::{self, FileKind};
 use rl::{Algorithm, Exploration, Learner, LearnerConfig, Schedule, Traces};
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::selection::{SelectionCache, select_policy_cached};
-use crate::blocker::{
-    BLOCKER_ACTIONS, Candidate, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker,
-    LearningSetup, Policy, PolicySearch, PolicySelection, RuleBuilding, StateConfig, StateEncoder,
-    SupportMode,
-};
-use crate::error::StrategyError;
+use crate::error::LabError;
 use crate::evaluation::HELD_OUT_SEED_BASE;
-use crate::frame::Vec2;
-use crate::game::{GameConfig, Outcome, run_trial};
+use crate::selection::{Candidate, PolicySearch, PolicySelection};
+use crate::selection::{SelectionCache, select_policy_cached};
+use strategies::blocker::{
+    BLOCKER_ACTIONS, Credit, HeadingActionConfig, JOINT_STATES, LearningBlocker, LearningSetup,
+    Policy, RuleBuilding, StateConfig, StateEncoder, SupportMode,
+};
+use strategies::frame::Vec2;
+use strategies::game::{GameConfig, Outcome, run_trial};
+use strategies::gate_centre;
 
-pub use crate::blocker::Variant;
 pub use crate::replicas::train_replicas;
+pub use strategies::blocker::Variant;
 
 /// The kind of a trainer checkpoint file: the run id, the configuration as one value, the learner,
 /// the schedules' clocks, the history and the midway selection. Version 7 (the second look's rounds,
@@ -39,7 +40,7 @@ pub const CHECKPOINT_FILE_KIND: FileKind = FileKind {
 
 /// Most trials one training run plays: a hundred million, years of play on two cores and gigabytes
 /// of history, far beyond the 2000 of the paper. Beyond it [`TrainConfig::validate`] fails with
-/// [`StrategyError::TooManyTrials`], so a mistyped count (a `-1` become `usize::MAX`) fails at once
+/// [`LabError::TooManyTrials`], so a mistyped count (a `-1` become `usize::MAX`) fails at once
 /// instead of overflowing the trial numbering of the policy selection's scenarios.
 pub const MAX_TRAINING_TRIALS: usize = 100_000_000;
 
@@ -167,14 +168,14 @@ impl Preset {
 }
 
 impl std::str::FromStr for Preset {
-    type Err = StrategyError;
+    type Err = LabError;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.trim().to_ascii_lowercase().as_str() {
             "default" => Ok(Self::Default),
             "faithful" | "paper" => Ok(Self::Faithful),
             "blocking-point" => Ok(Self::BlockingPoint),
-            other => Err(StrategyError::UnknownChoice {
+            other => Err(LabError::UnknownChoice {
                 what: "preset",
                 given: other.to_owned(),
                 expected: "default, faithful or blocking-point",
@@ -238,8 +239,8 @@ impl TrainConfig {
                 };
             }
             Preset::Faithful => {
-                config.heading.reference = crate::blocker::ActionReference::OwnHeading;
-                config.game.reward = crate::reward::RewardConfig::paper();
+                config.heading.reference = strategies::blocker::ActionReference::OwnHeading;
+                config.game.reward = strategies::reward::RewardConfig::paper();
             }
             Preset::BlockingPoint => {}
         }
@@ -248,13 +249,13 @@ impl TrainConfig {
 
     /// Checks every part of the configuration: the game (with its reward), the trial count (1 to
     /// [`MAX_TRAINING_TRIALS`]), the schedules and prior, the state encoding and the heading actions.
-    pub fn validate(&self) -> Result<(), StrategyError> {
+    pub fn validate(&self) -> Result<(), LabError> {
         self.game.validate()?;
         if self.trials == 0 {
-            return Err(StrategyError::ZeroCount { name: "trials" });
+            return Err(LabError::ZeroCount { name: "trials" });
         }
         if self.trials > MAX_TRAINING_TRIALS {
-            return Err(StrategyError::TooManyTrials {
+            return Err(LabError::TooManyTrials {
                 what: "training run",
                 trials: self.trials as u64,
                 max: MAX_TRAINING_TRIALS as u64,
@@ -269,7 +270,7 @@ impl TrainConfig {
             if let Some(f) = search.midway
                 && search.midway_trial(self.trials).is_none()
             {
-                return Err(StrategyError::parameter(
+                return Err(LabError::parameter(
                     "search midway",
                     f,
                     "a fraction that falls on a trial strictly inside the run (more trials)",
@@ -328,11 +329,6 @@ impl TrainConfig {
     pub fn gate(&self) -> Vec2 {
         gate_centre(&self.game)
     }
-}
-
-/// Centre of the defender's gate in a game (m, world frame): the arena's gate mouth.
-pub fn gate_centre(game: &GameConfig) -> Vec2 {
-    polo_sim::Arena::new(&game.world).gate_mouth_center()
 }
 
 /// Game seed of trial `trial` of a run seeded `run_seed`: a SplitMix64 mix of both, reduced below
@@ -415,13 +411,13 @@ pub struct Checkpoint {
 
 impl Trainer {
     /// A fresh run; errors on an invalid configuration.
-    pub fn new(config: TrainConfig) -> Result<Self, StrategyError> {
+    pub fn new(config: TrainConfig) -> Result<Self, LabError> {
         config.validate()?;
         let encoder = StateEncoder::new(config.state.clone())?;
         let mut learner = Learner::new(config.learner_config())?;
         let prior = config.learner.forward_prior;
         if prior != 0.0 {
-            let forward = crate::blocker::HeadingAction::Forward.index();
+            let forward = strategies::blocker::HeadingAction::Forward.index();
             let value = config.learner.initial_q + prior;
             for state in 0..JOINT_STATES {
                 learner.q_table_mut().set(state, forward, value)?;
@@ -465,7 +461,7 @@ impl Trainer {
     }
 
     /// Runs the configured policy selection on the rules learned so far.
-    fn run_selection(&mut self) -> Result<Option<PolicySelection>, StrategyError> {
+    fn run_selection(&mut self) -> Result<Option<PolicySelection>, LabError> {
         let Some(search) = &self.config.search else {
             return Ok(None);
         };
@@ -484,7 +480,7 @@ impl Trainer {
     }
 
     /// The end-of-training selection.
-    fn select(&mut self) -> Result<(), StrategyError> {
+    fn select(&mut self) -> Result<(), LabError> {
         self.selection = self.run_selection()?;
         Ok(())
     }
@@ -511,7 +507,7 @@ impl Trainer {
 
     /// Plays and learns from the next trial. Playing past the configured number of trials is allowed
     /// (the schedules stay at their final values).
-    pub fn run_trial(&mut self) -> Result<TrialSummary, StrategyError> {
+    pub fn run_trial(&mut self) -> Result<TrialSummary, LabError> {
         let trial = self.history.len();
         let seed = training_trial_seed(self.config.seed, trial);
         let setup = self.learning_setup()?;
@@ -538,7 +534,7 @@ impl Trainer {
 
     /// What the learning brain of this run needs: after the midway selection, its adopted support
     /// distance and lateral shift.
-    fn learning_setup(&self) -> Result<LearningSetup, StrategyError> {
+    fn learning_setup(&self) -> Result<LearningSetup, LabError> {
         let adopted = self
             .midway
             .as_ref()
@@ -565,10 +561,7 @@ impl Trainer {
     }
 
     /// Plays the remaining trials, calling `on_trial` after each.
-    pub fn run_to_end(
-        &mut self,
-        on_trial: &mut dyn FnMut(&TrialSummary),
-    ) -> Result<(), StrategyError> {
+    pub fn run_to_end(&mut self, on_trial: &mut dyn FnMut(&TrialSummary)) -> Result<(), LabError> {
         while !self.finished() {
             let summary = self.run_trial()?;
             on_trial(&summary);
@@ -579,7 +572,7 @@ impl Trainer {
     /// The learned policy: one rule per state visited at least once, built by the run's
     /// [`RuleBuilding`], then, when the run has a policy selection and is finished, the candidate
     /// the selection adopted (FORWARD everywhere, the interceptor, when it adopted none).
-    pub fn policy(&self) -> Result<Policy, StrategyError> {
+    pub fn policy(&self) -> Result<Policy, LabError> {
         let rules = self.rules()?;
         match &self.selection {
             Some(selection) => selection.adopted().apply(&rules, &self.config.game),
@@ -588,18 +581,18 @@ impl Trainer {
     }
 
     /// The learned rules without a support mode.
-    fn rules(&self) -> Result<Policy, StrategyError> {
-        Policy::from_table(
+    fn rules(&self) -> Result<Policy, LabError> {
+        Ok(Policy::from_table(
             self.learner.q_table(),
             self.config.learner.rules,
             self.config.state.clone(),
             self.config.heading.clone(),
             self.config.gate(),
-        )
+        )?)
     }
 
     /// Saves a checkpoint of the run `run_id` atomically (temp file + rename).
-    pub fn save_checkpoint(&self, path: &Path, run_id: &str) -> Result<(), StrategyError> {
+    pub fn save_checkpoint(&self, path: &Path, run_id: &str) -> Result<(), LabError> {
         let file = CheckpointFile {
             run_id: run_id.to_owned(),
             config: self.config.clone(),
@@ -612,16 +605,16 @@ impl Trainer {
 
     /// Loads a checkpoint written by [`Trainer::save_checkpoint`]; resuming from it gives bit-identical
     /// trials and policy to an uninterrupted run. Errors name the file.
-    pub fn load_checkpoint(path: &Path) -> Result<Checkpoint, StrategyError> {
+    pub fn load_checkpoint(path: &Path) -> Result<Checkpoint, LabError> {
         let file: CheckpointFile = checked::read(path, &CHECKPOINT_FILE_KIND)?;
         Self::from_file(file).map_err(|e| e.in_file(path))
     }
 
-    fn from_file(file: CheckpointFile) -> Result<Checkpoint, StrategyError> {
+    fn from_file(file: CheckpointFile) -> Result<Checkpoint, LabError> {
         let learner = rl::persist::from_bytes(&file.learner)?;
         let mut trainer = Self::new(file.config)?;
         if learner.config() != trainer.learner.config() {
-            return Err(StrategyError::Corrupt {
+            return Err(LabError::Corrupt {
                 what: "checkpoint",
                 reason: "its learner does not match its training configuration",
             });
@@ -629,7 +622,7 @@ impl Trainer {
         if file.history.len() > trainer.config.trials
             || file.history.iter().enumerate().any(|(i, s)| s.trial != i)
         {
-            return Err(StrategyError::Corrupt {
+            return Err(LabError::Corrupt {
                 what: "checkpoint",
                 reason: "its history is not the run's first trials in order",
             });
@@ -638,7 +631,7 @@ impl Trainer {
             .midway_trial()
             .is_some_and(|k| file.history.len() >= k);
         if midway_due != file.midway.is_some() {
-            return Err(StrategyError::Corrupt {
+            return Err(LabError::Corrupt {
                 what: "checkpoint",
                 reason: "its midway selection does not match its history",
             });
@@ -667,7 +660,7 @@ mod tests {
         let config = TrainConfig::new(GameConfig::default(), usize::MAX, 1, Variant::Paper);
         assert!(matches!(
             config.validate(),
-            Err(StrategyError::TooManyTrials {
+            Err(LabError::TooManyTrials {
                 what: "training run",
                 max,
                 ..
@@ -675,7 +668,7 @@ mod tests {
         ));
         assert!(matches!(
             Trainer::new(config.clone()),
-            Err(StrategyError::TooManyTrials { .. })
+            Err(LabError::TooManyTrials { .. })
         ));
         assert!(config.search_scenarios().is_empty());
         let largest = TrainConfig::new(
@@ -718,7 +711,7 @@ mod tests {
         assert!(
             matches!(
                 err.root(),
-                StrategyError::Corrupt {
+                LabError::Corrupt {
                     what: "checkpoint",
                     ..
                 }

@@ -1,7 +1,7 @@
 //! Least-squares trend line, the paper's "tendency line" of Figs. 14 and 15: how learning is judged
 //! (the figures themselves are drawn by `polo-report`).
 
-use crate::error::StrategyError;
+use crate::error::LabError;
 
 /// A straight line `y = intercept + slope * x` fitted by ordinary least squares.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,10 +19,10 @@ impl TrendLine {
     ///
     /// Errors on an empty set, a non-finite coordinate, or when every x is the same (the slope is undefined);
     /// a single point is such a case. Points so far apart that the sums overflow `f64` (coordinates near
-    /// `f64::MAX`) give [`StrategyError::Overflow`] rather than an infinite or NaN line.
-    pub fn fit(points: &[(f64, f64)]) -> Result<Self, StrategyError> {
+    /// `f64::MAX`) give [`LabError::Overflow`] rather than an infinite or NaN line.
+    pub fn fit(points: &[(f64, f64)]) -> Result<Self, LabError> {
         if points.is_empty() {
-            return Err(StrategyError::Empty {
+            return Err(LabError::Empty {
                 what: "the trend line's series",
             });
         }
@@ -30,7 +30,7 @@ impl TrendLine {
             .iter()
             .find(|(x, y)| !x.is_finite() || !y.is_finite())
         {
-            return Err(StrategyError::non_finite("trend line point", (x, y)));
+            return Err(LabError::non_finite("trend line point", (x, y)));
         }
         let n = points.len() as f64;
         // Centred sums: far better conditioned than the textbook raw-moment formula for large x.
@@ -41,7 +41,7 @@ impl TrendLine {
             (sxx + dx * dx, sxy + dx * (y - mean_y))
         });
         if sxx == 0.0 {
-            return Err(StrategyError::NoSpread);
+            return Err(LabError::NoSpread);
         }
         let slope = sxy / sxx;
         let intercept = mean_y - slope * mean_x;
@@ -60,7 +60,7 @@ impl TrendLine {
             && intercept.is_finite()
             && slope_standard_error.is_none_or(f64::is_finite);
         if !finite {
-            return Err(StrategyError::Overflow {
+            return Err(LabError::Overflow {
                 what: "trend line fit",
             });
         }
@@ -158,9 +158,9 @@ mod tests {
     fn overflowing_sums_are_an_error_not_a_nan_line() {
         // Finite points whose squared spread overflows: the fit used to return slope NaN.
         let err = TrendLine::fit(&[(-1e308, -1e308), (1e308, 1e308)]).unwrap_err();
-        assert!(matches!(err, StrategyError::Overflow { .. }), "{err:?}");
+        assert!(matches!(err, LabError::Overflow { .. }), "{err:?}");
         // A finite slope but an infinite standard error.
         let err = TrendLine::fit(&[(0.0, -1e308), (1.0, 1e308), (2.0, 0.0)]).unwrap_err();
-        assert!(matches!(err, StrategyError::Overflow { .. }), "{err:?}");
+        assert!(matches!(err, LabError::Overflow { .. }), "{err:?}");
     }
 }

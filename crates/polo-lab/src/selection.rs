@@ -1,7 +1,7 @@
 //! The end of training: which policy the run adopts, chosen by paired play on training scenarios.
 //!
 //! Q-learning gives a rule set; whether that rule set, and the support mode
-//! ([`crate::blocker::support`]), make a better blocker than the interceptor is measured rather than
+//! ([`strategies::blocker::support`]), make a better blocker than the interceptor is measured rather than
 //! assumed. The reference is FORWARD everywhere without support, which is the hand-coded interceptor
 //! through the same controller. The candidates are the learned rules, and FORWARD or the learned rules
 //! with each support distance and lateral shift of the blocking point. Every policy plays the same
@@ -20,12 +20,13 @@
 use rl::{PairedGain, select_paired_nested};
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::brains::ControllerBlocker;
-use crate::blocker::policy::{MAX_BLOCK_LATERAL, PlayedPolicies, Policy};
-use crate::blocker::support::SupportMode;
-use crate::error::{StrategyError, check_each};
-use crate::game::{GameConfig, run_trial};
+use crate::error::{LabError, check_each};
 use crate::parallel::map_in_order;
+use crate::played::PlayedPolicies;
+use strategies::blocker::brains::ControllerBlocker;
+use strategies::blocker::policy::{MAX_BLOCK_LATERAL, Policy};
+use strategies::blocker::support::SupportMode;
+use strategies::game::{GameConfig, run_trial};
 
 /// One policy the selection can adopt.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -47,7 +48,7 @@ impl Candidate {
     };
 
     /// The policy this candidate makes of `learned` in `game`.
-    pub fn apply(&self, learned: &Policy, game: &GameConfig) -> Result<Policy, StrategyError> {
+    pub fn apply(&self, learned: &Policy, game: &GameConfig) -> Result<Policy, LabError> {
         let mut policy = if self.learned_rules {
             learned.clone()
         } else {
@@ -169,12 +170,12 @@ impl Default for PolicySearch {
 impl PolicySearch {
     /// Checks the distances (each finite and > 0 m), the lateral shifts (at least one, each finite
     /// and at most 1 m in magnitude), the scenario counts and `z`.
-    pub fn validate(&self) -> Result<(), StrategyError> {
+    pub fn validate(&self) -> Result<(), LabError> {
         let named: Vec<(&'static str, f64)> =
             self.radii.iter().map(|&r| ("search radius", r)).collect();
         check_each(&named, |r| r > 0.0, "finite and > 0 m")?;
         if self.laterals.is_empty() {
-            return Err(StrategyError::Empty {
+            return Err(LabError::Empty {
                 what: "the search's lateral shifts",
             });
         }
@@ -189,12 +190,12 @@ impl PolicySearch {
             "finite and at most 1 m in magnitude",
         )?;
         if self.scenarios == 0 {
-            return Err(StrategyError::ZeroCount {
+            return Err(LabError::ZeroCount {
                 name: "search scenarios",
             });
         }
         if self.scenarios as u64 > crate::evaluation::MAX_TRIALS {
-            return Err(StrategyError::TooManyTrials {
+            return Err(LabError::TooManyTrials {
                 what: "policy selection",
                 trials: self.scenarios as u64,
                 max: crate::evaluation::MAX_TRIALS,
@@ -205,7 +206,7 @@ impl PolicySearch {
             ("policy selection's second look at most", self.confirm_max),
         ] {
             if trials as u64 > crate::evaluation::MAX_TRIALS {
-                return Err(StrategyError::TooManyTrials {
+                return Err(LabError::TooManyTrials {
                     what,
                     trials: trials as u64,
                     max: crate::evaluation::MAX_TRIALS,
@@ -213,16 +214,12 @@ impl PolicySearch {
             }
         }
         if !(self.z.is_finite() && self.z >= 0.0) {
-            return Err(StrategyError::parameter(
-                "search z",
-                self.z,
-                "finite and >= 0",
-            ));
+            return Err(LabError::parameter("search z", self.z, "finite and >= 0"));
         }
         if let Some(f) = self.midway
             && !(f > 0.0 && f < 1.0)
         {
-            return Err(StrategyError::parameter(
+            return Err(LabError::parameter(
                 "search midway",
                 f,
                 "a fraction of the trials in (0, 1)",
@@ -410,7 +407,7 @@ pub fn select_policy(
     scenario_seeds: &[u64],
     fresh_seeds: &[u64],
     threads: usize,
-) -> Result<PolicySelection, StrategyError> {
+) -> Result<PolicySelection, LabError> {
     let mut played = SelectionCache::default();
     select_policy_cached(
         search,
@@ -451,10 +448,10 @@ pub(crate) fn select_policy_cached(
     [scenario_seeds, fresh_seeds]: [&[u64]; 2],
     threads: usize,
     played: &mut SelectionCache,
-) -> Result<PolicySelection, StrategyError> {
+) -> Result<PolicySelection, LabError> {
     search.validate()?;
     if scenario_seeds.is_empty() {
-        return Err(StrategyError::ZeroCount {
+        return Err(LabError::ZeroCount {
             name: "search scenarios",
         });
     }
@@ -534,7 +531,7 @@ fn play_wins(
     seeds: &[u64],
     threads: usize,
     played: &mut PlayedPolicies<Vec<f64>>,
-) -> Result<Vec<Vec<f64>>, StrategyError> {
+) -> Result<Vec<Vec<f64>>, LabError> {
     played.keep_for(seeds.iter().copied());
     let mut new: Vec<&Policy> = Vec::new();
     for &p in policies {
@@ -548,7 +545,7 @@ fn play_wins(
     let wins = map_in_order(jobs, threads, "policy selection", |_, (p, seed)| {
         let mut brain = ControllerBlocker::new(new[p])?;
         let won = run_trial(game, &mut brain, seed, false)?.outcome.is_goal();
-        Ok::<_, StrategyError>(f64::from(u8::from(won)))
+        Ok::<_, LabError>(f64::from(u8::from(won)))
     })?
     .into_iter()
     .collect::<Result<Vec<f64>, _>>()?;

@@ -18,8 +18,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::PolicySelection;
-use crate::error::{RunFolderProblem, StrategyError};
+use crate::error::{LabError, RunFolderProblem};
+use crate::selection::PolicySelection;
 use crate::training::{TrainConfig, Trainer};
 
 /// The manifest and configuration of a run.
@@ -66,16 +66,16 @@ fn checkpoint_seed(name: &str) -> Option<Result<u64, String>> {
 }
 
 /// Checks a run's seeds: at least one, none twice.
-pub fn check_seeds(seeds: &[u64]) -> Result<(), StrategyError> {
+pub fn check_seeds(seeds: &[u64]) -> Result<(), LabError> {
     if seeds.is_empty() {
-        return Err(StrategyError::Empty {
+        return Err(LabError::Empty {
             what: "the run's seed list",
         });
     }
     let mut sorted = seeds.to_vec();
     sorted.sort_unstable();
     if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
-        return Err(StrategyError::DuplicateSeed { seed: w[0] });
+        return Err(LabError::DuplicateSeed { seed: w[0] });
     }
     Ok(())
 }
@@ -114,7 +114,7 @@ pub struct RunManifest {
 
 impl RunManifest {
     /// The manifest of a new run of `config` over `seeds`, with a fresh run id.
-    pub fn new(config: &TrainConfig, seeds: &[u64]) -> Result<Self, StrategyError> {
+    pub fn new(config: &TrainConfig, seeds: &[u64]) -> Result<Self, LabError> {
         check_seeds(seeds)?;
         config.validate()?;
         let config = TrainConfig {
@@ -137,7 +137,7 @@ impl RunManifest {
                     config_digest: config_digest(&manifest.replica_config(seed))?,
                 })
             })
-            .collect::<Result<_, StrategyError>>()?;
+            .collect::<Result<_, LabError>>()?;
         Ok(manifest)
     }
 
@@ -150,7 +150,7 @@ impl RunManifest {
     }
 
     /// Fresh trainers, one per seed, in replica order.
-    pub fn trainers(&self) -> Result<Vec<Trainer>, StrategyError> {
+    pub fn trainers(&self) -> Result<Vec<Trainer>, LabError> {
         self.seeds
             .iter()
             .map(|&seed| Trainer::new(self.replica_config(seed)))
@@ -159,9 +159,9 @@ impl RunManifest {
 
     /// Checks the manifest's own consistency: format, seeds, one record per seed with the digest of
     /// that replica's configuration.
-    pub fn validate(&self) -> Result<(), StrategyError> {
+    pub fn validate(&self) -> Result<(), LabError> {
         if self.format != MANIFEST_FORMAT {
-            return Err(StrategyError::Version {
+            return Err(LabError::Version {
                 what: "manifest",
                 found: self.format,
                 expected: MANIFEST_FORMAT,
@@ -171,35 +171,35 @@ impl RunManifest {
         check_seeds(&self.seeds)?;
         let recorded: Vec<u64> = self.replicas.iter().map(|r| r.seed).collect();
         if recorded != self.seeds {
-            return Err(StrategyError::ReplicaRecords {
+            return Err(LabError::ReplicaRecords {
                 recorded,
                 seeds: self.seeds.clone(),
             });
         }
         for record in &self.replicas {
             if config_digest(&self.replica_config(record.seed))? != record.config_digest {
-                return Err(StrategyError::DigestMismatch { seed: record.seed });
+                return Err(LabError::DigestMismatch { seed: record.seed });
             }
         }
         Ok(())
     }
 
     /// The manifest as written to `config.json`.
-    pub fn to_json(&self) -> Result<String, StrategyError> {
+    pub fn to_json(&self) -> Result<String, LabError> {
         serde_json::to_string_pretty(self)
             .map(|s| s + "\n")
-            .map_err(|e| StrategyError::Encode {
+            .map_err(|e| LabError::Encode {
                 what: "manifest",
                 source: Box::new(e),
             })
     }
 
     /// Reads `config.json` of the run folder `dir` (typed; errors name the file).
-    pub fn read(dir: &Path) -> Result<Self, StrategyError> {
+    pub fn read(dir: &Path) -> Result<Self, LabError> {
         let path = dir.join(CONFIG_FILE);
         let bytes = rl::checked::read_bounded(&path, MAX_MANIFEST_LEN, "run manifest")?;
         serde_json::from_slice(&bytes).map_err(|e| {
-            StrategyError::Decode {
+            LabError::Decode {
                 what: "run manifest",
                 source: e,
             }
@@ -209,10 +209,10 @@ impl RunManifest {
 }
 
 /// FNV-1a 64 digest (16 hex digits) of a configuration's exact bincode image.
-pub fn config_digest(config: &TrainConfig) -> Result<String, StrategyError> {
+pub fn config_digest(config: &TrainConfig) -> Result<String, LabError> {
     let bytes =
         bincode::serde::encode_to_vec(config, bincode::config::standard()).map_err(|e| {
-            StrategyError::Encode {
+            LabError::Encode {
                 what: "training configuration",
                 source: Box::new(e),
             }
@@ -240,22 +240,18 @@ pub struct RunFolder {
     _lock: fs::File,
 }
 
-fn folder_error(dir: &Path, problem: RunFolderProblem) -> StrategyError {
-    StrategyError::run_folder(dir, problem)
+fn folder_error(dir: &Path, problem: RunFolderProblem) -> LabError {
+    LabError::run_folder(dir, problem)
 }
 
-fn io_error(path: &Path, source: std::io::Error) -> StrategyError {
-    StrategyError::io(path, source)
+fn io_error(path: &Path, source: std::io::Error) -> LabError {
+    LabError::io(path, source)
 }
 
 impl RunFolder {
     /// Starts a new run in `dir` (created if needed): takes the lock, refuses a folder holding another
     /// run's files unless `overwrite` (then removes them), and writes the manifest before anything else.
-    pub fn create(
-        dir: &Path,
-        manifest: RunManifest,
-        overwrite: bool,
-    ) -> Result<Self, StrategyError> {
+    pub fn create(dir: &Path, manifest: RunManifest, overwrite: bool) -> Result<Self, LabError> {
         manifest.validate()?;
         if dir.exists() && !dir.is_dir() {
             return Err(folder_error(dir, RunFolderProblem::NotAFolder));
@@ -283,7 +279,7 @@ impl RunFolder {
     /// Reopens the interrupted run in `dir`: takes the lock, reads the manifest and loads one trainer
     /// per seed from its checkpoint, refusing (with an error naming the file or seed) a missing,
     /// foreign, renamed or differently configured checkpoint and a checkpoint of no replica.
-    pub fn resume(dir: &Path) -> Result<(Self, Vec<Trainer>), StrategyError> {
+    pub fn resume(dir: &Path) -> Result<(Self, Vec<Trainer>), LabError> {
         if !dir.is_dir() {
             return Err(folder_error(dir, RunFolderProblem::NothingToResume));
         }
@@ -339,7 +335,7 @@ impl RunFolder {
     }
 
     /// Saves the checkpoint of one replica (atomically, under a unique temporary name).
-    pub fn save_checkpoint(&self, trainer: &Trainer) -> Result<PathBuf, StrategyError> {
+    pub fn save_checkpoint(&self, trainer: &Trainer) -> Result<PathBuf, LabError> {
         let seed = trainer.config().seed;
         if !self.manifest.seeds.contains(&seed) {
             return Err(folder_error(
@@ -354,7 +350,7 @@ impl RunFolder {
 
     /// The folders that receive the outputs of the replica seeded `seed`: the run folder for the first
     /// replica, and `seed-<s>/` (created) for every replica when the run has several.
-    pub fn output_dirs(&self, seed: u64) -> Result<Vec<PathBuf>, StrategyError> {
+    pub fn output_dirs(&self, seed: u64) -> Result<Vec<PathBuf>, LabError> {
         let mut dirs = Vec::new();
         if self.manifest.seeds.first() == Some(&seed) {
             dirs.push(self.dir.clone());
@@ -370,7 +366,7 @@ impl RunFolder {
     /// Ends a finished run: writes every replica's policy (and, when the run has a policy selection,
     /// what it measured: [`SELECTION_FILE`]), marks the manifest finished, then removes the
     /// checkpoints (the trial tables and figures are written by the caller beforehand).
-    pub fn finish(&mut self, trainers: &[Trainer]) -> Result<(), StrategyError> {
+    pub fn finish(&mut self, trainers: &[Trainer]) -> Result<(), LabError> {
         if let Some(t) = trainers.iter().find(|t| !t.finished()) {
             return Err(folder_error(
                 &self.dir,
@@ -430,8 +426,8 @@ impl SelectionRecord {
     }
 
     /// Writes the record as pretty JSON, atomically.
-    pub fn write(&self, path: &Path) -> Result<(), StrategyError> {
-        let json = serde_json::to_string_pretty(self).map_err(|e| StrategyError::Encode {
+    pub fn write(&self, path: &Path) -> Result<(), LabError> {
+        let json = serde_json::to_string_pretty(self).map_err(|e| LabError::Encode {
             what: "policy selection",
             source: Box::new(e),
         })?;
@@ -440,10 +436,10 @@ impl SelectionRecord {
     }
 
     /// Reads a record written by [`Self::write`] (typed; errors name the file; at most 16 MiB).
-    pub fn read(path: &Path) -> Result<Self, StrategyError> {
+    pub fn read(path: &Path) -> Result<Self, LabError> {
         let bytes = rl::checked::read_bounded(path, MAX_MANIFEST_LEN, "policy selection")?;
         serde_json::from_slice(&bytes).map_err(|e| {
-            StrategyError::Decode {
+            LabError::Decode {
                 what: "policy selection",
                 source: e,
             }
@@ -453,7 +449,7 @@ impl SelectionRecord {
 }
 
 /// Takes the folder's lock (released by the OS when the process ends, however it ends).
-fn lock(dir: &Path) -> Result<fs::File, StrategyError> {
+fn lock(dir: &Path) -> Result<fs::File, LabError> {
     let path = dir.join(LOCK_FILE);
     let file = fs::OpenOptions::new()
         .create(true)
@@ -471,7 +467,7 @@ fn lock(dir: &Path) -> Result<fs::File, StrategyError> {
 }
 
 /// Names of the run files (the layout's files, checkpoints, replica folders) present in `dir`.
-fn run_files_in(dir: &Path) -> Result<Vec<String>, StrategyError> {
+fn run_files_in(dir: &Path) -> Result<Vec<String>, LabError> {
     let mut found = Vec::new();
     for entry in fs::read_dir(dir).map_err(|e| io_error(dir, e))? {
         let name = entry
@@ -490,7 +486,7 @@ fn run_files_in(dir: &Path) -> Result<Vec<String>, StrategyError> {
     Ok(found)
 }
 
-fn remove_run_files(dir: &Path, names: &[String]) -> Result<(), StrategyError> {
+fn remove_run_files(dir: &Path, names: &[String]) -> Result<(), LabError> {
     for name in names {
         let path = dir.join(name);
         let removed = if path.is_dir() {
@@ -504,7 +500,7 @@ fn remove_run_files(dir: &Path, names: &[String]) -> Result<(), StrategyError> {
 }
 
 /// Refuses checkpoint files that belong to no replica of the manifest.
-fn check_no_stray_checkpoints(dir: &Path, manifest: &RunManifest) -> Result<(), StrategyError> {
+fn check_no_stray_checkpoints(dir: &Path, manifest: &RunManifest) -> Result<(), LabError> {
     for name in run_files_in(dir)? {
         match checkpoint_seed(&name) {
             Some(Ok(seed)) if manifest.seeds.contains(&seed) => {}
@@ -528,7 +524,7 @@ fn load_replica(
     dir: &Path,
     manifest: &RunManifest,
     record: &ReplicaRecord,
-) -> Result<Trainer, StrategyError> {
+) -> Result<Trainer, LabError> {
     let path = dir.join(checkpoint_file_name(record.seed));
     let checkpoint = Trainer::load_checkpoint(&path)?;
     let refuse = |problem| Err(folder_error(&path, problem));
@@ -554,7 +550,7 @@ fn load_replica(
 
 /// Creates `dir` if needed and checks that files can be written in it, so a task fails before its
 /// work rather than after (errors name the folder).
-pub fn ensure_writable_dir(dir: &Path) -> Result<(), StrategyError> {
+pub fn ensure_writable_dir(dir: &Path) -> Result<(), LabError> {
     if dir.exists() && !dir.is_dir() {
         return Err(folder_error(dir, RunFolderProblem::NotAFolder));
     }

@@ -20,12 +20,12 @@ use std::ops::{Range, RangeInclusive};
 
 use serde::{Deserialize, Serialize};
 
-use crate::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
-use crate::error::StrategyError;
-use crate::game::{GameConfig, Outcome, TrialReport, run_trial};
+use crate::error::LabError;
 use crate::parallel::map_in_order;
-use crate::player::BlockerBrain;
-use crate::reward::{RewardConfig, RewardTerms};
+use strategies::blocker::{BlockerKind, Policy, RewardMeter, make_brain};
+use strategies::game::{GameConfig, Outcome, TrialReport, run_trial};
+use strategies::player::BlockerBrain;
+use strategies::reward::{RewardConfig, RewardTerms};
 
 /// First evaluation seed: training trial seeds are always below it, so evaluation never replays a
 /// start the blocker learned on.
@@ -33,7 +33,7 @@ pub const HELD_OUT_SEED_BASE: u64 = 1_000_000;
 
 /// Most trials one evaluation (and one policy selection) plays: ten million, 80 MB of per-trial
 /// results and days of play on two cores, far beyond the 1000 of the protocol. Beyond it the
-/// evaluation fails with [`StrategyError::TooManyTrials`] before anything is played or allocated.
+/// evaluation fails with [`LabError::TooManyTrials`] before anything is played or allocated.
 pub const MAX_TRIALS: u64 = 10_000_000;
 
 /// Evaluation seeds for comparing settings during development (1000 trials).
@@ -147,11 +147,13 @@ pub fn play(
     policy: Option<&Policy>,
     seeds: Range<u64>,
     threads: usize,
-) -> Result<Vec<TrialResult>, StrategyError> {
+) -> Result<Vec<TrialResult>, LabError> {
     check_seed_range(&seeds, "evaluation")?;
     // Fail early, before spawning threads, on a missing policy.
     make_brain(kind, policy)?;
-    play_brains(game, seeds, threads, &|| make_brain(kind, policy))
+    play_brains(game, seeds, threads, &|| {
+        make_brain(kind, policy).map_err(LabError::from)
+    })
 }
 
 /// Plays one trial per seed in `seeds` with a fresh brain from `new_brain`, split over `threads`
@@ -164,8 +166,8 @@ pub fn play_brains(
     game: &GameConfig,
     seeds: Range<u64>,
     threads: usize,
-    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
-) -> Result<Vec<TrialResult>, StrategyError> {
+    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, LabError> + Sync),
+) -> Result<Vec<TrialResult>, LabError> {
     play_metered(
         game,
         &game.reward,
@@ -187,16 +189,16 @@ pub fn play_brains(
 }
 
 /// A non-empty range of at most [`MAX_TRIALS`] seeds, for `what`.
-fn check_seed_range(seeds: &Range<u64>, what: &'static str) -> Result<(), StrategyError> {
+fn check_seed_range(seeds: &Range<u64>, what: &'static str) -> Result<(), LabError> {
     if seeds.is_empty() {
-        return Err(StrategyError::SeedRange {
+        return Err(LabError::SeedRange {
             start: seeds.start,
             end: seeds.end,
         });
     }
     let trials = seeds.end - seeds.start;
     if trials > MAX_TRIALS {
-        return Err(StrategyError::TooManyTrials {
+        return Err(LabError::TooManyTrials {
             what,
             trials,
             max: MAX_TRIALS,
@@ -213,15 +215,15 @@ fn play_metered<R: Send>(
     reward: &RewardConfig,
     seeds: Range<u64>,
     threads: usize,
-    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
+    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, LabError> + Sync),
     summary: impl Fn(u64, &TrialReport, &RewardMeter<'_>) -> R + Sync,
-) -> Result<Vec<R>, StrategyError> {
+) -> Result<Vec<R>, LabError> {
     check_seed_range(&seeds, "evaluation")?;
     let trials = map_in_order(seeds.collect(), threads, "evaluation", |_, seed| {
         let mut brain = new_brain()?;
         let mut meter = RewardMeter::new(brain.as_mut(), reward.clone());
         let report = run_trial(game, &mut meter, seed, false)?;
-        Ok::<_, StrategyError>(summary(seed, &report, &meter))
+        Ok::<_, LabError>(summary(seed, &report, &meter))
     })?;
     // Every trial has run; the first failure in seed order is the one reported.
     trials.into_iter().collect()
@@ -251,8 +253,8 @@ pub fn reward_breakdown(
     reward: &RewardConfig,
     seeds: Range<u64>,
     threads: usize,
-    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, StrategyError> + Sync),
-) -> Result<RewardBreakdown, StrategyError> {
+    new_brain: &(dyn Fn() -> Result<Box<dyn BlockerBrain>, LabError> + Sync),
+) -> Result<RewardBreakdown, LabError> {
     reward.validate()?;
     let trials = play_metered(
         game,
@@ -287,7 +289,7 @@ pub fn evaluate(
     policy: Option<&Policy>,
     seeds: Range<u64>,
     threads: usize,
-) -> Result<EvalRow, StrategyError> {
+) -> Result<EvalRow, LabError> {
     let results = play(game, kind, policy, seeds, threads)?;
     EvalRow::from_results(kind.name(), &results)
 }
@@ -297,15 +299,15 @@ impl EvalRow {
     ///
     /// # Errors
     /// No trials, or a trial whose total reward is NaN or infinite.
-    pub fn from_results(name: &str, results: &[TrialResult]) -> Result<Self, StrategyError> {
+    pub fn from_results(name: &str, results: &[TrialResult]) -> Result<Self, LabError> {
         let first_seed = results
             .first()
             .map(|r| r.seed)
-            .ok_or_else(|| StrategyError::Empty {
+            .ok_or_else(|| LabError::Empty {
                 what: "an evaluation row's trial list",
             })?;
         if let Some(r) = results.iter().find(|r| !r.total_reward.is_finite()) {
-            return Err(StrategyError::non_finite("trial total reward", r));
+            return Err(LabError::non_finite("trial total reward", r));
         }
         let trials = results.len() as u64;
         let mut steps: Vec<u32> = results.iter().filter_map(|r| r.goal_step).collect();
@@ -362,10 +364,10 @@ pub struct PairedComparison {
     pub mcnemar_p: f64,
 }
 
-/// Two non-empty lists of equal length `first` and `second`, or [`StrategyError::Unpaired`].
-fn check_paired(first: usize, second: usize) -> Result<(), StrategyError> {
+/// Two non-empty lists of equal length `first` and `second`, or [`LabError::Unpaired`].
+fn check_paired(first: usize, second: usize) -> Result<(), LabError> {
     if first == 0 || first != second {
-        return Err(StrategyError::Unpaired { first, second });
+        return Err(LabError::Unpaired { first, second });
     }
     Ok(())
 }
@@ -380,10 +382,10 @@ impl PairedComparison {
         first: &[TrialResult],
         second_name: &str,
         second: &[TrialResult],
-    ) -> Result<Self, StrategyError> {
+    ) -> Result<Self, LabError> {
         check_paired(first.len(), second.len())?;
         if let Some((a, b)) = first.iter().zip(second).find(|(a, b)| a.seed != b.seed) {
-            return Err(StrategyError::SeedMismatch {
+            return Err(LabError::SeedMismatch {
                 first: a.seed,
                 second: b.seed,
             });
@@ -399,16 +401,16 @@ impl PairedComparison {
     ///
     /// # Errors
     /// Empty or unequal lists, or lists longer than [`MAX_TRIALS`]
-    /// ([`StrategyError::TooManyTrials`]).
+    /// ([`LabError::TooManyTrials`]).
     pub fn from_wins(
         first_name: &str,
         first: &[bool],
         second_name: &str,
         second: &[bool],
-    ) -> Result<Self, StrategyError> {
+    ) -> Result<Self, LabError> {
         check_paired(first.len(), second.len())?;
         if first.len() as u64 > MAX_TRIALS {
-            return Err(StrategyError::TooManyTrials {
+            return Err(LabError::TooManyTrials {
                 what: "paired comparison",
                 trials: first.len() as u64,
                 max: MAX_TRIALS,
@@ -499,13 +501,13 @@ pub fn paired_difference_interval(b: u64, c: u64, n: u64, z: f64) -> (f64, f64) 
 /// The sum takes `min(b, c)` terms, so at most [`MAX_TRIALS`] discordant pairs are accepted.
 ///
 /// # Errors
-/// [`StrategyError::TooManyTrials`] when `b + c` exceeds [`MAX_TRIALS`] (or overflows `u64`): such
+/// [`LabError::TooManyTrials`] when `b + c` exceeds [`MAX_TRIALS`] (or overflows `u64`): such
 /// counts would take hours to sum.
-pub fn mcnemar_exact_p(b: u64, c: u64) -> Result<f64, StrategyError> {
+pub fn mcnemar_exact_p(b: u64, c: u64) -> Result<f64, LabError> {
     let n = b
         .checked_add(c)
         .filter(|&n| n <= MAX_TRIALS)
-        .ok_or_else(|| StrategyError::TooManyTrials {
+        .ok_or_else(|| LabError::TooManyTrials {
             what: "McNemar test (discordant pairs)",
             trials: b.saturating_add(c),
             max: MAX_TRIALS,
@@ -558,13 +560,13 @@ mod tests {
     fn empty_and_oversized_seed_ranges_fail_before_any_play() {
         let game = GameConfig::default();
         let err = play(&game, BlockerKind::HandCoded, None, 5..5, 1).unwrap_err();
-        assert!(matches!(err, StrategyError::SeedRange { start: 5, end: 5 }));
+        assert!(matches!(err, LabError::SeedRange { start: 5, end: 5 }));
         // 10^14 trials would abort on allocating their seeds; they are refused at once.
         let huge = 1_000_000..1_000_000 + 100_000_000_000_000;
         let err = play(&game, BlockerKind::HandCoded, None, huge, 1).unwrap_err();
         assert!(matches!(
             err,
-            StrategyError::TooManyTrials {
+            LabError::TooManyTrials {
                 trials: 100_000_000_000_000,
                 max: MAX_TRIALS,
                 ..
@@ -576,7 +578,7 @@ mod tests {
             make_brain(BlockerKind::HandCoded, None)
         })
         .unwrap_err();
-        assert!(matches!(err, StrategyError::TooManyTrials { .. }));
+        assert!(matches!(err, LabError::TooManyTrials { .. }));
     }
 
     #[test]
@@ -682,7 +684,7 @@ mod tests {
             assert!(
                 matches!(
                     err,
-                    StrategyError::TooManyTrials {
+                    LabError::TooManyTrials {
                         max: MAX_TRIALS,
                         ..
                     }
@@ -714,7 +716,7 @@ mod tests {
             total_reward: f64::NAN,
         };
         let err = EvalRow::from_results("x", &[trial]).unwrap_err();
-        assert!(matches!(err, StrategyError::NonFinite { .. }), "{err:?}");
+        assert!(matches!(err, LabError::NonFinite { .. }), "{err:?}");
     }
 
     #[test]
