@@ -575,7 +575,7 @@ mod tests {
         let over = 0..MAX_TRIALS + 1;
         let reward = RewardConfig::default();
         let err = reward_breakdown(&game, &reward, over, 1, &|| {
-            make_brain(BlockerKind::HandCoded, None)
+            make_brain(BlockerKind::HandCoded, None).map_err(LabError::from)
         })
         .unwrap_err();
         assert!(matches!(err, LabError::TooManyTrials { .. }));

@@ -3,14 +3,14 @@
 
 use rl::checked::{self, FileKind};
 use serde::Serialize;
-use strategies::blocker::{
-    Candidate, ControllerBlocker, HeadingAction, HeadingActionConfig, InterceptorVariant,
-    JOINT_STATES, POLICY_FILE_KIND, Policy, PolicySearch, StateConfig, SupportMode, VariantBlocker,
-    select_policy,
-};
-use strategies::evaluation::play_brains;
+use strategies::blocker::{ControllerBlocker, HeadingAction, HeadingActionConfig, InterceptorVariant, JOINT_STATES, POLICY_FILE_KIND, Policy, StateConfig, SupportMode, VariantBlocker};
+use polo_lab::selection::Candidate;
+use polo_lab::selection::PolicySearch;
+use polo_lab::selection::select_policy;
+use polo_lab::evaluation::play_brains;
 use strategies::game::GameConfig;
-use strategies::training::{Preset, TrainConfig, Trainer, gate_centre};
+use polo_lab::training::{Preset, TrainConfig, Trainer};
+use strategies::gate_centre;
 use strategies::{StrategyError, Vec2};
 
 fn forward_policy(game: &GameConfig) -> Policy {
@@ -270,7 +270,7 @@ fn bad_support_settings_are_typed_errors() {
             ..PolicySearch::default()
         },
         PolicySearch {
-            scenarios: strategies::evaluation::MAX_TRIALS as usize + 1,
+            scenarios: polo_lab::evaluation::MAX_TRIALS as usize + 1,
             ..PolicySearch::default()
         },
         PolicySearch {
@@ -487,7 +487,7 @@ fn a_finished_run_carries_its_search_into_the_policy() {
     assert_eq!(
         fresh,
         (26..36)
-            .map(|t| strategies::training::training_trial_seed(21, t))
+            .map(|t| polo_lab::training::training_trial_seed(21, t))
             .collect::<Vec<_>>()
     );
     assert!(fresh.iter().all(|s| !scenarios.contains(s)));

@@ -2,11 +2,11 @@
 //! ones; a checkpoint resumes bit-identically.
 
 use rl::RlError;
-use strategies::StrategyError;
+use polo_lab::LabError;
 use strategies::blocker::Variant;
-use strategies::evaluation::HELD_OUT_SEED_BASE;
+use polo_lab::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::GameConfig;
-use strategies::training::{TrainConfig, Trainer, train_replicas, training_trial_seed};
+use polo_lab::training::{TrainConfig, Trainer, train_replicas, training_trial_seed};
 
 /// Short trials and a policy selection on few scenarios keep these tests quick; determinism does not
 /// depend on the trial length or the scenario count.
@@ -103,7 +103,7 @@ fn a_checkpoint_resumes_bit_identically() {
     assert!(
         matches!(
             err,
-            StrategyError::Rl(ref e) if matches!(e.root(), RlError::Corrupt(_))
+            LabError::Rl(ref e) if matches!(e.root(), RlError::Corrupt(_))
         ),
         "{err:?}"
     );
@@ -140,7 +140,7 @@ fn invalid_training_configs_are_rejected() {
 #[test]
 fn evaluation_does_not_depend_on_the_thread_count() {
     use strategies::blocker::BlockerKind;
-    use strategies::evaluation::evaluate;
+    use polo_lab::evaluation::evaluate;
     let trainer = run(&short_config(Variant::Paper, 4));
     let policy = trainer.policy().unwrap();
     let game = &trainer.config().game;

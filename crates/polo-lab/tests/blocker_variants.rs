@@ -6,10 +6,8 @@ use polo_sim::{Observation, Pose};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use strategies::actions::ActionConfig;
-use strategies::blocker::{
-    BlockerKind, InterceptorBlocker, InterceptorConfig, InterceptorVariant, VariantBlocker,
-};
-use strategies::evaluation::{play, play_brains};
+use strategies::blocker::{BlockerKind, InterceptorBlocker, InterceptorConfig, InterceptorVariant, VariantBlocker};
+use polo_lab::evaluation::{play, play_brains};
 use strategies::game::{GameConfig, run_trial};
 use strategies::player::BlockerBrain;
 use strategies::{Attacker, Vec2};
@@ -192,7 +190,7 @@ fn support_mode_plays_the_attacker_when_the_defender_is_far() {
 
 #[test]
 fn probe_pairs_every_member_with_the_first_on_the_same_seeds() {
-    use strategies::study::probe;
+    use polo_lab::study::probe;
     let game = GameConfig::default();
     let base = InterceptorVariant::default();
     let family = vec![

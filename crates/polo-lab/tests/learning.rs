@@ -6,11 +6,11 @@
 
 use std::sync::OnceLock;
 
-use strategies::TrendLine;
+use polo_lab::TrendLine;
 use strategies::blocker::{BlockerKind, Policy, Variant};
-use strategies::evaluation::{EvalRow, HELD_OUT_SEED_BASE, evaluate};
+use polo_lab::evaluation::{EvalRow, HELD_OUT_SEED_BASE, evaluate};
 use strategies::game::GameConfig;
-use strategies::training::{TrainConfig, TrialSummary, train_replicas};
+use polo_lab::training::{TrainConfig, TrialSummary, train_replicas};
 
 /// Trials per training run.
 const TRIALS: usize = 2000;

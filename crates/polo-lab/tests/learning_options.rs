@@ -5,17 +5,15 @@
 use polo_sim::{FishCommand, Observation, Snapshot, World, WorldConfig};
 use rand::rngs::Xoshiro256PlusPlus;
 use rl::{Learner, QTable};
+use polo_lab::LabError;
 use strategies::StrategyError;
-use strategies::blocker::{
-    BlockerKind, Credit, CrossingDebounce, HeadingActionConfig, JOINT_STATES, LearningBlocker,
-    LearningSetup, Policy, RuleBuilding, StateConfig, StateEncoder, Variant,
-};
-use strategies::evaluation::{evaluate, play};
+use strategies::blocker::{BlockerKind, Credit, CrossingDebounce, HeadingActionConfig, JOINT_STATES, LearningBlocker, LearningSetup, Policy, RuleBuilding, StateConfig, StateEncoder, Variant};
+use polo_lab::evaluation::{evaluate, play};
 use strategies::game::{GameConfig, run_trial};
 use strategies::player::{BlockerBrain, StepFeedback};
 use strategies::reward::{RewardConfig, approach_potential, snapshot_scene};
-use strategies::study::{LearningCurve, StudyBaseline, StudySummary};
-use strategies::training::{Preset, TrainConfig, Trainer};
+use polo_lab::study::{LearningCurve, StudyBaseline, StudySummary};
+use polo_lab::training::{Preset, TrainConfig, Trainer};
 
 const FORWARD: usize = 2;
 
@@ -242,7 +240,10 @@ fn a_failing_learned_controller_fails_the_evaluation_with_a_typed_error() {
     )
     .unwrap_err();
     assert!(
-        matches!(err, StrategyError::CoincidentPoints { .. }),
+        matches!(
+            err,
+            LabError::Strategy(StrategyError::CoincidentPoints { .. })
+        ),
         "{err:?}"
     );
     assert!(err.to_string().contains("coincides"), "{err}");
@@ -313,8 +314,8 @@ fn a_study_reports_what_playing_each_row_afresh_gives() {
         let fresh = |kind| play(&game, kind, Some(policy), seeds.clone(), 1).unwrap();
         let learned = fresh(BlockerKind::Learned);
         let handcoded = play(&game, BlockerKind::HandCoded, None, seeds.clone(), 1).unwrap();
-        let pair = |other: &[strategies::evaluation::TrialResult], name: &str| {
-            strategies::evaluation::PairedComparison::new("learned", &learned, name, other).unwrap()
+        let pair = |other: &[polo_lab::evaluation::TrialResult], name: &str| {
+            polo_lab::evaluation::PairedComparison::new("learned", &learned, name, other).unwrap()
         };
         assert_eq!(
             study.learned.wins,

@@ -2,12 +2,10 @@
 //! adopts them partway through a run.
 
 use rl::Learner;
-use strategies::blocker::{
-    InterceptorVariant, LearningBlocker, LearningSetup, PolicySearch, StateEncoder, SupportMode,
-    VariantBlocker,
-};
+use strategies::blocker::{InterceptorVariant, LearningBlocker, LearningSetup, StateEncoder, SupportMode, VariantBlocker};
+use polo_lab::selection::PolicySearch;
 use strategies::game::{GameConfig, TrialReport, run_trial};
-use strategies::training::{Preset, TrainConfig, Trainer};
+use polo_lab::training::{Preset, TrainConfig, Trainer};
 
 fn game() -> GameConfig {
     GameConfig {

@@ -5,15 +5,16 @@
 use std::path::{Path, PathBuf};
 
 use rl::RlError;
+use polo_lab::LabError;
 use strategies::StrategyError;
-use strategies::blocker::PolicySearch;
+use polo_lab::selection::PolicySearch;
 use strategies::blocker::{Policy, Variant};
 use strategies::game::GameConfig;
-use strategies::run_folder::{
+use polo_lab::run_folder::{
     CONFIG_FILE, RunFolder, RunManifest, SELECTION_FILE, SelectionRecord, checkpoint_file_name,
     ensure_writable_dir,
 };
-use strategies::training::{TrainConfig, Trainer};
+use polo_lab::training::{TrainConfig, Trainer};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("run-folder-{name}"));
@@ -47,9 +48,9 @@ fn interrupted_run(dir: &Path, played: usize, both: bool) -> RunManifest {
     manifest
 }
 
-fn run_folder_reason(err: &StrategyError) -> String {
+fn run_folder_reason(err: &LabError) -> String {
     match err.root() {
-        StrategyError::RunFolder { problem, .. } => problem.to_string(),
+        LabError::RunFolder { problem, .. } => problem.to_string(),
         other => panic!("expected a run-folder error, got {other:?}"),
     }
 }
@@ -114,7 +115,7 @@ fn a_path_that_is_a_file_is_refused_with_its_path() {
     assert!(err.to_string().contains("not-a-folder"), "{err}");
     let err = ensure_writable_dir(&file.join("below")).unwrap_err();
     assert!(
-        matches!(&err, StrategyError::Io { path, .. } if path.ends_with("below")),
+        matches!(&err, LabError::Io { path, .. } if path.ends_with("below")),
         "{err}"
     );
 }

@@ -1,12 +1,12 @@
 //! The shipped default policy is what its documented training run produces, byte for byte, and it
 //! drives the default game.
 
-use strategies::blocker::{
-    BlockerKind, SHIPPED_POLICY_BYTES, shipped_policy, shipped_train_config,
-};
-use strategies::evaluation::play;
+use strategies::blocker::{BlockerKind, SHIPPED_POLICY_BYTES, shipped_policy};
+
+use polo_lab::shipped::shipped_train_config;
+use polo_lab::evaluation::play;
 use strategies::game::GameConfig;
-use strategies::training::Trainer;
+use polo_lab::training::Trainer;
 
 #[test]
 fn the_shipped_policy_loads_and_fits_the_default_game() {
