@@ -8,11 +8,11 @@
 //!
 //! The default variant pushes the disk while the defender is beyond 0.8 m from it and blocks 0.1 m
 //! toward the disk's side: the policy the selection adopts most often. The default seeds are the
-//! tuning range's first 1000 (`strategies::evaluation::TUNING_SEEDS`).
+//! tuning range's first 1000 (`polo_lab::evaluation::TUNING_SEEDS`).
 
 use clap::Parser;
+use polo_lab::evaluation::{RewardBreakdown, TUNING_SEEDS, reward_breakdown};
 use strategies::blocker::{InterceptorVariant, VariantBlocker};
-use strategies::evaluation::{RewardBreakdown, TUNING_SEEDS, reward_breakdown};
 use strategies::game::GameConfig;
 use strategies::reward::RewardConfig;
 

@@ -12,12 +12,12 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Parser, ValueEnum};
+use polo_lab::evaluation::HELD_OUT_SEED_BASE;
+use polo_lab::run_folder::ensure_writable_dir;
 use polo_report::{play_by_play, replay_html, scene_from_recording, trajectory_svg, write_atomic};
 use polo_sim::WorldConfig;
 use strategies::blocker::{BlockerKind, Policy, RewardMeter, make_brain, shipped_policy};
-use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{DEFAULT_MAX_STEPS, GameConfig, Outcome, run_trial};
-use strategies::run_folder::ensure_writable_dir;
 
 /// Where `cargo xtask train` leaves the most recent policy, relative to the workspace root.
 const DEFAULT_POLICY: &str = "runs/latest/policy.bin";

@@ -16,7 +16,7 @@ pub const RUNS_DIR: &str = "runs";
 /// Name of the link (or folder) pointing at the most recent training run inside [`RUNS_DIR`].
 pub const LATEST: &str = "latest";
 /// File name of the learned policy in a run folder.
-pub use strategies::run_folder::POLICY_FILE;
+pub use polo_lab::run_folder::POLICY_FILE;
 
 /// Water disturbances of the world.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
+use polo_lab::evaluation::{EvalRow, HELD_OUT_SEED_BASE, PairedComparison, TrialResult, play};
 use polo_report::{eval_table, paired_table, write_atomic};
 use strategies::blocker::{BlockerKind, Policy, shipped_policy};
-use strategies::evaluation::{EvalRow, HELD_OUT_SEED_BASE, PairedComparison, TrialResult, play};
 
 use crate::common::{
     Noise, TaskResult, default_policy_path, game_config, thread_count, workspace_root,
@@ -81,7 +81,7 @@ pub fn run(args: &EvalArgs) -> TaskResult {
             None => workspace_root().join("runs").join("eval"),
         }
     });
-    strategies::run_folder::ensure_writable_dir(&out)?;
+    polo_lab::run_folder::ensure_writable_dir(&out)?;
     println!(
         "evaluating {} blocker(s) on seeds {}..{} ({} trials each, max {} steps, {threads} threads)",
         kinds.len(),

@@ -9,7 +9,7 @@ use polo_report::{
     fig15_chart, parse_trials_csv, write_atomic,
 };
 
-use strategies::run_folder::{RunManifest, ensure_writable_dir};
+use polo_lab::run_folder::{RunManifest, ensure_writable_dir};
 
 use crate::common::{LATEST, RUNS_DIR, TaskResult, workspace_root};
 

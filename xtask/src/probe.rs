@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
+use polo_lab::study::probe;
 use polo_report::{eval_table, paired_table, write_atomic};
 use strategies::blocker::InterceptorVariant;
 use strategies::game::GameConfig;
-use strategies::study::probe;
 
 use crate::common::{TaskResult, thread_count};
 use crate::study::{SeedRange, seeds_of};

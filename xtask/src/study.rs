@@ -5,13 +5,13 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
+use polo_lab::evaluation::{CONFIRMATION_SEEDS, HOLDOUT_SEEDS, REPORTING_SEEDS, TUNING_SEEDS};
+use polo_lab::run_folder::{POLICY_FILE, RunManifest, replica_dir_name};
+use polo_lab::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
 use polo_report::{
     TRIALS_CSV_FILE, parse_trials_csv, study_summary_markdown, study_table, write_atomic,
 };
 use strategies::blocker::Policy;
-use strategies::evaluation::{CONFIRMATION_SEEDS, HOLDOUT_SEEDS, REPORTING_SEEDS, TUNING_SEEDS};
-use strategies::run_folder::{POLICY_FILE, RunManifest, replica_dir_name};
-use strategies::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
 
 use crate::common::{TaskResult, thread_count};
 

@@ -11,16 +11,17 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
+use polo_lab::LabError;
+use polo_lab::TrendLine;
+use polo_lab::replicas::{ReplicaOptions, run_replicas};
+use polo_lab::run_folder::{RunFolder, RunManifest, check_seeds};
+use polo_lab::schedules::{LearnerOverrides, ScheduleRange};
+use polo_lab::selection::PolicySearch;
+use polo_lab::training::{Preset, TrainConfig, Trainer, TrialSummary, Variant};
 use polo_report::{TrialPoint, write_learning_curves};
 use rl::Traces;
-use strategies::StrategyError;
-use strategies::TrendLine;
-use strategies::blocker::{ActionReference, BlockerFrame, Credit, PolicySearch, RuleBuilding};
-use strategies::replicas::{ReplicaOptions, run_replicas};
+use strategies::blocker::{ActionReference, BlockerFrame, Credit, RuleBuilding};
 use strategies::reward::RewardConfig;
-use strategies::run_folder::{RunFolder, RunManifest, check_seeds};
-use strategies::schedules::{LearnerOverrides, ScheduleRange};
-use strategies::training::{Preset, TrainConfig, Trainer, TrialSummary, Variant};
 
 use crate::common::{
     LATEST, Noise, RUNS_DIR, TaskResult, game_config, thread_count, workspace_root,
@@ -472,7 +473,7 @@ impl<'a> CheckpointWriter<'a> {
         })
     }
 
-    fn save(&self, trainer: &Trainer) -> Result<(), StrategyError> {
+    fn save(&self, trainer: &Trainer) -> Result<(), LabError> {
         let path = self.folder.save_checkpoint(trainer)?;
         let written = self.written.fetch_add(1, Ordering::SeqCst) + 1;
         if self.stop_after.is_some_and(|n| written >= n) {

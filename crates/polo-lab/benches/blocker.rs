@@ -3,12 +3,15 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use polo_lab::training::{TrainConfig, Trainer, Variant};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use rl::{Activation, Learner, Transition};
-use strategies::blocker::{BLOCKER_ACTIONS, BlockerController, BlockerKind, JOINT_STATES, StateConfig, StateEncoder, make_brain};
+use strategies::blocker::{
+    BLOCKER_ACTIONS, BlockerController, BlockerKind, JOINT_STATES, StateConfig, StateEncoder,
+    make_brain,
+};
 use strategies::game::{GameConfig, run_trial};
-use polo_lab::training::{TrainConfig, Trainer, Variant};
 
 const INPUTS: [f64; 6] = [0.23, -0.17, 0.4, 0.41, 0.12, -2.3];
 

@@ -1,15 +1,18 @@
 //! The support mode (the blocker pushes the disk while the defender is far from it) and the policy
 //! selection at the end of training.
 
-use rl::checked::{self, FileKind};
-use serde::Serialize;
-use strategies::blocker::{ControllerBlocker, HeadingAction, HeadingActionConfig, InterceptorVariant, JOINT_STATES, POLICY_FILE_KIND, Policy, StateConfig, SupportMode, VariantBlocker};
+use polo_lab::evaluation::play_brains;
 use polo_lab::selection::Candidate;
 use polo_lab::selection::PolicySearch;
 use polo_lab::selection::select_policy;
-use polo_lab::evaluation::play_brains;
-use strategies::game::GameConfig;
 use polo_lab::training::{Preset, TrainConfig, Trainer};
+use rl::checked::{self, FileKind};
+use serde::Serialize;
+use strategies::blocker::{
+    ControllerBlocker, HeadingAction, HeadingActionConfig, InterceptorVariant, JOINT_STATES,
+    POLICY_FILE_KIND, Policy, StateConfig, SupportMode, VariantBlocker,
+};
+use strategies::game::GameConfig;
 use strategies::gate_centre;
 use strategies::{StrategyError, Vec2};
 

@@ -1,12 +1,12 @@
 //! Training is deterministic per seed: same seed, same history and policy; parallel replicas equal serial
 //! ones; a checkpoint resumes bit-identically.
 
-use rl::RlError;
 use polo_lab::LabError;
-use strategies::blocker::Variant;
 use polo_lab::evaluation::HELD_OUT_SEED_BASE;
-use strategies::game::GameConfig;
 use polo_lab::training::{TrainConfig, Trainer, train_replicas, training_trial_seed};
+use rl::RlError;
+use strategies::blocker::Variant;
+use strategies::game::GameConfig;
 
 /// Short trials and a policy selection on few scenarios keep these tests quick; determinism does not
 /// depend on the trial length or the scenario count.
@@ -139,8 +139,8 @@ fn invalid_training_configs_are_rejected() {
 
 #[test]
 fn evaluation_does_not_depend_on_the_thread_count() {
-    use strategies::blocker::BlockerKind;
     use polo_lab::evaluation::evaluate;
+    use strategies::blocker::BlockerKind;
     let trainer = run(&short_config(Variant::Paper, 4));
     let policy = trainer.policy().unwrap();
     let game = &trainer.config().game;

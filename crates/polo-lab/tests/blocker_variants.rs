@@ -2,12 +2,14 @@
 //! interceptor exactly, every parameter is checked and takes effect, and the support mode plays the
 //! attacker's strategy.
 
+use polo_lab::evaluation::{play, play_brains};
 use polo_sim::{Observation, Pose};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use strategies::actions::ActionConfig;
-use strategies::blocker::{BlockerKind, InterceptorBlocker, InterceptorConfig, InterceptorVariant, VariantBlocker};
-use polo_lab::evaluation::{play, play_brains};
+use strategies::blocker::{
+    BlockerKind, InterceptorBlocker, InterceptorConfig, InterceptorVariant, VariantBlocker,
+};
 use strategies::game::{GameConfig, run_trial};
 use strategies::player::BlockerBrain;
 use strategies::{Attacker, Vec2};

@@ -7,10 +7,10 @@
 use std::sync::OnceLock;
 
 use polo_lab::TrendLine;
-use strategies::blocker::{BlockerKind, Policy, Variant};
 use polo_lab::evaluation::{EvalRow, HELD_OUT_SEED_BASE, evaluate};
-use strategies::game::GameConfig;
 use polo_lab::training::{TrainConfig, TrialSummary, train_replicas};
+use strategies::blocker::{BlockerKind, Policy, Variant};
+use strategies::game::GameConfig;
 
 /// Trials per training run.
 const TRIALS: usize = 2000;

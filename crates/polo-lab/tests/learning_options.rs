@@ -2,18 +2,21 @@
 //! debounced crossing, the potential-based shaping as the learner receives it, failing controllers,
 //! and the multi-seed study.
 
+use polo_lab::LabError;
+use polo_lab::evaluation::{evaluate, play};
+use polo_lab::study::{LearningCurve, StudyBaseline, StudySummary};
+use polo_lab::training::{Preset, TrainConfig, Trainer};
 use polo_sim::{FishCommand, Observation, Snapshot, World, WorldConfig};
 use rand::rngs::Xoshiro256PlusPlus;
 use rl::{Learner, QTable};
-use polo_lab::LabError;
 use strategies::StrategyError;
-use strategies::blocker::{BlockerKind, Credit, CrossingDebounce, HeadingActionConfig, JOINT_STATES, LearningBlocker, LearningSetup, Policy, RuleBuilding, StateConfig, StateEncoder, Variant};
-use polo_lab::evaluation::{evaluate, play};
+use strategies::blocker::{
+    BlockerKind, Credit, CrossingDebounce, HeadingActionConfig, JOINT_STATES, LearningBlocker,
+    LearningSetup, Policy, RuleBuilding, StateConfig, StateEncoder, Variant,
+};
 use strategies::game::{GameConfig, run_trial};
 use strategies::player::{BlockerBrain, StepFeedback};
 use strategies::reward::{RewardConfig, approach_potential, snapshot_scene};
-use polo_lab::study::{LearningCurve, StudyBaseline, StudySummary};
-use polo_lab::training::{Preset, TrainConfig, Trainer};
 
 const FORWARD: usize = 2;
 

@@ -1,11 +1,13 @@
 //! Training that plays a support mode and a lateral shift, and the midway policy selection that
 //! adopts them partway through a run.
 
-use rl::Learner;
-use strategies::blocker::{InterceptorVariant, LearningBlocker, LearningSetup, StateEncoder, SupportMode, VariantBlocker};
 use polo_lab::selection::PolicySearch;
-use strategies::game::{GameConfig, TrialReport, run_trial};
 use polo_lab::training::{Preset, TrainConfig, Trainer};
+use rl::Learner;
+use strategies::blocker::{
+    InterceptorVariant, LearningBlocker, LearningSetup, StateEncoder, SupportMode, VariantBlocker,
+};
+use strategies::game::{GameConfig, TrialReport, run_trial};
 
 fn game() -> GameConfig {
     GameConfig {

@@ -7,11 +7,11 @@ use strategies::blocker::RewardConfig;
 /// of playing each seed with a meter, for any thread count.
 #[test]
 fn the_reward_breakdown_is_the_mean_of_each_trials_terms() {
-    use strategies::blocker::{InterceptorBlocker, InterceptorConfig, RewardMeter};
-    use polo_lab::evaluation::reward_breakdown;
-    use strategies::game::{GameConfig, run_trial};
     use polo_lab::LabError;
+    use polo_lab::evaluation::reward_breakdown;
     use strategies::BlockerBrain;
+    use strategies::blocker::{InterceptorBlocker, InterceptorConfig, RewardMeter};
+    use strategies::game::{GameConfig, run_trial};
 
     let game = GameConfig {
         max_steps: 400,

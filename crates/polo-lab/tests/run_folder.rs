@@ -4,17 +4,17 @@
 
 use std::path::{Path, PathBuf};
 
-use rl::RlError;
 use polo_lab::LabError;
-use strategies::StrategyError;
-use polo_lab::selection::PolicySearch;
-use strategies::blocker::{Policy, Variant};
-use strategies::game::GameConfig;
 use polo_lab::run_folder::{
     CONFIG_FILE, RunFolder, RunManifest, SELECTION_FILE, SelectionRecord, checkpoint_file_name,
     ensure_writable_dir,
 };
+use polo_lab::selection::PolicySearch;
 use polo_lab::training::{TrainConfig, Trainer};
+use rl::RlError;
+use strategies::StrategyError;
+use strategies::blocker::{Policy, Variant};
+use strategies::game::GameConfig;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("run-folder-{name}"));

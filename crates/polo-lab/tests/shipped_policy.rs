@@ -3,10 +3,10 @@
 
 use strategies::blocker::{BlockerKind, SHIPPED_POLICY_BYTES, shipped_policy};
 
-use polo_lab::shipped::shipped_train_config;
 use polo_lab::evaluation::play;
-use strategies::game::GameConfig;
+use polo_lab::shipped::shipped_train_config;
 use polo_lab::training::Trainer;
+use strategies::game::GameConfig;
 
 #[test]
 fn the_shipped_policy_loads_and_fits_the_default_game() {

@@ -3,13 +3,13 @@
 use std::collections::HashMap;
 
 use numpy::{PyArray1, PyArrayMethods};
+use polo_lab::evaluation::{EvalRow, PairedComparison, TrialResult};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use strategies::blocker::{
     ActionReference, BlockerKind, HeadingActionConfig, RewardConfig, make_brain,
 };
 use strategies::env::ScriptedBlocker;
-use strategies::evaluation::{EvalRow, PairedComparison, TrialResult};
 use strategies::{GameConfig, run_trial as rust_run_trial};
 
 use crate::error::{to_py, value_error};
@@ -200,12 +200,12 @@ pub fn run_trial<'py>(
 }
 
 /// The offence's win rate with a Rust blocker over `trials` seeds from `first_seed` (the held-out seeds
-/// from 1 000 000 by default), by `strategies::evaluation::play`: a dict with `blocker`, `trials`,
+/// from 1 000 000 by default), by `polo_lab::evaluation::play`: a dict with `blocker`, `trials`,
 /// `wins`, `win_rate`, `ci95` (Wilson), `mean_steps_to_goal`, `mean_total_reward`, and per trial
 /// `seeds` (uint64) and `goals` (bool: the offence scored), for paired comparisons. `threads`: 0 for
 /// every core, and at most the cores are used. A policy goes with `learned` (`forward`, `shuffled`).
 #[pyfunction]
-#[pyo3(signature = (blocker, trials, first_seed = strategies::evaluation::HELD_OUT_SEED_BASE,
+#[pyo3(signature = (blocker, trials, first_seed = polo_lab::evaluation::HELD_OUT_SEED_BASE,
     policy = None, max_steps = 3000, noise = true, threads = 0, substep = 0.01))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate<'py>(
@@ -235,7 +235,7 @@ pub fn evaluate<'py>(
     };
     let results = py
         .detach(|| {
-            strategies::evaluation::play(&cfg, kind, policy.as_ref(), first_seed..end, threads)
+            polo_lab::evaluation::play(&cfg, kind, policy.as_ref(), first_seed..end, threads)
         })
         .map_err(to_py)?;
     let row = EvalRow::from_results(kind.name(), &results).map_err(to_py)?;
@@ -255,7 +255,7 @@ pub fn evaluate<'py>(
 }
 
 /// Paired comparison of two blockers from the offence's result on each shared seed (`first[i]` and
-/// `second[i]` on the same seed), by `strategies::evaluation::PairedComparison`: a dict with `first`,
+/// `second[i]` on the same seed), by `polo_lab::evaluation::PairedComparison`: a dict with `first`,
 /// `second`, `trials`, `both`, `first_only`, `second_only`, `difference` (first's win rate minus the
 /// second's), `ci95` (paired), `mcnemar_p` (exact, two-sided) and `detectable_difference` (the
 /// smallest difference these discordant seeds could show at p < 0.05, or None).
@@ -289,10 +289,10 @@ pub fn wilson_interval(wins: u64, trials: u64) -> PyResult<(f64, f64)> {
     if wins > trials {
         return Err(value_error(format!("wins {wins} exceed trials {trials}")));
     }
-    Ok(strategies::evaluation::wilson_interval(
+    Ok(polo_lab::evaluation::wilson_interval(
         wins,
         trials,
-        strategies::evaluation::Z_95,
+        polo_lab::evaluation::Z_95,
     ))
 }
 

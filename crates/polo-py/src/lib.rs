@@ -41,9 +41,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add(
         "HELD_OUT_SEED_BASE",
-        strategies::evaluation::HELD_OUT_SEED_BASE,
+        polo_lab::evaluation::HELD_OUT_SEED_BASE,
     )?;
-    m.add("MAX_TRIALS", strategies::evaluation::MAX_TRIALS)?;
+    m.add("MAX_TRIALS", polo_lab::evaluation::MAX_TRIALS)?;
     m.add_function(wrap_pyfunction!(core::observation_bounds, m)?)?;
     m.add_function(wrap_pyfunction!(game::run_trial, m)?)?;
     m.add_function(wrap_pyfunction!(game::evaluate, m)?)?;

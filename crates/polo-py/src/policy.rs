@@ -2,13 +2,14 @@
 
 use std::path::PathBuf;
 
+use polo_lab::LabError;
+use polo_lab::training::{TrainConfig, Trainer};
 use polo_sim::FishCommand;
 use pyo3::prelude::*;
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use strategies::blocker::{ControllerBlocker, Policy, Variant};
 use strategies::game::BLOCKER_STREAM;
-use strategies::training::{TrainConfig, Trainer};
 use strategies::{BlockerBrain, GameConfig, StrategyError};
 
 use crate::core::Core;
@@ -134,7 +135,7 @@ pub fn load_policy(path: PathBuf) -> PyResult<LearnedPolicy> {
     })
 }
 
-/// Trains the fuzzy Q-learning blocker (`strategies::training::Trainer`, the paper's variant by
+/// Trains the fuzzy Q-learning blocker (`polo_lab::training::Trainer`, the paper's variant by
 /// default, or `"fuzzyq"`) for `trials` trials of `max_steps` steps from run seed `seed` and writes its
 /// policy to `path`, as `cargo xtask train` does (one replica); returns the number of rules.
 #[pyfunction]
@@ -156,7 +157,7 @@ pub fn train_policy(
         ..GameConfig::default()
     };
     let policy = py
-        .detach(|| -> Result<Policy, StrategyError> {
+        .detach(|| -> Result<Policy, LabError> {
             let mut trainer = Trainer::new(TrainConfig::new(game, trials, seed, variant))?;
             trainer.run_to_end(&mut |_| {})?;
             trainer.policy()

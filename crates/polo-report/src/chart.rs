@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use super::svg::{ensure_finite, nice_step, num, xml_escape};
-use strategies::TrendLine;
+use polo_lab::TrendLine;
 
 use super::ReportError;
 

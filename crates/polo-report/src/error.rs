@@ -13,9 +13,12 @@ pub enum ReportError {
         /// The underlying error.
         source: std::io::Error,
     },
-    /// The domain crate rejected the data (a degenerate trend line, an invalid policy, ...).
+    /// The game rejected the data (an invalid policy, ...).
     #[error(transparent)]
     Strategy(#[from] strategies::StrategyError),
+    /// The experiment machinery rejected the data (a degenerate trend line, ...).
+    #[error(transparent)]
+    Lab(#[from] polo_lab::LabError),
     /// The data to report is unusable (empty, NaN, mismatched lengths, ...).
     #[error("invalid report input: {0}")]
     InvalidInput(String),

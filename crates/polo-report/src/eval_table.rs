@@ -1,8 +1,8 @@
 //! The evaluation table: one row per blocker, as terminal text, Markdown or CSV.
 
 use super::{ReportError, Table};
-use strategies::evaluation::{EvalRow, PairedComparison};
-use strategies::study::{ReplicaStudy, StudySummary, TREND_SE};
+use polo_lab::evaluation::{EvalRow, PairedComparison};
+use polo_lab::study::{ReplicaStudy, StudySummary, TREND_SE};
 
 /// Column titles of [`eval_table`].
 pub const EVAL_COLUMNS: [&str; 10] = [
@@ -98,7 +98,7 @@ pub fn paired_table(pairs: &[PairedComparison]) -> Result<Table, ReportError> {
             format!("{:+.3}", p.difference),
             format!("[{:+.3}, {:+.3}]", p.ci95.0, p.ci95.1),
             format_p(p.mcnemar_p),
-            match p.detectable_difference(strategies::study::ALPHA) {
+            match p.detectable_difference(polo_lab::study::ALPHA) {
                 Some(d) => format!("{d:+.3}"),
                 None => "-".to_string(),
             },
@@ -136,12 +136,12 @@ pub const STUDY_COLUMNS: [&str; 12] = [
 pub fn study_table(replicas: &[ReplicaStudy]) -> Result<Table, ReportError> {
     let mut table = Table::new(STUDY_COLUMNS);
     for r in replicas {
-        let slope = |t: &strategies::TrendLine| match t.slope_standard_error {
+        let slope = |t: &polo_lab::TrendLine| match t.slope_standard_error {
             Some(se) => format!("{:+.4} ({se:.4})", t.slope),
             None => format!("{:+.4} (-)", t.slope),
         };
         let mut verdicts = Vec::new();
-        if r.vs_handcoded.first_better(strategies::study::ALPHA) {
+        if r.vs_handcoded.first_better(polo_lab::study::ALPHA) {
             verdicts.push("beats handcoded");
         }
         if r.beats_controls() {

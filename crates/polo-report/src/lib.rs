@@ -9,7 +9,7 @@
 //!
 //! ```
 //! use polo_report::{LineChart, Table};
-//! use strategies::TrendLine;
+//! use polo_lab::TrendLine;
 //!
 //! let points: Vec<(f64, f64)> = (1..=10).map(|t| (f64::from(t), 2.0 * f64::from(t) + 1.0)).collect();
 //! let trend = TrendLine::fit(&points).unwrap();

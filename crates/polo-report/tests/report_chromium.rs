@@ -10,12 +10,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use polo_lab::evaluation::HELD_OUT_SEED_BASE;
 use polo_report::{
     FishStyle, ReplayEvent, ReplayFish, ReplayScene, ReplayStep, replay_html, scene_from_recording,
     write_atomic,
 };
 use strategies::blocker::{BlockerKind, make_brain};
-use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{GameConfig, run_trial};
 
 #[path = "support/demo_scene.rs"]

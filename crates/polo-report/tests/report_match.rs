@@ -1,10 +1,10 @@
 //! A recorded match through the report writers: scene, play-by-play, HTML replay and trajectory SVG.
 
+use polo_lab::evaluation::HELD_OUT_SEED_BASE;
 use polo_report::{
     play_by_play, recording_events, replay_html, scene_from_recording, trajectory_svg,
 };
 use strategies::blocker::{BlockerKind, make_brain};
-use strategies::evaluation::HELD_OUT_SEED_BASE;
 use strategies::game::{GameConfig, run_trial};
 
 const STEPS: u32 = 400;
