@@ -211,8 +211,8 @@ pub struct Policy {
     /// blocker always blocks.
     pub support: Option<SupportMode>,
     /// Shift (m) of the point the heading actions turn from, perpendicular to the defender's heading
-    /// toward the side the disk is on (negative: away from it), chosen by the policy selection
-    /// ([`crate::blocker::selection`]). 0: the interceptor's blocking point. Used with
+    /// toward the side the disk is on (negative: away from it), chosen by `polo-lab`'s policy
+    /// selection. 0: the interceptor's blocking point. Used with
     /// [`ActionReference::BlockingPoint`](crate::blocker::ActionReference::BlockingPoint) only.
     pub block_lateral: f64,
 }

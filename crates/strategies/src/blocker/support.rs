@@ -4,7 +4,7 @@
 //! Why a second mode: no steering change of the interceptor beats it (`cargo xtask probe`,
 //! docs/blocker.md), and the five heading offsets can only express steering changes. Pushing while the
 //! defender is away is the one change measured to help. Whether a policy pushes, and beyond which
-//! distance, is chosen at the end of training by [`crate::blocker::selection`].
+//! distance, is chosen at the end of training by `polo-lab`'s policy selection.
 
 use polo_sim::FishCommand;
 use serde::{Deserialize, Serialize};
