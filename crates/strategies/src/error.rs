@@ -8,7 +8,9 @@ use std::path::PathBuf;
 
 use polo_sim::FishCommand;
 
-use crate::frame::Vec2;
+// `glam::DVec2` directly, not `crate::frame::Vec2`: `frame` returns this error, so importing from it would
+// make `error` and `frame` a cycle.
+use glam::DVec2 as Vec2;
 
 /// Everything that can go wrong in the game: bad configuration, bad input, failures of the crates
 /// it stands on, and damaged policy files. The experiment machinery (`polo-lab`) has its own error
