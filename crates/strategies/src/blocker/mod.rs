@@ -11,12 +11,11 @@
 //! - [`variants`]: a parametric family of hand-written blockers around the interceptor (`cargo xtask
 //!   probe`).
 //! - [`support`]: the support mode (push the disk while the defender is far from it).
-//! - [`selection`]: the end of training: the learned rules and FORWARD, with the support distances and
-//!   the blocking point's shifts, played on shared training scenarios, adopted only with evidence
-//!   against the interceptor.
 //! - [`options`]: options (BLOCK, PUSH, SHADOW, SCREEN, HOLD) chosen every k control steps from a few
 //!   continuous features, by a fixed option or a Takagi-Sugeno rule table; the options policy file.
 //! - [`brains`]: the learning blocker, the controller blocker and the baselines (none, random, hand-coded).
+//!
+//! How the blocker is trained and how the end of training selects its policy is `polo-lab`'s.
 //!
 //! See `docs/blocker.md` for the choices the paper leaves open.
 
@@ -27,7 +26,6 @@ pub mod heading;
 pub mod learning;
 pub mod options;
 pub mod policy;
-pub mod selection;
 pub mod shipped;
 pub mod state;
 pub mod support;
@@ -54,10 +52,7 @@ pub use options::{
     TsMode, TsOptionController,
 };
 pub use policy::{POLICY_FILE_KIND, Policy, RuleBuilding};
-pub use selection::{Candidate, Confirmation, PolicySearch, PolicySelection, select_policy};
-pub use shipped::{
-    SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy, shipped_train_config,
-};
+pub use shipped::{SHIPPED_POLICY_BYTES, SHIPPED_SEED, SHIPPED_TRIALS, shipped_policy};
 pub use state::{
     BlockerFrame, JOINT_STATES, ORIENTATION_STATES, POSITION_STATES, ROBOT_STATES, StateConfig,
     StateEncoder,

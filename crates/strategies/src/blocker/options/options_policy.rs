@@ -109,7 +109,7 @@ impl OptionsPolicy {
         OptionsBlocker::new(self.config.clone(), Box::new(self.controller.clone()), game)
     }
 
-    /// [`OptionsPolicy::brain`] boxed, for `crate::evaluation::play_brains` and the main job.
+    /// [`OptionsPolicy::brain`] boxed, for `polo_lab::evaluation::play_brains` and the main job.
     ///
     /// # Errors
     /// As [`OptionsPolicy::brain`].

@@ -2,6 +2,7 @@
 //! interceptor exactly, every parameter is checked and takes effect, and the support mode plays the
 //! attacker's strategy.
 
+use polo_lab::evaluation::{play, play_brains};
 use polo_sim::{Observation, Pose};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -9,7 +10,6 @@ use strategies::actions::ActionConfig;
 use strategies::blocker::{
     BlockerKind, InterceptorBlocker, InterceptorConfig, InterceptorVariant, VariantBlocker,
 };
-use strategies::evaluation::{play, play_brains};
 use strategies::game::{GameConfig, run_trial};
 use strategies::player::BlockerBrain;
 use strategies::{Attacker, Vec2};
@@ -192,7 +192,7 @@ fn support_mode_plays_the_attacker_when_the_defender_is_far() {
 
 #[test]
 fn probe_pairs_every_member_with_the_first_on_the_same_seeds() {
-    use strategies::study::probe;
+    use polo_lab::study::probe;
     let game = GameConfig::default();
     let base = InterceptorVariant::default();
     let family = vec![
