@@ -708,7 +708,7 @@ impl ScriptedBlocker {
             .map(|&a| {
                 HeadingAction::from_index(a)
                     .map(HeadingAction::heading_change)
-                    .ok_or_else(|| StrategyError::ActionOutOfRange {
+                    .ok_or(StrategyError::ActionOutOfRange {
                         what: "blocker action",
                         action: a,
                         count: BLOCKER_ACTIONS,

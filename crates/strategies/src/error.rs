@@ -78,6 +78,22 @@ pub enum StrategyError {
         /// The count's name.
         name: &'static str,
     },
+    /// A collection that needs at least one element is empty.
+    #[error("{what} is empty")]
+    Empty {
+        /// What the collection is.
+        what: &'static str,
+    },
+    /// Two lists that go together have different lengths.
+    #[error("{what}: {first} against {second} entries")]
+    LengthMismatch {
+        /// What the two lists are.
+        what: &'static str,
+        /// Entries of the first.
+        first: usize,
+        /// Entries of the second.
+        second: usize,
+    },
     /// A textual choice (preset, blocker kind, rule extraction, schedule range) is not one of the
     /// accepted forms.
     #[error("unknown {what} `{given}` (expected {expected})")]

@@ -57,7 +57,7 @@ impl DiskFrame {
         }
         let axis = (target - disk)
             .try_normalize()
-            .ok_or_else(|| StrategyError::CoincidentPoints { disk, target })?;
+            .ok_or(StrategyError::CoincidentPoints { disk, target })?;
         Ok(Self { origin: disk, axis })
     }
 

@@ -507,7 +507,7 @@ fn parameter_boxes_are_checked_and_clamp() {
     ));
     assert!(matches!(
         ParameterBox::new(vec![0.0], vec![]),
-        Err(StrategyError::Unpaired { .. })
+        Err(StrategyError::LengthMismatch { .. })
     ));
     assert!(ParameterBox::new(vec![1.0], vec![0.0]).is_err());
     assert!(ParameterBox::new(vec![f64::NAN], vec![0.0]).is_err());

@@ -205,9 +205,9 @@ impl<'a> LearningBlocker<'a> {
         self.encoder.activate_into(&inputs, &mut self.scratch);
         match self.setup.variant {
             Variant::Paper => {
-                let (state, _) = self.scratch.argmax().ok_or_else(|| {
-                    StrategyError::Internal("a finite blocker state activates no cell")
-                })?;
+                let (state, _) = self.scratch.argmax().ok_or(StrategyError::Internal(
+                    "a finite blocker state activates no cell",
+                ))?;
                 Ok(Activation::crisp(state))
             }
             Variant::FuzzyQ => Ok(Activation::fuzzy(self.scratch.iter().collect())?),

@@ -17,7 +17,7 @@ impl ParameterBox {
     /// A box from its bounds.
     ///
     /// # Errors
-    /// [`StrategyError::Empty`] for no parameter, [`StrategyError::Unpaired`] for bounds of different
+    /// [`StrategyError::Empty`] for no parameter, [`StrategyError::LengthMismatch`] for bounds of different
     /// lengths, [`StrategyError::InvalidParameter`] for a non-finite bound or `lo > hi`.
     pub fn new(lo: Vec<f64>, hi: Vec<f64>) -> Result<Self, StrategyError> {
         let bounds = Self { lo, hi };
@@ -48,7 +48,8 @@ impl ParameterBox {
             });
         }
         if self.lo.len() != self.hi.len() {
-            return Err(StrategyError::Unpaired {
+            return Err(StrategyError::LengthMismatch {
+                what: "a parameter box's lower and upper bounds",
                 first: self.lo.len(),
                 second: self.hi.len(),
             });
