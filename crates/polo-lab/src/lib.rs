@@ -11,6 +11,7 @@
 pub mod error;
 
 pub mod evaluation;
+pub mod learner;
 mod parallel;
 mod played;
 pub mod replicas;
@@ -24,6 +25,7 @@ pub mod trend;
 
 pub use error::{LabError, RunFolderProblem};
 pub use evaluation::{EvalRow, PairedComparison, TrialResult, evaluate, play, play_brains};
+pub use learner::{BlockerLearner, STEPS_PER_TRIAL_EQUIVALENT, trial_equivalents};
 pub use replicas::train_replicas;
 pub use run_folder::RunFolder;
 pub use selection::{Candidate, Confirmation, PolicySearch, PolicySelection, select_policy};
