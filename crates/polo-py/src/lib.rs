@@ -13,6 +13,7 @@ mod error;
 mod game;
 mod policy;
 mod render;
+mod study;
 mod vector;
 
 use pyo3::prelude::*;
@@ -51,7 +52,18 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(game::wilson_interval, m)?)?;
     m.add_function(wrap_pyfunction!(policy::load_policy, m)?)?;
     m.add_function(wrap_pyfunction!(policy::train_policy, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_manifest, m)?)?;
+    m.add_function(wrap_pyfunction!(study::train_replica, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_replica, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_report, m)?)?;
+    m.add_function(wrap_pyfunction!(study::probe_family, m)?)?;
+    m.add_function(wrap_pyfunction!(study::probe_candidate, m)?)?;
+    m.add_function(wrap_pyfunction!(study::probe_report, m)?)?;
+    m.add_function(wrap_pyfunction!(study::evaluate_policy, m)?)?;
+    m.add_function(wrap_pyfunction!(study::replica_dir, m)?)?;
+    m.add("REPLICA_FILES", study::REPLICA_FILES.to_vec())?;
     m.add_class::<core::Core>()?;
+    m.add_class::<study::StudyFolder>()?;
     m.add_class::<vector::VectorCore>()?;
     m.add_class::<policy::LearnedPolicy>()?;
     Ok(())
