@@ -61,6 +61,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::probe_report, m)?)?;
     m.add_function(wrap_pyfunction!(study::evaluate_policy, m)?)?;
     m.add_function(wrap_pyfunction!(study::replica_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(study::write_atomic, m)?)?;
     m.add("REPLICA_FILES", study::REPLICA_FILES.to_vec())?;
     m.add_class::<core::Core>()?;
     m.add_class::<study::StudyFolder>()?;

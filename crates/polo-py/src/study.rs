@@ -847,6 +847,14 @@ fn consecutive_runs(seeds: &[u64]) -> Vec<Range<u64>> {
     runs
 }
 
+/// Writes `bytes` to `path` atomically (a temporary file beside it, then a rename), so a reader never
+/// sees half a file.
+#[pyfunction]
+pub fn write_atomic(path: PathBuf, bytes: Vec<u8>) -> PyResult<()> {
+    rl::checked::write_atomic(&path, &bytes)
+        .map_err(|e| to_py(StrategyError::from(e)))
+}
+
 /// The folder a run's replica lives in: `seed-<s>/` when the run has several, else the run folder.
 #[pyfunction]
 pub fn replica_dir(run: PathBuf, manifest: &str, seed: u64) -> PyResult<PathBuf> {

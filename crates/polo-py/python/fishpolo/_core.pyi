@@ -33,6 +33,18 @@ __all__ = [
     "Core",
     "VectorCore",
     "LearnedPolicy",
+    "REPLICA_FILES",
+    "study_manifest",
+    "train_replica",
+    "study_replica",
+    "study_report",
+    "probe_family",
+    "probe_candidate",
+    "probe_report",
+    "evaluate_policy",
+    "replica_dir",
+    "write_atomic",
+    "StudyFolder",
 ]
 
 _Float64Array = npt.NDArray[np.float64]
@@ -50,6 +62,7 @@ HEADING_CHANGE_RANGE: tuple[float, float]
 HEADING_CHANGES: list[float]
 HELD_OUT_SEED_BASE: int
 MAX_TRIALS: int
+REPLICA_FILES: list[str]
 
 def observation_bounds() -> tuple[_Float64Array, _Float64Array]: ...
 def run_trial(
@@ -90,6 +103,55 @@ def train_policy(
     max_steps: int = 3000,
     variant: str = "paper",
 ) -> int: ...
+def study_manifest(
+    seeds: list[int],
+    trials: int = 1000,
+    max_steps: int = 3000,
+    preset: str = "default",
+    variant: str = "paper",
+    selection: bool | None = None,
+    config: str | None = None,
+    run_id: str | None = None,
+) -> str: ...
+def train_replica(manifest: str, seed: int, threads: int = 1) -> list[tuple[str, bytes]]: ...
+def study_replica(
+    manifest: str,
+    seed: int,
+    policy: bytes,
+    trials_csv: str,
+    range: str = "reporting",
+    trials: int = 1000,
+    threads: int = 1,
+) -> str: ...
+def study_report(
+    run: str,
+    manifest: str,
+    rows: list[str],
+    policies: list[bytes],
+    range: str = "reporting",
+    trials: int = 1000,
+    threads: int = 1,
+) -> tuple[str, str, str]: ...
+def probe_family(family: str) -> list[str]: ...
+def probe_candidate(family: str, index: int, range: str = "tuning", trials: int = 1000, threads: int = 1) -> str: ...
+def probe_report(family: str, results: list[str], range: str = "tuning", trials: int = 1000) -> tuple[str, str]: ...
+def evaluate_policy(
+    policy: bytes, seeds: list[int], max_steps: int = 3000, threads: int = 1
+) -> list[tuple[int, int | None, float]]: ...
+def replica_dir(run: str | os.PathLike[str], manifest: str, seed: int) -> pathlib.Path: ...
+def write_atomic(path: str | os.PathLike[str], bytes: bytes) -> None: ...
+@final
+class StudyFolder:
+    """A study's run folder held (locked) by the driver while replicas' files arrive."""
+
+    def __new__(cls, dir: str | os.PathLike[str], manifest: str, overwrite: bool = False) -> StudyFolder: ...
+    def write_replica(self, seed: int, files: list[tuple[str, bytes]]) -> None: ...
+    def finish(self) -> None: ...
+    @property
+    def written(self) -> list[int]: ...
+    @property
+    def dir(self) -> pathlib.Path: ...
+
 @final
 class Core:
     """One game stepped from Python (the blocker's or every fish's controls)."""
