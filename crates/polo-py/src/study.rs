@@ -718,7 +718,9 @@ fn probe_rows(
     results: &[Vec<TrialResult>],
 ) -> TaskResult<Vec<(EvalRow, PairedComparison)>> {
     let (Some((reference_name, _)), Some(reference)) = (members.first(), results.first()) else {
-        return Err(StudyTaskError::Invalid("a probe needs its reference".into()));
+        return Err(StudyTaskError::Invalid(
+            "a probe needs its reference".into(),
+        ));
     };
     members
         .iter()
@@ -765,9 +767,10 @@ fn probe_tables(
         .iter()
         .map(|r| from_json::<Vec<TrialResult>>("probe trials", r))
         .collect::<TaskResult<Vec<_>>>()?;
-    if let Some(bad) = played.iter().find(|p| {
-        p.len() as u64 != trials || p.iter().zip(seeds.clone()).any(|(t, s)| t.seed != s)
-    }) {
+    if let Some(bad) = played
+        .iter()
+        .find(|p| p.len() as u64 != trials || p.iter().zip(seeds.clone()).any(|(t, s)| t.seed != s))
+    {
         return Err(StudyTaskError::Invalid(format!(
             "a member's {} trials are not the {trials} seeds {}..{}",
             bad.len(),
@@ -851,8 +854,7 @@ fn consecutive_runs(seeds: &[u64]) -> Vec<Range<u64>> {
 /// sees half a file.
 #[pyfunction]
 pub fn write_atomic(path: PathBuf, bytes: Vec<u8>) -> PyResult<()> {
-    rl::checked::write_atomic(&path, &bytes)
-        .map_err(|e| to_py(StrategyError::from(e)))
+    rl::checked::write_atomic(&path, &bytes).map_err(|e| to_py(StrategyError::from(e)))
 }
 
 /// The folder a run's replica lives in: `seed-<s>/` when the run has several, else the run folder.
@@ -910,23 +912,53 @@ mod tests {
 
     #[test]
     fn consecutive_seeds_are_grouped_in_order() {
-        assert_eq!(consecutive_runs(&[5, 6, 7, 2, 3, 9]), vec![5..8, 2..4, 9..10]);
+        assert_eq!(
+            consecutive_runs(&[5, 6, 7, 2, 3, 9]),
+            vec![5..8, 2..4, 9..10]
+        );
         assert_eq!(consecutive_runs(&[4, 4]), vec![4..5, 4..5]);
     }
 
     #[test]
     fn manifests_are_deterministic_and_checked() {
-        let a = build_manifest(vec![3, 1], 5, 100, "default", "paper", Some(false), None, None)
-            .unwrap();
-        let b = build_manifest(vec![1, 3], 5, 100, "default", "paper", Some(false), None, None)
-            .unwrap();
+        let a = build_manifest(
+            vec![3, 1],
+            5,
+            100,
+            "default",
+            "paper",
+            Some(false),
+            None,
+            None,
+        )
+        .unwrap();
+        let b = build_manifest(
+            vec![1, 3],
+            5,
+            100,
+            "default",
+            "paper",
+            Some(false),
+            None,
+            None,
+        )
+        .unwrap();
         assert_eq!(a, b);
         let manifest = parse_manifest(&a).unwrap();
         assert_eq!(manifest.seeds, vec![1, 3]);
         assert!(manifest.config.search.is_none());
         assert!(!manifest.run_id.is_empty());
-        let other = build_manifest(vec![1, 3], 6, 100, "default", "paper", Some(false), None, None)
-            .unwrap();
+        let other = build_manifest(
+            vec![1, 3],
+            6,
+            100,
+            "default",
+            "paper",
+            Some(false),
+            None,
+            None,
+        )
+        .unwrap();
         assert_ne!(parse_manifest(&other).unwrap().run_id, manifest.run_id);
         for bad in [
             build_manifest(vec![1, 1], 5, 100, "default", "paper", None, None, None),
@@ -936,7 +968,16 @@ mod tests {
             build_manifest(vec![1], 5, 100, "loud", "paper", None, None, None),
             build_manifest(vec![1], 5, 100, "default", "sarsa", None, None, None),
             build_manifest(vec![1], 5, 100, "default", "paper", None, Some("{"), None),
-            build_manifest(vec![1], 5, 100, "default", "paper", None, None, Some("a/b".into())),
+            build_manifest(
+                vec![1],
+                5,
+                100,
+                "default",
+                "paper",
+                None,
+                None,
+                Some("a/b".into()),
+            ),
         ] {
             assert!(bad.is_err(), "{bad:?}");
         }
@@ -944,8 +985,17 @@ mod tests {
 
     #[test]
     fn bad_task_inputs_are_typed_errors() {
-        let manifest =
-            build_manifest(vec![1, 2], 3, 20, "default", "paper", Some(false), None, None).unwrap();
+        let manifest = build_manifest(
+            vec![1, 2],
+            3,
+            20,
+            "default",
+            "paper",
+            Some(false),
+            None,
+            None,
+        )
+        .unwrap();
         assert!(matches!(
             replica_files(&manifest, 7, 1),
             Err(StudyTaskError::Invalid(_))

@@ -160,7 +160,7 @@ def test_candidates_give_the_same_numbers_under_both_backends(local_ray, local_s
     assert by_ray[0].seeds == seeds
     # The numbers are the Rust evaluation's: the shipped policy on consecutive seeds.
     reference = fishpolo.evaluate("learned", 2, first_seed=1_000_000, policy=fishpolo.load_policy(SHIPPED), max_steps=400)
-    assert reference["seeds"] == seeds[:2]
+    assert list(reference["seeds"]) == seeds[:2]
     assert [g is not None for g in by_ray[0].goal_steps[:2]] == list(reference["goals"])
     with pytest.raises(distributed.StudyError) as caught:
         distributed.evaluate_candidates([SHIPPED, b"junk"], seeds, max_steps=400, progress=False)

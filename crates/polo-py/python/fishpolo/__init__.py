@@ -12,7 +12,9 @@ exposes them as
 - :func:`load_policy`: the learned fuzzy blocker written by ``cargo xtask train``;
 - :func:`run_trial` and :func:`evaluate`: the Rust game's own trial and evaluation, for comparisons;
   :func:`evaluate_agent` plays a Python agent on the same seeds, and :func:`compare` pairs two
-  evaluations seed by seed (difference, paired interval, exact McNemar p-value).
+  evaluations seed by seed (difference, paired interval, exact McNemar p-value);
+- :mod:`fishpolo.distributed`: training studies, study evaluations, probes and policy-search candidates
+  as Ray tasks (a local Ray or a cluster) or local threads, writing the files of the xtask commands.
 
 Units are SI (m, s, rad); one environment step is one control period of 0.1 s unless
 ``action_repeat`` says otherwise.

@@ -26,6 +26,7 @@ function then raises :class:`StudyError`, which lists the failures and holds wha
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import sys
@@ -251,7 +252,7 @@ def _run(
             while pending:
                 ready, _ = ray.wait(list(pending), num_returns=1)
                 for ref in ready:
-                    finish(pending.pop(ref), lambda ref=ref: ray.get(ref))
+                    finish(pending.pop(ref), functools.partial(ray.get, ref))
     else:
         raise ValueError(f"backend must be 'ray' or 'local', got {backend!r}")
     failures.sort(key=lambda f: f.key)
