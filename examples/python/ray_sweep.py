@@ -13,6 +13,7 @@ tasks on threads of this process instead, and writes the same files byte for byt
 """
 
 import argparse
+import contextlib
 
 from fishpolo import distributed
 
@@ -35,11 +36,14 @@ def main() -> None:
 
     seeds = [int(s) for s in args.seeds.split(",")]
     engine = dict(backend=args.backend, address=args.address, num_cpus=args.cpus)
-    distributed.train_study(
-        seeds, args.out, trials=args.trials, max_steps=args.max_steps, selection=args.selection == "on",
-        overwrite=args.overwrite, **engine,
-    )
-    report = distributed.evaluate_study(args.out, range=args.range, trials=args.eval_trials, **engine)
+    # One Ray for both steps: its workers stay warm between them.
+    ray = distributed.ray_session(args.address, args.cpus) if args.backend == "ray" else contextlib.nullcontext()
+    with ray:
+        distributed.train_study(
+            seeds, args.out, trials=args.trials, max_steps=args.max_steps, selection=args.selection == "on",
+            overwrite=args.overwrite, **engine,
+        )
+        report = distributed.evaluate_study(args.out, range=args.range, trials=args.eval_trials, **engine)
     print(report.text)
     print(f"wrote {args.out} (study.md, study.csv)")
 

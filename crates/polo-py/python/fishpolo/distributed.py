@@ -7,7 +7,8 @@ Every function takes ``backend="ray"`` (the default) or ``backend="local"``:
   already initialised Ray is used as it is; otherwise the function connects to ``address`` (or the
   ``RAY_ADDRESS`` environment variable), e.g. ``address="ray://head:10001"`` for a cluster's Ray
   client server or ``address="auto"`` on a node of a running cluster, and without either starts a
-  local Ray of ``num_cpus`` CPUs (all cores when ``None``), shutting down what it started at the end.
+  local Ray of ``num_cpus`` CPUs (all cores when ``None``), shutting down what it started at the end
+  (:func:`ray_session` holds one Ray across several calls).
   Every node needs this package installed (``pip install ./crates/polo-py``) in the same version.
 - ``"local"``: the same tasks on a pool of ``num_cpus`` threads of this process (the native code
   releases the GIL), without Ray.
@@ -52,6 +53,7 @@ __all__ = [
     "evaluate_study",
     "probe",
     "evaluate_candidates",
+    "ray_session",
 ]
 
 Backend = Literal["ray", "local"]
@@ -193,7 +195,10 @@ class _Progress:
 
 
 @contextmanager
-def _ray_session(address: str | None, num_cpus: int | None) -> Iterator[Any]:
+def ray_session(address: str | None = None, num_cpus: int | None = None) -> Iterator[Any]:
+    """Ray for the tasks: the initialised one as it is, else a connection to ``address`` (or
+    ``RAY_ADDRESS``), else a local Ray of ``num_cpus`` CPUs (dashboard off); what it started is shut
+    down on exit. Hold one around several calls to keep one Ray (and its warm workers) for all."""
     try:
         import ray
     except ImportError as error:  # pragma: no cover - the test set-up installs ray
@@ -246,7 +251,7 @@ def _run(
             for future in as_completed(futures):
                 finish(futures[future], future.result)
     elif backend == "ray":
-        with _ray_session(address, num_cpus) as ray:
+        with ray_session(address, num_cpus) as ray:
             remote = ray.remote(num_cpus=1, max_retries=0)(body)
             pending = {remote.remote(*t.args): t for t in tasks}
             while pending:
