@@ -6,6 +6,7 @@ import json
 import os
 import pathlib
 import subprocess
+import sys
 
 import pytest
 
@@ -102,6 +103,11 @@ def test_a_study_evaluation_is_the_same_under_both_backends(local_ray, local_stu
     )
     assert by_ray == by_threads
     assert tree(tmp_path / "ray") == tree(tmp_path / "local")
+    # Tasks of two CPUs (two threads each) give the same report.
+    two = distributed.evaluate_study(
+        local_study, range="tuning", trials=6, out=tmp_path / "two", threads_per_task=2, progress=False
+    )
+    assert two == by_ray and tree(tmp_path / "two") == tree(tmp_path / "ray")
     assert [row["seed"] for row in by_ray.rows] == [1, 2, 3]
     assert all(row["learned"]["trials"] == 6 for row in by_ray.rows)
     assert by_ray.markdown.startswith(f"Study of {local_study}: 3 replica(s), 6 evaluation trials")
@@ -174,6 +180,12 @@ def test_a_probe_is_the_same_under_both_backends(local_ray):
     assert by_ray == by_threads
     assert by_ray.names[0] == "interceptor" and len(by_ray.names) > 2
     assert by_ray.markdown.startswith("Interceptor Neighbours, 3 trials per blocker on the Tuning seed range")
+
+
+def test_the_module_imports_ray_only_for_the_ray_backend():
+    code = "import sys, fishpolo.distributed; assert 'ray' not in sys.modules, 'ray imported'"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
 
 
 def test_bad_arguments_are_refused_before_any_task(tmp_path):

@@ -3,7 +3,8 @@ candidates as Ray tasks, or as threads of this process.
 
 Every function takes ``backend="ray"`` (the default) or ``backend="local"``:
 
-- ``"ray"``: each replica / evaluation / candidate is one Ray task (``ray.remote``, one CPU each). An
+- ``"ray"``: each replica / evaluation / candidate is one Ray task (``ray.remote``) of
+  ``threads_per_task`` CPUs (default 1), which its native code uses as threads. An
   already initialised Ray is used as it is; otherwise the function connects to ``address`` (or the
   ``RAY_ADDRESS`` environment variable), e.g. ``address="ray://head:10001"`` for a cluster's Ray
   client server or ``address="auto"`` on a node of a running cluster, and without either starts a
@@ -227,9 +228,11 @@ def _run(
     address: str | None,
     num_cpus: int | None,
     progress: bool,
+    cpus_per_task: int = 1,
 ) -> list[TaskFailure]:
-    """Runs `body(*task.args)` for every task, calls `on_done` in this process as each finishes, and
-    returns the failures (of the task or of its `on_done`) in task order."""
+    """Runs `body(*task.args)` for every task (each a Ray task of `cpus_per_task` CPUs, or a thread),
+    calls `on_done` in this process as each finishes, and returns the failures (of the task or of its
+    `on_done`) in task order."""
     meter = _Progress(what, len(tasks), progress)
     failures: list[TaskFailure] = []
 
@@ -252,7 +255,7 @@ def _run(
                 finish(futures[future], future.result)
     elif backend == "ray":
         with ray_session(address, num_cpus) as ray:
-            remote = ray.remote(num_cpus=1, max_retries=0)(body)
+            remote = ray.remote(num_cpus=cpus_per_task, max_retries=0)(body)
             pending = {remote.remote(*t.args): t for t in tasks}
             while pending:
                 ready, _ = ray.wait(list(pending), num_returns=1)
@@ -311,7 +314,7 @@ def train_study(
 
     failures = _run(
         "train", _train_replica, tasks, write,
-        backend=backend, address=address, num_cpus=num_cpus, progress=progress,
+        backend=backend, address=address, num_cpus=num_cpus, progress=progress, cpus_per_task=threads_per_task,
     )
     if failures:
         raise StudyError(f"training study in {out}", failures, {s: True for s in folder.written})
@@ -363,7 +366,9 @@ def evaluate_study(
     def keep(task: _Task, row: str) -> None:
         rows[task.key] = row
 
-    options: dict[str, Any] = dict(backend=backend, address=address, num_cpus=num_cpus, progress=progress)
+    options: dict[str, Any] = dict(
+        backend=backend, address=address, num_cpus=num_cpus, progress=progress, cpus_per_task=threads_per_task
+    )
     failures = _run("study", _study_replica, tasks, keep, **options)
     if failures:
         raise StudyError(f"study of {run}", failures, {s: json.loads(r) for s, r in rows.items()})
@@ -409,7 +414,7 @@ def probe(
 
     failures = _run(
         "probe", _probe_candidate, tasks, keep,
-        backend=backend, address=address, num_cpus=num_cpus, progress=progress,
+        backend=backend, address=address, num_cpus=num_cpus, progress=progress, cpus_per_task=threads_per_task,
     )
     if failures:
         raise StudyError(f"probe of the {family} family", failures, {k: json.loads(v) for k, v in results.items()})
@@ -455,7 +460,7 @@ def evaluate_candidates(
 
     failures = _run(
         "candidates", _evaluate_policy, tasks, keep,
-        backend=backend, address=address, num_cpus=num_cpus, progress=progress,
+        backend=backend, address=address, num_cpus=num_cpus, progress=progress, cpus_per_task=threads_per_task,
     )
     if failures:
         raise StudyError("candidate evaluation", failures, dict(results))
