@@ -10,6 +10,15 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use polo_lab::evaluation::{
+    CONFIRMATION_SEEDS, EvalRow, HOLDOUT_SEEDS, PairedComparison, REPORTING_SEEDS, TUNING_SEEDS,
+    TrialResult, play, play_brains,
+};
+use polo_lab::run_folder::{POLICY_FILE, RunFolder, RunManifest, SELECTION_FILE, SelectionRecord};
+use polo_lab::selection::PolicySearch;
+use polo_lab::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
+use polo_lab::training::{Preset, TrainConfig, Trainer, TrialSummary, Variant};
+use polo_lab::{LabError, TrendLine};
 use polo_report::{
     TrialPoint, eval_table, paired_table, parse_trials_csv, study_summary_markdown, study_table,
     write_learning_curves,
@@ -17,17 +26,8 @@ use polo_report::{
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use serde::{Deserialize, Serialize};
-use strategies::blocker::{BlockerKind, InterceptorVariant, Policy, PolicySearch, VariantBlocker};
-use strategies::evaluation::{
-    CONFIRMATION_SEEDS, EvalRow, HOLDOUT_SEEDS, PairedComparison, REPORTING_SEEDS, TUNING_SEEDS,
-    TrialResult, play, play_brains,
-};
-use strategies::run_folder::{
-    POLICY_FILE, RunFolder, RunManifest, SELECTION_FILE, SelectionRecord,
-};
-use strategies::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
-use strategies::training::{Preset, TrainConfig, Trainer, TrialSummary, Variant};
-use strategies::{BlockerBrain, DEFAULT_MAX_STEPS, GameConfig, StrategyError, TrendLine};
+use strategies::blocker::{BlockerKind, InterceptorVariant, Policy, VariantBlocker};
+use strategies::{BlockerBrain, DEFAULT_MAX_STEPS, GameConfig, StrategyError};
 
 use crate::error::to_py;
 
@@ -45,9 +45,12 @@ pub const REPLICA_FILES: [&str; 6] = [
 /// What can go wrong in a study task.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyTaskError {
-    /// An error of the game, the learner or a run folder.
+    /// An error of the game.
     #[error(transparent)]
     Strategy(#[from] StrategyError),
+    /// An error of the training, the evaluation or a run folder.
+    #[error(transparent)]
+    Lab(#[from] LabError),
     /// An error of the report writers or readers.
     #[error(transparent)]
     Report(#[from] polo_report::ReportError),
@@ -76,6 +79,7 @@ impl From<StudyTaskError> for PyErr {
     fn from(error: StudyTaskError) -> Self {
         match error {
             StudyTaskError::Strategy(e) => to_py(e),
+            StudyTaskError::Lab(e) => to_py(e),
             StudyTaskError::Io { .. }
             | StudyTaskError::Report(polo_report::ReportError::Io { .. }) => {
                 PyOSError::new_err(error.to_string())
@@ -302,7 +306,7 @@ impl StudyFolder {
             )));
         }
         manifest.finished = true;
-        let path = self.folder.dir().join(strategies::run_folder::CONFIG_FILE);
+        let path = self.folder.dir().join(polo_lab::run_folder::CONFIG_FILE);
         rl::checked::write_atomic(&path, manifest.to_json()?.as_bytes())
             .map_err(StrategyError::from)?;
         Ok(())
@@ -712,7 +716,7 @@ fn candidate_trials(
 }
 
 /// Rows of a probe: each member's results (JSON from [`probe_candidate`], in family order) as an
-/// evaluation row and paired with the first member, as `strategies::study::probe` gives them.
+/// evaluation row and paired with the first member, as `polo_lab::study::probe` gives them.
 fn probe_rows(
     members: &[(String, InterceptorVariant)],
     results: &[Vec<TrialResult>],
@@ -875,7 +879,7 @@ fn replica_path(run: &Path, manifest: &RunManifest, seed: u64) -> PathBuf {
     if manifest.seeds.len() == 1 {
         run.to_path_buf()
     } else {
-        run.join(strategies::run_folder::replica_dir_name(seed))
+        run.join(polo_lab::run_folder::replica_dir_name(seed))
     }
 }
 
@@ -902,7 +906,7 @@ mod tests {
             })
             .collect();
         let ours = probe_rows(members, &played).unwrap();
-        let library = strategies::study::probe(&game, members, seeds, 2, &|_| {}).unwrap();
+        let library = polo_lab::study::probe(&game, members, seeds, 2, &|_| {}).unwrap();
         assert_eq!(ours.len(), library.len());
         for ((row, pair), lib) in ours.iter().zip(&library) {
             assert_eq!(row, &lib.row);
