@@ -153,6 +153,7 @@ fn choose_blocker(
     let load = |path: &Path| -> Result<Policy, Box<dyn std::error::Error>> {
         let policy =
             Policy::load_for(path, game).map_err(|e| format!("cannot load the policy: {e}"))?;
+        println!("policy made by: {}", policy.made_by());
         println!(
             "learned blocker: policy {} ({})",
             path.display(),
@@ -162,13 +163,17 @@ fn choose_blocker(
     };
     match requested {
         Some(BlockerKind::Learned) => Ok((BlockerKind::Learned, Some(load(&policy_path)?))),
-        Some(kind) => Ok((kind, None)),
+        Some(kind) => {
+            println!("policy made by: no learner (the {kind} blocker is hand-written)");
+            Ok((kind, None))
+        }
         None if args.policy.is_some() || policy_path.exists() => {
             Ok((BlockerKind::Learned, Some(load(&policy_path)?)))
         }
         None => {
             let policy = shipped_policy()?;
             policy.validate_for(game)?;
+            println!("policy made by: {}", policy.made_by());
             println!(
                 "learned blocker: the shipped default policy ({}; no trained run at {DEFAULT_POLICY})",
                 policy.summary()

@@ -332,6 +332,45 @@ impl Policy {
         )
     }
 
+    /// Which learner made what this policy plays, in words, as the main job's first line says it.
+    ///
+    /// A policy file of the Q-learner holds its learned rules and what the end-of-training selection
+    /// added from its hand-listed candidates (a support distance, a lateral shift of the blocking point).
+    /// Rules that all say FORWARD are the interceptor's: nothing learned is played then, and a support mode
+    /// or shift is a *selected* hand-written candidate, never a learned one.
+    pub fn made_by(&self) -> String {
+        let hand_listed = self.support.is_some() || self.block_lateral != 0.0;
+        match (self.departures(), hand_listed) {
+            (0, false) => {
+                "the hand-coded interceptor: the Q-learner kept no rule departing from FORWARD"
+                    .to_owned()
+            }
+            (0, true) => format!(
+                "selected, not learned: a hand-listed candidate of the end-of-training selection (FORWARD everywhere, {}); the Q-learner kept no rule",
+                self.hand_listed_part()
+            ),
+            (n, false) => format!("learned: Q-learning kept {n} rules departing from FORWARD"),
+            (n, true) => format!(
+                "learned and selected: Q-learning kept {n} rules departing from FORWARD, with the hand-listed {} chosen by the end-of-training selection",
+                self.hand_listed_part()
+            ),
+        }
+    }
+
+    fn hand_listed_part(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(s) = self.support {
+            parts.push(format!("pushes beyond {} m", s.beyond));
+        }
+        if self.block_lateral != 0.0 {
+            parts.push(format!(
+                "blocks {} m toward the disk's side",
+                self.block_lateral
+            ));
+        }
+        parts.join(", ")
+    }
+
     /// Number of rules whose action is not FORWARD.
     pub fn departures(&self) -> usize {
         let forward = HeadingAction::Forward.index() as u8;
