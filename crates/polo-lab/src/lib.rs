@@ -32,3 +32,8 @@ pub use selection::{Candidate, Confirmation, PolicySearch, PolicySelection, sele
 pub use shipped::shipped_train_config;
 pub use training::{Preset, TrainConfig, Trainer, TrialSummary};
 pub use trend::TrendLine;
+
+/// The workspace README's Rust example (using `fuzzy` and `rl` alone), compiled and run as a doc test.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct WorkspaceReadme;
