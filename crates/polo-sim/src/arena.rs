@@ -171,6 +171,16 @@ impl Arena {
             && c.x + radius < self.half.x - self.post_radius
             && c.y.abs() + radius < self.half.y
     }
+
+    /// `true` if the box with corners `lo`, `hi` (m) lies in the tank interior with margin `margin`
+    /// (m), away from every wall and post: [`Arena::circle_clear_of_walls`] for a box.
+    #[inline]
+    pub(crate) fn box_clear_of_walls(&self, lo: Vec2, hi: Vec2, margin: f64) -> bool {
+        lo.x - margin > -self.half.x
+            && hi.x + margin < self.half.x - self.post_radius
+            && lo.y - margin > -self.half.y
+            && hi.y + margin < self.half.y
+    }
 }
 
 #[cfg(test)]

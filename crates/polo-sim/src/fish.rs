@@ -31,6 +31,8 @@ pub struct FishGeometry {
     pub deflection_weights: [f64; 3],
     /// Radius of the circle around each collision capsule, from its midpoint (m).
     pub segment_reach: [f64; 4],
+    /// Largest capsule radius (m): the head's or a link's.
+    pub widest_radius: f64,
 }
 
 impl FishGeometry {
@@ -57,6 +59,7 @@ impl FishGeometry {
             link_lengths,
             bound_offset,
             bound_radius: core + max_radius,
+            widest_radius: max_radius,
             deflection_weights: [w[0], w[1], w[2]],
             segment_reach: [
                 head_half,

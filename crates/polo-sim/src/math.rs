@@ -60,6 +60,7 @@ pub fn closest_on_segment(a: Vec2, b: Vec2, p: Vec2) -> f64 {
 ///
 /// The classic clamped solution of the 2x2 normal equations, with the degenerate (point, parallel)
 /// cases handled so the result is always finite.
+#[inline]
 pub fn closest_between_segments(p1: Vec2, q1: Vec2, p2: Vec2, q2: Vec2) -> (f64, f64) {
     let d1 = q1 - p1;
     let d2 = q2 - p2;

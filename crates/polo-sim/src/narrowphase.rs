@@ -23,6 +23,10 @@ pub(crate) struct FishCollider {
     /// Segment midpoints (m), centres of the rejection circles (radii in
     /// [`FishGeometry::segment_reach`]).
     pub mid: [Vec2; 4],
+    /// Corners (m, world) of an axis-aligned box holding every capsule of the fish: far tighter than
+    /// the bounding circle, which must hold the fish whatever its tail does.
+    pub lo: Vec2,
+    pub hi: Vec2,
     /// Unit vectors forward and to the left of the fish.
     fwd: Vec2,
     left: Vec2,
@@ -64,6 +68,16 @@ impl FishCollider {
         for k in 0..4 {
             self.mid[k] = (self.a[k] + self.b[k]) * 0.5;
         }
+        let (mut lo, mut hi) = (front, front);
+        for p in [back, joints[0], joints[1], joints[2], joints[3]] {
+            // Plain comparisons (the points are finite): `f64::min` would also order NaNs.
+            lo.x = if p.x < lo.x { p.x } else { lo.x };
+            lo.y = if p.y < lo.y { p.y } else { lo.y };
+            hi.x = if p.x > hi.x { p.x } else { hi.x };
+            hi.y = if p.y > hi.y { p.y } else { hi.y };
+        }
+        self.lo = lo - Vec2::splat(g.widest_radius);
+        self.hi = hi + Vec2::splat(g.widest_radius);
         self.fwd = fwd;
         self.left = left;
         self.tail_now = fish.tail;
@@ -116,6 +130,18 @@ impl FishCollider {
         }
         self.joint_rate(s - 1).lerp(self.joint_rate(s), t)
     }
+}
+
+/// Whether the boxes `(lo_a, hi_a)` and `(lo_b, hi_b)` (m) are more than `gap` (m) apart along x or y.
+#[inline]
+fn boxes_apart(lo_a: Vec2, hi_a: Vec2, lo_b: Vec2, hi_b: Vec2, gap: f64) -> bool {
+    lo_b.x - hi_a.x > gap || lo_a.x - hi_b.x > gap || lo_b.y - hi_a.y > gap || lo_a.y - hi_b.y > gap
+}
+
+/// Whether the point `c` is more than `gap` (m) from the box `(lo, hi)` along x or y.
+#[inline]
+fn point_apart(lo: Vec2, hi: Vec2, c: Vec2, gap: f64) -> bool {
+    boxes_apart(lo, hi, c, c, gap)
 }
 
 /// Body-frame point `p` (m) of a fish at `x` with axes `fwd`, `left` in the world (m).
@@ -226,10 +252,22 @@ impl Scene<'_> {
     }
 
     /// Fish `i` against the disk at `c`.
+    ///
+    /// The rejections are inlined into the caller and the narrow phase is not: most calls end at the
+    /// rejections, and would otherwise pay the narrow phase's whole call frame.
+    #[inline(always)]
     pub fn fish_disk(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider, c: Vec2) {
-        if self.fish_far_from_disk(f.bound, c) {
+        if self.fish_far_from_disk(f.bound, c)
+            || point_apart(f.lo, f.hi, c, self.disk_radius + self.margin() + REJECT_PAD)
+        {
             return;
         }
+        self.fish_disk_segments(solver, i, f, c);
+    }
+
+    /// The segments of fish `i` against the disk at `c`, once the fish as a whole may touch it.
+    #[inline(never)]
+    fn fish_disk_segments(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider, c: Vec2) {
         let material = Material {
             restitution: self.contact.fish_disk_restitution,
             friction: self.contact.fish_disk_friction,
@@ -270,7 +308,8 @@ impl Scene<'_> {
         }
     }
 
-    /// Fish `i` against fish `j` (`i < j`).
+    /// Fish `i` against fish `j` (`i < j`); rejections inlined as in [`Scene::fish_disk`].
+    #[inline(always)]
     pub fn fish_fish(
         &self,
         solver: &mut ContactSolver,
@@ -279,9 +318,24 @@ impl Scene<'_> {
         j: usize,
         fj: &FishCollider,
     ) {
-        if self.fish_far_from_fish(fi.bound, fj.bound) {
+        if self.fish_far_from_fish(fi.bound, fj.bound)
+            || boxes_apart(fi.lo, fi.hi, fj.lo, fj.hi, self.margin() + REJECT_PAD)
+        {
             return;
         }
+        self.fish_fish_segments(solver, i, fi, j, fj);
+    }
+
+    /// The segments of fish `i` against those of fish `j`, once the two may touch.
+    #[inline(never)]
+    fn fish_fish_segments(
+        &self,
+        solver: &mut ContactSolver,
+        i: usize,
+        fi: &FishCollider,
+        j: usize,
+        fj: &FishCollider,
+    ) {
         let material = Material {
             restitution: self.contact.fish_fish_restitution,
             friction: self.contact.fish_fish_friction,
@@ -345,16 +399,27 @@ impl Scene<'_> {
         near
     }
 
-    /// Fish `i` against the walls and posts.
+    /// Fish `i` against the walls and posts; rejection inlined as in [`Scene::fish_disk`].
+    #[inline(always)]
     pub fn fish_walls(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider) {
-        let arena = self.arena;
         if self.fish_far_from_walls(f.bound) {
             return;
         }
+        self.fish_walls_near(solver, i, f);
+    }
+
+    /// Fish `i` against the walls and posts, once its bounding circle reaches them.
+    #[inline(never)]
+    fn fish_walls_near(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider) {
+        let arena = self.arena;
         let material = Material {
             restitution: self.contact.fish_wall_restitution,
             friction: self.contact.wall_friction,
         };
+        // A box clear of the walls by the margin holds every capsule end clear of them too.
+        if arena.box_clear_of_walls(f.lo, f.hi, self.margin() + 2.0 * REJECT_PAD) {
+            return self.fish_posts(solver, i, f, material);
+        }
         // The capsule ends: head front and rear, then each link's rear joint.
         // Each with the tail joint it is (for the joint's own velocity), if any.
         let points = [
@@ -418,7 +483,14 @@ impl Scene<'_> {
     ) {
         let arena = self.arena;
         for post in arena.posts {
-            if f.bound.distance_squared(post) > self.limits.fish_post {
+            if f.bound.distance_squared(post) > self.limits.fish_post
+                || point_apart(
+                    f.lo,
+                    f.hi,
+                    post,
+                    arena.post_radius + self.margin() + REJECT_PAD,
+                )
+            {
                 continue;
             }
             for s in 0..4 {

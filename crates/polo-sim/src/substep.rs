@@ -80,7 +80,11 @@ pub(crate) fn fill_colliders(
         .map(|f| f.position + f.fwd * geometry.bound_offset);
     for (i, fish) in fish.iter().enumerate() {
         if !scene.fish_needs_collider(i, &bounds, disk_position) {
-            colliders[i].bound = bounds[i];
+            let c = &mut colliders[i];
+            c.bound = bounds[i];
+            // Never read (the bounding circle rejects every pair first), but never stale either.
+            c.lo = bounds[i] - Vec2::splat(geometry.bound_radius);
+            c.hi = bounds[i] + Vec2::splat(geometry.bound_radius);
             continue;
         }
         colliders[i].fill(fish, &next.joints[i], inv_dt, tail_speed, geometry);
