@@ -15,7 +15,9 @@ use crate::narrowphase::{FishCollider, Scene, clear_beyond_slop, wall_escape};
 pub(crate) const MAX_YAW_RATE: f64 = 10.0;
 
 /// Tail of each fish at the end of the sub-step, worked out before the contacts (which use the tail's
-/// own velocity) and stored by [`move_fish`].
+/// own velocity) and stored by [`move_fish`]. The world keeps one and [`drive_fish`] overwrites it, so
+/// a sub-step does not clear it first.
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct TailNext {
     /// Tail-beat phase (cycles).
     phase: [f64; 3],
@@ -37,12 +39,8 @@ pub(crate) fn scene(model: &Model) -> Scene<'_> {
 
 /// Gait and forces: each fish's tail deflection slews toward its command's, its thrust and the water's
 /// forces change its velocities, and its tail's phase and shape at the end of the sub-step follow.
-pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3]) -> TailNext {
+pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3], next: &mut TailNext) {
     let max_deflection_step = model.max_deflection_step;
-    let mut next = TailNext {
-        phase: [0.0; 3],
-        joints: [[Vec2::ZERO; TAIL_POINTS]; 3],
-    };
     for (i, fish) in fish.iter_mut().enumerate() {
         let speed = fish.command.speed_level as usize;
         let target = model.deflections[fish.command.turn_level as usize];
@@ -59,7 +57,6 @@ pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3]) -> TailNext {
         next.phase[i] = fishbody::wrap_phase(fish.phase + model.phase_steps[speed]);
         next.joints[i] = model.tail.shape(next.phase[i], &fish.deflection_axes);
     }
-    next
 }
 
 /// Collision shapes: the collider of each fish that may touch something (start-of-step geometry, with the

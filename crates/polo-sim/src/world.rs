@@ -21,7 +21,7 @@ use crate::model::{Model, stream_seed};
 use crate::narrowphase::FishCollider;
 use crate::state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
 use crate::substep;
-use crate::substep::MAX_YAW_RATE;
+use crate::substep::{MAX_YAW_RATE, TailNext};
 
 /// What one control step produced (Gym terms).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -76,6 +76,8 @@ pub struct World {
     state: WorldState,
     solver: ContactSolver,
     colliders: [FishCollider; 3],
+    /// The tails after the current sub-step (scratch, overwritten by every sub-step).
+    tail_next: TailNext,
 }
 
 impl World {
@@ -105,6 +107,7 @@ impl World {
             state: placeholder,
             solver: ContactSolver::with_capacity(24),
             colliders: [FishCollider::default(); 3],
+            tail_next: TailNext::default(),
         };
         world.reset_to(&fallback, 0)?;
         Ok(world)
@@ -360,9 +363,10 @@ impl World {
             state,
             solver,
             colliders,
+            tail_next: next,
         } = self;
         let model: &Model = model;
-        let next = substep::drive_fish(model, &mut state.fish);
+        substep::drive_fish(model, &mut state.fish, next);
         state
             .disk
             .apply_drag(&model.config.disk, model.config.physics.dt);
@@ -372,7 +376,7 @@ impl World {
             &scene,
             &state.fish,
             state.disk.position,
-            &next,
+            next,
             colliders,
         );
         let shift = substep::solve_contacts(
@@ -384,7 +388,7 @@ impl World {
             solver,
             flags,
         );
-        substep::move_fish(model, &mut state.fish, solver, &shift, &next);
+        substep::move_fish(model, &mut state.fish, solver, &shift, next);
         substep::push_fish_out_of_walls(model, &mut state.fish);
         substep::move_disk(model, &mut state.disk, solver, shift[DISK]);
         state.substeps_done += 1;
