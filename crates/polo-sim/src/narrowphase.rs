@@ -474,7 +474,26 @@ impl Scene<'_> {
     }
 
     /// Fish `i` against the gate posts.
+    #[inline(always)]
     fn fish_posts(
+        &self,
+        solver: &mut ContactSolver,
+        i: usize,
+        f: &FishCollider,
+        material: Material,
+    ) {
+        // Both posts stand on the right wall line (x = half.x): a box short of it by a post's reach
+        // misses both, as each post's own box test below would find.
+        let reach = self.arena.post_radius + self.margin() + REJECT_PAD;
+        if self.arena.half.x - f.hi.x > reach {
+            return;
+        }
+        self.fish_posts_near(solver, i, f, material);
+    }
+
+    /// Fish `i` against the gate posts, once its box reaches the right wall line.
+    #[inline(never)]
+    fn fish_posts_near(
         &self,
         solver: &mut ContactSolver,
         i: usize,
