@@ -30,27 +30,12 @@ pub(crate) struct FishCollider {
     /// Unit vectors forward and to the left of the fish.
     fwd: Vec2,
     left: Vec2,
-    /// Tail joints now and after the sub-step (m, body frame): the joints' own velocity is worked out
-    /// from them only for the few segments that make a contact.
-    tail_now: [Vec2; TAIL_POINTS],
-    tail_next: [Vec2; TAIL_POINTS],
-    /// `1 / dt` (1/s) and the cap on a joint's own speed (m/s).
-    inv_dt: f64,
-    tail_speed: f64,
 }
 
 impl FishCollider {
-    /// Fills the collider from `fish`, the tail joints `tail_next` (m, body frame) it will have after the
-    /// sub-step of `1 / inv_dt` s, the cap `tail_speed` (m/s) on the tail's own speed in contacts and
-    /// the shape numbers `g`, in place (the collider is large; no copies on the hot path).
-    pub fn fill(
-        &mut self,
-        fish: &FishBody,
-        tail_next: &[Vec2; TAIL_POINTS],
-        inv_dt: f64,
-        tail_speed: f64,
-        g: &FishGeometry,
-    ) {
+    /// Fills the collider from `fish` and the shape numbers `g`, in place (the collider is large; no
+    /// copies on the hot path).
+    pub fn fill(&mut self, fish: &FishBody, g: &FishGeometry) {
         let (fwd, left) = fish.axes();
         let x = fish.position;
         let (front, back) = head_ends(fish, g);
@@ -80,16 +65,12 @@ impl FishCollider {
         self.hi = hi + Vec2::splat(g.widest_radius);
         self.fwd = fwd;
         self.left = left;
-        self.tail_now = fish.tail;
-        self.tail_next = *tail_next;
-        self.inv_dt = inv_dt;
-        self.tail_speed = tail_speed;
     }
 
     /// The collider of `fish` with a still tail.
     pub fn at_rest(fish: &FishBody, g: &FishGeometry) -> Self {
         let mut frame = Self::default();
-        frame.fill(fish, &fish.tail, 0.0, 0.0, g);
+        frame.fill(fish, g);
         frame
     }
 
@@ -110,26 +91,37 @@ impl FishCollider {
         ]
     }
 
-    /// Own velocity (m/s, world) of tail joint `k` over the sub-step. Loaded servos are slower than
-    /// free ones, so it is capped at the tail speed.
+    /// Own velocity (m/s, world) of tail joint `k` over the sub-step with the motion `m` of this
+    /// fish's tail. Loaded servos are slower than free ones, so it is capped at the tail speed.
     #[inline]
-    fn joint_rate(&self, k: usize) -> Vec2 {
-        let rate = ((self.tail_next[k] - self.tail_now[k]) * self.inv_dt)
-            .clamp_length_max(self.tail_speed);
+    fn joint_rate(&self, m: &TailMotion<'_>, k: usize) -> Vec2 {
+        let rate = ((m.next[k] - m.now[k]) * m.inv_dt).clamp_length_max(m.tail_speed);
         self.fwd * rate.x + self.left * rate.y
     }
 
     /// Own velocity (m/s, world) of segment `s` at the fraction `t` from its start to its end (the
-    /// head is rigid).
+    /// head is rigid), with the motion `m` of this fish's tail.
     #[inline]
-    fn segment_rate(&self, s: usize, t: f64) -> Vec2 {
+    fn segment_rate(&self, m: &TailMotion<'_>, s: usize, t: f64) -> Vec2 {
         if s == 0 {
             // Zero, written as a lerp like the links': the plain constant makes the compiler emit
             // about 2% more instructions per sub-step (callgrind).
             return Vec2::ZERO.lerp(Vec2::ZERO, t);
         }
-        self.joint_rate(s - 1).lerp(self.joint_rate(s), t)
+        self.joint_rate(m, s - 1).lerp(self.joint_rate(m, s), t)
     }
+}
+
+/// The tail of one fish over the sub-step: its joints now and after it (m, body frame), read in place
+/// (the joints' own velocity is worked out only for the few segments that make a contact).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TailMotion<'a> {
+    pub now: &'a [Vec2; TAIL_POINTS],
+    pub next: &'a [Vec2; TAIL_POINTS],
+    /// `1 / dt` (1/s).
+    pub inv_dt: f64,
+    /// Cap on a joint's own speed in contacts (m/s).
+    pub tail_speed: f64,
 }
 
 /// Whether the boxes `(lo_a, hi_a)` and `(lo_b, hi_b)` (m) are more than `gap` (m) apart along x or y.
@@ -215,6 +207,8 @@ pub(crate) struct Scene<'a> {
     pub disk_radius: f64,
     pub dt: f64,
     pub limits: &'a RejectLimits,
+    /// The tail motion of each fish.
+    pub tails: [TailMotion<'a>; 3],
 }
 
 impl Scene<'_> {
@@ -290,7 +284,7 @@ impl Scene<'_> {
                 (f.a[s] - f.b[s]).normalize_or(Vec2::X)
             };
             let p = q + n * (f.radius[s] + 0.5 * gap);
-            let kin = -f.segment_rate(s, t);
+            let kin = -f.segment_rate(&self.tails[i], s, t);
             solver.add(
                 i,
                 DISK,
@@ -370,7 +364,8 @@ impl Scene<'_> {
                     (fj.bound - fi.bound).normalize_or(Vec2::X)
                 };
                 let point = p + n * (fi.radius[s] + 0.5 * gap);
-                let kin = fj.segment_rate(t, w) - fi.segment_rate(s, u);
+                let kin =
+                    fj.segment_rate(&self.tails[j], t, w) - fi.segment_rate(&self.tails[i], s, u);
                 solver.add(
                     i,
                     j,
@@ -455,7 +450,7 @@ impl Scene<'_> {
                 let gap = d - r;
                 if gap < self.margin() {
                     let n = -wall.normal;
-                    let kin = joint.map_or(Vec2::ZERO, |j| f.joint_rate(j));
+                    let kin = joint.map_or(Vec2::ZERO, |j| f.joint_rate(&self.tails[i], j));
                     solver.add(
                         i,
                         STATIC,
@@ -525,7 +520,7 @@ impl Scene<'_> {
                     continue;
                 }
                 let n = d / dist;
-                let kin = -f.segment_rate(s, t);
+                let kin = -f.segment_rate(&self.tails[i], s, t);
                 solver.add(
                     i,
                     STATIC,

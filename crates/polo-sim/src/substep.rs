@@ -8,7 +8,7 @@ use crate::event::EventFlags;
 use crate::fish::{FishBody, TAIL_POINTS, Thrust};
 use crate::math::Vec2;
 use crate::model::{InverseMasses, Model};
-use crate::narrowphase::{FishCollider, Scene, clear_beyond_slop, wall_escape};
+use crate::narrowphase::{FishCollider, Scene, TailMotion, clear_beyond_slop, wall_escape};
 
 /// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
 /// bounds how far a tail tip can move in one sub-step.
@@ -25,8 +25,19 @@ pub(crate) struct TailNext {
     joints: [[Vec2; TAIL_POINTS]; 3],
 }
 
-/// The contact scene of `model`: what the narrow phase needs to know of the world.
-pub(crate) fn scene(model: &Model) -> Scene<'_> {
+/// The contact scene of `model` with the fish's tails now and after the sub-step: what the narrow
+/// phase needs to know of the world.
+pub(crate) fn scene<'a>(
+    model: &'a Model,
+    fish: &'a [FishBody; 3],
+    next: &'a TailNext,
+) -> Scene<'a> {
+    let tails = std::array::from_fn(|i| TailMotion {
+        now: &fish[i].tail,
+        next: &next.joints[i],
+        inv_dt: model.inv_dt,
+        tail_speed: model.config.contact.tail_contact_speed,
+    });
     Scene {
         arena: &model.arena,
         contact: &model.config.contact,
@@ -34,6 +45,7 @@ pub(crate) fn scene(model: &Model) -> Scene<'_> {
         disk_radius: model.config.disk.radius,
         dt: model.config.physics.dt,
         limits: &model.reject_limits,
+        tails,
     }
 }
 
@@ -66,12 +78,9 @@ pub(crate) fn fill_colliders(
     scene: &Scene<'_>,
     fish: &[FishBody; 3],
     disk_position: Vec2,
-    next: &TailNext,
     colliders: &mut [FishCollider; 3],
 ) {
     let geometry = &model.geometry;
-    let inv_dt = model.inv_dt;
-    let tail_speed = model.config.contact.tail_contact_speed;
     let bounds = fish
         .each_ref()
         .map(|f| f.position + f.fwd * geometry.bound_offset);
@@ -84,7 +93,7 @@ pub(crate) fn fill_colliders(
             c.hi = bounds[i] + Vec2::splat(geometry.bound_radius);
             continue;
         }
-        colliders[i].fill(fish, &next.joints[i], inv_dt, tail_speed, geometry);
+        colliders[i].fill(fish, geometry);
     }
 }
 

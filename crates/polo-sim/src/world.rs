@@ -370,15 +370,8 @@ impl World {
         state
             .disk
             .apply_drag(&model.config.disk, model.config.physics.dt);
-        let scene = substep::scene(model);
-        substep::fill_colliders(
-            model,
-            &scene,
-            &state.fish,
-            state.disk.position,
-            next,
-            colliders,
-        );
+        let scene = substep::scene(model, &state.fish, next);
+        substep::fill_colliders(model, &scene, &state.fish, state.disk.position, colliders);
         let shift = substep::solve_contacts(
             model,
             &scene,
