@@ -167,8 +167,8 @@ pub(crate) struct RejectLimits {
     fish_wall: f64,
     /// Segment circle `s` to disk centre.
     segment_disk: [f64; 4],
-    /// Segment circle `s` to the other fish's bounding circle (padded).
-    segment_fish: [f64; 4],
+    /// Distance (not squared) of segment circle `s` from the other fish's box (padded).
+    segment_box: [f64; 4],
     /// Segment circles `s` and `t` of two fish.
     segment_pair: [[f64; 4]; 4],
     /// Segment circle `s` to post centre.
@@ -185,14 +185,13 @@ impl RejectLimits {
         let margin = contact.speculative_margin;
         let sq = |x: f64| x * x;
         let reach = g.segment_reach;
-        let segment_fish_base = g.bound_radius + margin + REJECT_PAD;
         Self {
             fish_disk: sq(g.bound_radius + disk_radius + margin),
             fish_fish: sq(2.0 * g.bound_radius + margin),
             fish_post: sq(g.bound_radius + post_radius + margin),
             fish_wall: g.bound_radius + margin + REJECT_PAD,
             segment_disk: reach.map(|r| sq(r + disk_radius + margin)),
-            segment_fish: reach.map(|r| sq(r + segment_fish_base)),
+            segment_box: reach.map(|r| r + margin + REJECT_PAD),
             segment_pair: reach.map(|rs| reach.map(|rt| sq(rs + rt + margin))),
             segment_post: reach.map(|r| sq(r + post_radius + margin)),
         }
@@ -334,10 +333,10 @@ impl Scene<'_> {
             restitution: self.contact.fish_fish_restitution,
             friction: self.contact.fish_fish_friction,
         };
-        // A segment whose circle misses the other fish's bounding circle (which holds all its
-        // shapes) by the margin meets none of its segments: most of the 16 pairs go at once.
-        let near_i = self.segments_near_fish(fi, fj.bound);
-        let near_j = self.segments_near_fish(fj, fi.bound);
+        // A segment whose circle misses the other fish's box (which holds all its capsules) by the
+        // margin meets none of its segments: most of the 16 pairs go at once.
+        let near_i = self.segments_near_fish(fi, fj);
+        let near_j = self.segments_near_fish(fj, fi);
         for s in 0..4 {
             if near_i & (1 << s) == 0 {
                 continue;
@@ -381,13 +380,13 @@ impl Scene<'_> {
         }
     }
 
-    /// Bit `s` set for each segment `s` of `f` that comes within the margin of the bounding circle
-    /// centred at `bound`.
+    /// Bit `s` set for each segment `s` of `f` whose circle comes within the margin of the box of
+    /// `other`.
     #[inline]
-    fn segments_near_fish(&self, f: &FishCollider, bound: Vec2) -> u8 {
+    fn segments_near_fish(&self, f: &FishCollider, other: &FishCollider) -> u8 {
         let mut near = 0;
-        for (s, (mid, limit)) in f.mid.iter().zip(&self.limits.segment_fish).enumerate() {
-            if mid.distance_squared(bound) <= *limit {
+        for (s, (&mid, &gap)) in f.mid.iter().zip(&self.limits.segment_box).enumerate() {
+            if !point_apart(other.lo, other.hi, mid, gap) {
                 near |= 1 << s;
             }
         }
