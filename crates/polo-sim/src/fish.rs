@@ -284,7 +284,7 @@ impl HydroStep {
 }
 
 /// Thrust terms of one fish for one sub-step.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Thrust {
     /// Thrust at rest, `T(f, 0)` (N).
     pub a: f64,

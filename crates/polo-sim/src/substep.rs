@@ -49,24 +49,51 @@ pub(crate) fn scene<'a>(
     }
 }
 
+/// What a fish's command asks of every sub-step of a control period: the model's per-level values,
+/// looked up once when the command changes rather than at every sub-step.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Drive {
+    /// Thrust of the speed level.
+    thrust: Thrust,
+    /// Tail phase advance per sub-step (cycles).
+    phase_step: f64,
+    /// Tail deflection of the turn level (rad).
+    deflection: f64,
+}
+
+/// The drive of each fish's command in force (levels already clamped to the table).
+pub(crate) fn drives(model: &Model, fish: &[FishBody; 3]) -> [Drive; 3] {
+    fish.each_ref().map(|f| {
+        let speed = f.command.speed_level as usize;
+        let curve = model.thrust[speed];
+        Drive {
+            thrust: Thrust {
+                a: curve.a,
+                b: curve.b,
+            },
+            phase_step: model.phase_steps[speed],
+            deflection: model.deflections[f.command.turn_level as usize],
+        }
+    })
+}
+
 /// Gait and forces: each fish's tail deflection slews toward its command's, its thrust and the water's
 /// forces change its velocities, and its tail's phase and shape at the end of the sub-step follow.
-pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3], next: &mut TailNext) {
+pub(crate) fn drive_fish(
+    model: &Model,
+    fish: &mut [FishBody; 3],
+    drives: &[Drive; 3],
+    next: &mut TailNext,
+) {
     let max_deflection_step = model.max_deflection_step;
-    for (i, fish) in fish.iter_mut().enumerate() {
-        let speed = fish.command.speed_level as usize;
-        let target = model.deflections[fish.command.turn_level as usize];
+    for (i, (fish, drive)) in fish.iter_mut().zip(drives).enumerate() {
+        let target = drive.deflection;
         let deflection = fish.deflection
             + (target - fish.deflection).clamp(-max_deflection_step, max_deflection_step);
         fish.set_deflection(deflection, &model.tail, &model.deflection_trig);
-        let curve = model.thrust[speed];
-        let force = Thrust {
-            a: curve.a,
-            b: curve.b,
-        };
-        fish.apply_hydrodynamics(&model.hydro, force);
+        fish.apply_hydrodynamics(&model.hydro, drive.thrust);
         // As `GaitTable::advance_phase`, with the per-level phase step precomputed.
-        next.phase[i] = fishbody::wrap_phase(fish.phase + model.phase_steps[speed]);
+        next.phase[i] = fishbody::wrap_phase(fish.phase + drive.phase_step);
         next.joints[i] = model.tail.shape(next.phase[i], &fish.deflection_axes);
     }
 }

@@ -21,7 +21,7 @@ use crate::model::{Model, stream_seed};
 use crate::narrowphase::FishCollider;
 use crate::state::{DiskState, FishState, Observation, Pose, Snapshot, StartState};
 use crate::substep;
-use crate::substep::{MAX_YAW_RATE, TailNext};
+use crate::substep::{Drive, MAX_YAW_RATE, TailNext};
 
 /// What one control step produced (Gym terms).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -78,6 +78,9 @@ pub struct World {
     colliders: [FishCollider; 3],
     /// The tails after the current sub-step (scratch, overwritten by every sub-step).
     tail_next: TailNext,
+    /// The drive of each fish's command in force: derived from the state's commands whenever they
+    /// change (step, reset, load).
+    drives: [Drive; 3],
 }
 
 impl World {
@@ -108,6 +111,7 @@ impl World {
             solver: ContactSolver::with_capacity(24),
             colliders: [FishCollider::default(); 3],
             tail_next: TailNext::default(),
+            drives: [Drive::default(); 3],
         };
         world.reset_to(&fallback, 0)?;
         Ok(world)
@@ -175,6 +179,7 @@ impl World {
             terminated: false,
             truncated: false,
         };
+        self.drives = substep::drives(&self.model, &self.state.fish);
         self.update_observation();
         Ok(())
     }
@@ -207,6 +212,7 @@ impl World {
             // bit.
             fish.refresh_heading();
         }
+        self.drives = substep::drives(&self.model, &self.state.fish);
         self.update_currents();
         let mut flags = EventFlags::default();
         for _ in 0..self.model.substeps {
@@ -364,9 +370,10 @@ impl World {
             solver,
             colliders,
             tail_next: next,
+            drives,
         } = self;
         let model: &Model = model;
-        substep::drive_fish(model, &mut state.fish, next);
+        substep::drive_fish(model, &mut state.fish, drives, next);
         state
             .disk
             .apply_drag(&model.config.disk, model.config.physics.dt);
@@ -450,6 +457,7 @@ impl World {
         for fish in &mut world.state.fish {
             fish.refresh_deflection(&world.model.tail);
         }
+        world.drives = substep::drives(&world.model, &world.state.fish);
         Ok(world)
     }
 }
