@@ -5,10 +5,15 @@
 //! caches, as a world stepped in a loop does. Criterion's `SmallInput` would hold thousands of clones
 //! (each with its contact buffer) per batch and time cache misses and first-touch page faults of
 //! fresh memory instead of the sub-step (about 100 ns of the 600 ns it reported).
+//!
+//! With `FISHPOLO_COUNT_SUBSTEPS=N` in the environment the binary runs `N` copies of the first bench
+//! (restore the crowded scene, one sub-step) outside criterion and exits, so `valgrind --tool=callgrind`
+//! can count a fixed workload; `FISHPOLO_COUNT_BASELINE=1` skips the sub-step, leaving the restores,
+//! so the difference of the two counts over `N` is the sub-step alone.
 
 use std::hint::black_box;
 
-use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group};
 use polo_sim::math::Vec2;
 use polo_sim::{FishCommand, Pose, StartState, World, WorldConfig};
 
@@ -108,4 +113,28 @@ fn benches(c: &mut Criterion) {
 }
 
 criterion_group!(world, benches);
-criterion_main!(world);
+
+/// The counting mode of the module note.
+fn count_substeps(n: u64) {
+    let crowded = crowded_world();
+    let skip_substep = std::env::var_os("FISHPOLO_COUNT_BASELINE").is_some();
+    let mut world = crowded.clone();
+    for _ in 0..n {
+        world.clone_from(black_box(&crowded));
+        if !skip_substep {
+            black_box(world.substep());
+        }
+    }
+}
+
+fn main() {
+    if let Ok(n) = std::env::var("FISHPOLO_COUNT_SUBSTEPS") {
+        count_substeps(
+            n.parse()
+                .expect("FISHPOLO_COUNT_SUBSTEPS is a sub-step count"),
+        );
+        return;
+    }
+    world();
+    Criterion::default().configure_from_args().final_summary();
+}
