@@ -23,9 +23,10 @@ pub(crate) struct FishCollider {
     /// Segment midpoints (m), centres of the rejection circles (radii in
     /// [`FishGeometry::segment_reach`]).
     pub mid: [Vec2; 4],
-    /// Corners (m, world) of an axis-aligned box holding every capsule of the fish: far tighter than
-    /// the bounding circle, which must hold the fish whatever its tail does.
+    /// Lower corner (m, world) of an axis-aligned box holding every capsule of the fish: far tighter
+    /// than the bounding circle, which must hold the fish whatever its tail does.
     pub lo: Vec2,
+    /// Upper corner (m, world) of that box.
     pub hi: Vec2,
     /// Unit vectors forward and to the left of the fish.
     fwd: Vec2,
