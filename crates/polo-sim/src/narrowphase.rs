@@ -23,30 +23,20 @@ pub(crate) struct FishCollider {
     /// Segment midpoints (m), centres of the rejection circles (radii in
     /// [`FishGeometry::segment_reach`]).
     pub mid: [Vec2; 4],
+    /// Lower corner (m, world) of an axis-aligned box holding every capsule of the fish: far tighter
+    /// than the bounding circle, which must hold the fish whatever its tail does.
+    pub lo: Vec2,
+    /// Upper corner (m, world) of that box.
+    pub hi: Vec2,
     /// Unit vectors forward and to the left of the fish.
     fwd: Vec2,
     left: Vec2,
-    /// Tail joints now and after the sub-step (m, body frame): the joints' own velocity is worked out
-    /// from them only for the few segments that make a contact.
-    tail_now: [Vec2; TAIL_POINTS],
-    tail_next: [Vec2; TAIL_POINTS],
-    /// `1 / dt` (1/s) and the cap on a joint's own speed (m/s).
-    inv_dt: f64,
-    tail_speed: f64,
 }
 
 impl FishCollider {
-    /// Fills the collider from `fish`, the tail joints `tail_next` (m, body frame) it will have after the
-    /// sub-step of `1 / inv_dt` s, the cap `tail_speed` (m/s) on the tail's own speed in contacts and
-    /// the shape numbers `g`, in place (the collider is large; no copies on the hot path).
-    pub fn fill(
-        &mut self,
-        fish: &FishBody,
-        tail_next: &[Vec2; TAIL_POINTS],
-        inv_dt: f64,
-        tail_speed: f64,
-        g: &FishGeometry,
-    ) {
+    /// Fills the collider from `fish` and the shape numbers `g`, in place (the collider is large; no
+    /// copies on the hot path).
+    pub fn fill(&mut self, fish: &FishBody, g: &FishGeometry) {
         let (fwd, left) = fish.axes();
         let x = fish.position;
         let (front, back) = head_ends(fish, g);
@@ -64,18 +54,24 @@ impl FishCollider {
         for k in 0..4 {
             self.mid[k] = (self.a[k] + self.b[k]) * 0.5;
         }
+        let (mut lo, mut hi) = (front, front);
+        for p in [back, joints[0], joints[1], joints[2], joints[3]] {
+            // Plain comparisons (the points are finite): `f64::min` would also order NaNs.
+            lo.x = if p.x < lo.x { p.x } else { lo.x };
+            lo.y = if p.y < lo.y { p.y } else { lo.y };
+            hi.x = if p.x > hi.x { p.x } else { hi.x };
+            hi.y = if p.y > hi.y { p.y } else { hi.y };
+        }
+        self.lo = lo - Vec2::splat(g.widest_radius);
+        self.hi = hi + Vec2::splat(g.widest_radius);
         self.fwd = fwd;
         self.left = left;
-        self.tail_now = fish.tail;
-        self.tail_next = *tail_next;
-        self.inv_dt = inv_dt;
-        self.tail_speed = tail_speed;
     }
 
     /// The collider of `fish` with a still tail.
     pub fn at_rest(fish: &FishBody, g: &FishGeometry) -> Self {
         let mut frame = Self::default();
-        frame.fill(fish, &fish.tail, 0.0, 0.0, g);
+        frame.fill(fish, g);
         frame
     }
 
@@ -96,26 +92,49 @@ impl FishCollider {
         ]
     }
 
-    /// Own velocity (m/s, world) of tail joint `k` over the sub-step. Loaded servos are slower than
-    /// free ones, so it is capped at the tail speed.
+    /// Own velocity (m/s, world) of tail joint `k` over the sub-step with the motion `m` of this
+    /// fish's tail. Loaded servos are slower than free ones, so it is capped at the tail speed.
     #[inline]
-    fn joint_rate(&self, k: usize) -> Vec2 {
-        let rate = ((self.tail_next[k] - self.tail_now[k]) * self.inv_dt)
-            .clamp_length_max(self.tail_speed);
+    fn joint_rate(&self, m: &TailMotion<'_>, k: usize) -> Vec2 {
+        let rate = ((m.next[k] - m.now[k]) * m.inv_dt).clamp_length_max(m.tail_speed);
         self.fwd * rate.x + self.left * rate.y
     }
 
     /// Own velocity (m/s, world) of segment `s` at the fraction `t` from its start to its end (the
-    /// head is rigid).
+    /// head is rigid), with the motion `m` of this fish's tail.
     #[inline]
-    fn segment_rate(&self, s: usize, t: f64) -> Vec2 {
+    fn segment_rate(&self, m: &TailMotion<'_>, s: usize, t: f64) -> Vec2 {
         if s == 0 {
             // Zero, written as a lerp like the links': the plain constant makes the compiler emit
             // about 2% more instructions per sub-step (callgrind).
             return Vec2::ZERO.lerp(Vec2::ZERO, t);
         }
-        self.joint_rate(s - 1).lerp(self.joint_rate(s), t)
+        self.joint_rate(m, s - 1).lerp(self.joint_rate(m, s), t)
     }
+}
+
+/// The tail of one fish over the sub-step: its joints now and after it (m, body frame), read in place
+/// (the joints' own velocity is worked out only for the few segments that make a contact).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TailMotion<'a> {
+    pub now: &'a [Vec2; TAIL_POINTS],
+    pub next: &'a [Vec2; TAIL_POINTS],
+    /// `1 / dt` (1/s).
+    pub inv_dt: f64,
+    /// Cap on a joint's own speed in contacts (m/s).
+    pub tail_speed: f64,
+}
+
+/// Whether the boxes `(lo_a, hi_a)` and `(lo_b, hi_b)` (m) are more than `gap` (m) apart along x or y.
+#[inline]
+fn boxes_apart(lo_a: Vec2, hi_a: Vec2, lo_b: Vec2, hi_b: Vec2, gap: f64) -> bool {
+    lo_b.x - hi_a.x > gap || lo_a.x - hi_b.x > gap || lo_b.y - hi_a.y > gap || lo_a.y - hi_b.y > gap
+}
+
+/// Whether the point `c` is more than `gap` (m) from the box `(lo, hi)` along x or y.
+#[inline]
+fn point_apart(lo: Vec2, hi: Vec2, c: Vec2, gap: f64) -> bool {
+    boxes_apart(lo, hi, c, c, gap)
 }
 
 /// Body-frame point `p` (m) of a fish at `x` with axes `fwd`, `left` in the world (m).
@@ -149,8 +168,8 @@ pub(crate) struct RejectLimits {
     fish_wall: f64,
     /// Segment circle `s` to disk centre.
     segment_disk: [f64; 4],
-    /// Segment circle `s` to the other fish's bounding circle (padded).
-    segment_fish: [f64; 4],
+    /// Distance (not squared) of segment circle `s` from the other fish's box (padded).
+    segment_box: [f64; 4],
     /// Segment circles `s` and `t` of two fish.
     segment_pair: [[f64; 4]; 4],
     /// Segment circle `s` to post centre.
@@ -167,14 +186,13 @@ impl RejectLimits {
         let margin = contact.speculative_margin;
         let sq = |x: f64| x * x;
         let reach = g.segment_reach;
-        let segment_fish_base = g.bound_radius + margin + REJECT_PAD;
         Self {
             fish_disk: sq(g.bound_radius + disk_radius + margin),
             fish_fish: sq(2.0 * g.bound_radius + margin),
             fish_post: sq(g.bound_radius + post_radius + margin),
             fish_wall: g.bound_radius + margin + REJECT_PAD,
             segment_disk: reach.map(|r| sq(r + disk_radius + margin)),
-            segment_fish: reach.map(|r| sq(r + segment_fish_base)),
+            segment_box: reach.map(|r| r + margin + REJECT_PAD),
             segment_pair: reach.map(|rs| reach.map(|rt| sq(rs + rt + margin))),
             segment_post: reach.map(|r| sq(r + post_radius + margin)),
         }
@@ -189,6 +207,8 @@ pub(crate) struct Scene<'a> {
     pub disk_radius: f64,
     pub dt: f64,
     pub limits: &'a RejectLimits,
+    /// The tail motion of each fish.
+    pub tails: [TailMotion<'a>; 3],
 }
 
 impl Scene<'_> {
@@ -226,10 +246,22 @@ impl Scene<'_> {
     }
 
     /// Fish `i` against the disk at `c`.
+    ///
+    /// The rejections are inlined into the caller and the narrow phase is not: most calls end at the
+    /// rejections, and would otherwise pay the narrow phase's whole call frame.
+    #[inline(always)]
     pub fn fish_disk(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider, c: Vec2) {
-        if self.fish_far_from_disk(f.bound, c) {
+        if self.fish_far_from_disk(f.bound, c)
+            || point_apart(f.lo, f.hi, c, self.disk_radius + self.margin() + REJECT_PAD)
+        {
             return;
         }
+        self.fish_disk_segments(solver, i, f, c);
+    }
+
+    /// The segments of fish `i` against the disk at `c`, once the fish as a whole may touch it.
+    #[inline(never)]
+    fn fish_disk_segments(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider, c: Vec2) {
         let material = Material {
             restitution: self.contact.fish_disk_restitution,
             friction: self.contact.fish_disk_friction,
@@ -252,7 +284,7 @@ impl Scene<'_> {
                 (f.a[s] - f.b[s]).normalize_or(Vec2::X)
             };
             let p = q + n * (f.radius[s] + 0.5 * gap);
-            let kin = -f.segment_rate(s, t);
+            let kin = -f.segment_rate(&self.tails[i], s, t);
             solver.add(
                 i,
                 DISK,
@@ -270,7 +302,8 @@ impl Scene<'_> {
         }
     }
 
-    /// Fish `i` against fish `j` (`i < j`).
+    /// Fish `i` against fish `j` (`i < j`); rejections inlined as in [`Scene::fish_disk`].
+    #[inline(always)]
     pub fn fish_fish(
         &self,
         solver: &mut ContactSolver,
@@ -279,17 +312,32 @@ impl Scene<'_> {
         j: usize,
         fj: &FishCollider,
     ) {
-        if self.fish_far_from_fish(fi.bound, fj.bound) {
+        if self.fish_far_from_fish(fi.bound, fj.bound)
+            || boxes_apart(fi.lo, fi.hi, fj.lo, fj.hi, self.margin() + REJECT_PAD)
+        {
             return;
         }
+        self.fish_fish_segments(solver, i, fi, j, fj);
+    }
+
+    /// The segments of fish `i` against those of fish `j`, once the two may touch.
+    #[inline(never)]
+    fn fish_fish_segments(
+        &self,
+        solver: &mut ContactSolver,
+        i: usize,
+        fi: &FishCollider,
+        j: usize,
+        fj: &FishCollider,
+    ) {
         let material = Material {
             restitution: self.contact.fish_fish_restitution,
             friction: self.contact.fish_fish_friction,
         };
-        // A segment whose circle misses the other fish's bounding circle (which holds all its
-        // shapes) by the margin meets none of its segments: most of the 16 pairs go at once.
-        let near_i = self.segments_near_fish(fi, fj.bound);
-        let near_j = self.segments_near_fish(fj, fi.bound);
+        // A segment whose circle misses the other fish's box (which holds all its capsules) by the
+        // margin meets none of its segments: most of the 16 pairs go at once.
+        let near_i = self.segments_near_fish(fi, fj);
+        let near_j = self.segments_near_fish(fj, fi);
         for s in 0..4 {
             if near_i & (1 << s) == 0 {
                 continue;
@@ -316,7 +364,8 @@ impl Scene<'_> {
                     (fj.bound - fi.bound).normalize_or(Vec2::X)
                 };
                 let point = p + n * (fi.radius[s] + 0.5 * gap);
-                let kin = fj.segment_rate(t, w) - fi.segment_rate(s, u);
+                let kin =
+                    fj.segment_rate(&self.tails[j], t, w) - fi.segment_rate(&self.tails[i], s, u);
                 solver.add(
                     i,
                     j,
@@ -332,29 +381,40 @@ impl Scene<'_> {
         }
     }
 
-    /// Bit `s` set for each segment `s` of `f` that comes within the margin of the bounding circle
-    /// centred at `bound`.
+    /// Bit `s` set for each segment `s` of `f` whose circle comes within the margin of the box of
+    /// `other`.
     #[inline]
-    fn segments_near_fish(&self, f: &FishCollider, bound: Vec2) -> u8 {
+    fn segments_near_fish(&self, f: &FishCollider, other: &FishCollider) -> u8 {
         let mut near = 0;
-        for (s, (mid, limit)) in f.mid.iter().zip(&self.limits.segment_fish).enumerate() {
-            if mid.distance_squared(bound) <= *limit {
+        for (s, (&mid, &gap)) in f.mid.iter().zip(&self.limits.segment_box).enumerate() {
+            if !point_apart(other.lo, other.hi, mid, gap) {
                 near |= 1 << s;
             }
         }
         near
     }
 
-    /// Fish `i` against the walls and posts.
+    /// Fish `i` against the walls and posts; rejection inlined as in [`Scene::fish_disk`].
+    #[inline(always)]
     pub fn fish_walls(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider) {
-        let arena = self.arena;
         if self.fish_far_from_walls(f.bound) {
             return;
         }
+        self.fish_walls_near(solver, i, f);
+    }
+
+    /// Fish `i` against the walls and posts, once its bounding circle reaches them.
+    #[inline(never)]
+    fn fish_walls_near(&self, solver: &mut ContactSolver, i: usize, f: &FishCollider) {
+        let arena = self.arena;
         let material = Material {
             restitution: self.contact.fish_wall_restitution,
             friction: self.contact.wall_friction,
         };
+        // A box clear of the walls by the margin holds every capsule end clear of them too.
+        if arena.box_clear_of_walls(f.lo, f.hi, self.margin() + 2.0 * REJECT_PAD) {
+            return self.fish_posts(solver, i, f, material);
+        }
         // The capsule ends: head front and rear, then each link's rear joint.
         // Each with the tail joint it is (for the joint's own velocity), if any.
         let points = [
@@ -390,7 +450,7 @@ impl Scene<'_> {
                 let gap = d - r;
                 if gap < self.margin() {
                     let n = -wall.normal;
-                    let kin = joint.map_or(Vec2::ZERO, |j| f.joint_rate(j));
+                    let kin = joint.map_or(Vec2::ZERO, |j| f.joint_rate(&self.tails[i], j));
                     solver.add(
                         i,
                         STATIC,
@@ -409,7 +469,26 @@ impl Scene<'_> {
     }
 
     /// Fish `i` against the gate posts.
+    #[inline(always)]
     fn fish_posts(
+        &self,
+        solver: &mut ContactSolver,
+        i: usize,
+        f: &FishCollider,
+        material: Material,
+    ) {
+        // Both posts stand on the right wall line (x = half.x): a box short of it by a post's reach
+        // misses both, as each post's own box test below would find.
+        let reach = self.arena.post_radius + self.margin() + REJECT_PAD;
+        if self.arena.half.x - f.hi.x > reach {
+            return;
+        }
+        self.fish_posts_near(solver, i, f, material);
+    }
+
+    /// Fish `i` against the gate posts, once its box reaches the right wall line.
+    #[inline(never)]
+    fn fish_posts_near(
         &self,
         solver: &mut ContactSolver,
         i: usize,
@@ -418,7 +497,14 @@ impl Scene<'_> {
     ) {
         let arena = self.arena;
         for post in arena.posts {
-            if f.bound.distance_squared(post) > self.limits.fish_post {
+            if f.bound.distance_squared(post) > self.limits.fish_post
+                || point_apart(
+                    f.lo,
+                    f.hi,
+                    post,
+                    arena.post_radius + self.margin() + REJECT_PAD,
+                )
+            {
                 continue;
             }
             for s in 0..4 {
@@ -434,7 +520,7 @@ impl Scene<'_> {
                     continue;
                 }
                 let n = d / dist;
-                let kin = -f.segment_rate(s, t);
+                let kin = -f.segment_rate(&self.tails[i], s, t);
                 solver.add(
                     i,
                     STATIC,

@@ -8,14 +8,16 @@ use crate::event::EventFlags;
 use crate::fish::{FishBody, TAIL_POINTS, Thrust};
 use crate::math::Vec2;
 use crate::model::{InverseMasses, Model};
-use crate::narrowphase::{FishCollider, Scene, clear_beyond_slop, wall_escape};
+use crate::narrowphase::{FishCollider, Scene, TailMotion, clear_beyond_slop, wall_escape};
 
 /// Hard cap on any fish's yaw rate (rad/s); far above the ~2 rad/s of the sharpest turn, it only
 /// bounds how far a tail tip can move in one sub-step.
 pub(crate) const MAX_YAW_RATE: f64 = 10.0;
 
 /// Tail of each fish at the end of the sub-step, worked out before the contacts (which use the tail's
-/// own velocity) and stored by [`move_fish`].
+/// own velocity) and stored by [`move_fish`]. The world keeps one and [`drive_fish`] overwrites it, so
+/// a sub-step does not clear it first.
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct TailNext {
     /// Tail-beat phase (cycles).
     phase: [f64; 3],
@@ -23,8 +25,19 @@ pub(crate) struct TailNext {
     joints: [[Vec2; TAIL_POINTS]; 3],
 }
 
-/// The contact scene of `model`: what the narrow phase needs to know of the world.
-pub(crate) fn scene(model: &Model) -> Scene<'_> {
+/// The contact scene of `model` with the fish's tails now and after the sub-step: what the narrow
+/// phase needs to know of the world.
+pub(crate) fn scene<'a>(
+    model: &'a Model,
+    fish: &'a [FishBody; 3],
+    next: &'a TailNext,
+) -> Scene<'a> {
+    let tails = std::array::from_fn(|i| TailMotion {
+        now: &fish[i].tail,
+        next: &next.joints[i],
+        inv_dt: model.inv_dt,
+        tail_speed: model.config.contact.tail_contact_speed,
+    });
     Scene {
         arena: &model.arena,
         contact: &model.config.contact,
@@ -32,34 +45,57 @@ pub(crate) fn scene(model: &Model) -> Scene<'_> {
         disk_radius: model.config.disk.radius,
         dt: model.config.physics.dt,
         limits: &model.reject_limits,
+        tails,
     }
+}
+
+/// What a fish's command asks of every sub-step of a control period: the model's per-level values,
+/// looked up once when the command changes rather than at every sub-step.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Drive {
+    /// Thrust of the speed level.
+    thrust: Thrust,
+    /// Tail phase advance per sub-step (cycles).
+    phase_step: f64,
+    /// Tail deflection of the turn level (rad).
+    deflection: f64,
+}
+
+/// The drive of each fish's command in force (levels already clamped to the table).
+pub(crate) fn drives(model: &Model, fish: &[FishBody; 3]) -> [Drive; 3] {
+    fish.each_ref().map(|f| {
+        let speed = f.command.speed_level as usize;
+        let curve = model.thrust[speed];
+        Drive {
+            thrust: Thrust {
+                a: curve.a,
+                b: curve.b,
+            },
+            phase_step: model.phase_steps[speed],
+            deflection: model.deflections[f.command.turn_level as usize],
+        }
+    })
 }
 
 /// Gait and forces: each fish's tail deflection slews toward its command's, its thrust and the water's
 /// forces change its velocities, and its tail's phase and shape at the end of the sub-step follow.
-pub(crate) fn drive_fish(model: &Model, fish: &mut [FishBody; 3]) -> TailNext {
+pub(crate) fn drive_fish(
+    model: &Model,
+    fish: &mut [FishBody; 3],
+    drives: &[Drive; 3],
+    next: &mut TailNext,
+) {
     let max_deflection_step = model.max_deflection_step;
-    let mut next = TailNext {
-        phase: [0.0; 3],
-        joints: [[Vec2::ZERO; TAIL_POINTS]; 3],
-    };
-    for (i, fish) in fish.iter_mut().enumerate() {
-        let speed = fish.command.speed_level as usize;
-        let target = model.deflections[fish.command.turn_level as usize];
+    for (i, (fish, drive)) in fish.iter_mut().zip(drives).enumerate() {
+        let target = drive.deflection;
         let deflection = fish.deflection
             + (target - fish.deflection).clamp(-max_deflection_step, max_deflection_step);
         fish.set_deflection(deflection, &model.tail, &model.deflection_trig);
-        let curve = model.thrust[speed];
-        let force = Thrust {
-            a: curve.a,
-            b: curve.b,
-        };
-        fish.apply_hydrodynamics(&model.hydro, force);
+        fish.apply_hydrodynamics(&model.hydro, drive.thrust);
         // As `GaitTable::advance_phase`, with the per-level phase step precomputed.
-        next.phase[i] = fishbody::wrap_phase(fish.phase + model.phase_steps[speed]);
+        next.phase[i] = fishbody::wrap_phase(fish.phase + drive.phase_step);
         next.joints[i] = model.tail.shape(next.phase[i], &fish.deflection_axes);
     }
-    next
 }
 
 /// Collision shapes: the collider of each fish that may touch something (start-of-step geometry, with the
@@ -69,21 +105,22 @@ pub(crate) fn fill_colliders(
     scene: &Scene<'_>,
     fish: &[FishBody; 3],
     disk_position: Vec2,
-    next: &TailNext,
     colliders: &mut [FishCollider; 3],
 ) {
     let geometry = &model.geometry;
-    let inv_dt = model.inv_dt;
-    let tail_speed = model.config.contact.tail_contact_speed;
     let bounds = fish
         .each_ref()
         .map(|f| f.position + f.fwd * geometry.bound_offset);
     for (i, fish) in fish.iter().enumerate() {
         if !scene.fish_needs_collider(i, &bounds, disk_position) {
-            colliders[i].bound = bounds[i];
+            let c = &mut colliders[i];
+            c.bound = bounds[i];
+            // Never read (the bounding circle rejects every pair first), but never stale either.
+            c.lo = bounds[i] - Vec2::splat(geometry.bound_radius);
+            c.hi = bounds[i] + Vec2::splat(geometry.bound_radius);
             continue;
         }
-        colliders[i].fill(fish, &next.joints[i], inv_dt, tail_speed, geometry);
+        colliders[i].fill(fish, geometry);
     }
 }
 
