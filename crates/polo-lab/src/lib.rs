@@ -12,6 +12,7 @@ pub mod error;
 
 pub mod evaluation;
 pub mod learner;
+pub mod option_td;
 mod parallel;
 mod played;
 pub mod replicas;
@@ -26,6 +27,9 @@ pub mod trend;
 pub use error::{LabError, RunFolderProblem};
 pub use evaluation::{EvalRow, PairedComparison, TrialResult, evaluate, play, play_brains};
 pub use learner::{BlockerLearner, STEPS_PER_TRIAL_EQUIVALENT, trial_equivalents};
+pub use option_td::{
+    FinalPick, OptionSarsa, SarsaChooser, SarsaOptionsConfig, SarsaOptionsLearner, TdFeatures,
+};
 pub use replicas::train_replicas;
 pub use run_folder::RunFolder;
 pub use selection::{Candidate, Confirmation, PolicySearch, PolicySelection, select_policy};
