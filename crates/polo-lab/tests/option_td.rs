@@ -461,3 +461,115 @@ proptest! {
         prop_assert_eq!(frozen.decide(&f, &mut rng).unwrap(), INTERCEPTOR_OPTION);
     }
 }
+
+fn env_list(name: &str, default: &str) -> Vec<f64> {
+    std::env::var(name)
+        .unwrap_or_else(|_| default.to_owned())
+        .split(',')
+        .map(|s| s.trim().parse().unwrap())
+        .collect()
+}
+
+/// Options the greedy policy picks over `seeds` (one trial each): counts per option.
+fn greedy_option_counts(
+    learner: &SarsaOptionsLearner,
+    game: &GameConfig,
+    seeds: std::ops::Range<u64>,
+) -> Vec<u64> {
+    let mut counts = vec![0; learner.config().options.options.len()];
+    let mut brain = learner.greedy_brain(game).unwrap();
+    for seed in seeds {
+        run_trial(game, &mut brain, seed, false).unwrap();
+        for d in brain.last_trial_decisions() {
+            counts[d.choice.option] += 1;
+        }
+    }
+    counts
+}
+
+/// The learning run of `docs/blocker.md`, "The TD learner over the options": replicas (seeds
+/// `FISHPOLO_TD_SEEDS`, default 101,102,103) trained to each budget of `FISHPOLO_TD_BUDGETS`
+/// (trial-equivalents, default 1000), each checkpoint's greedy brain paired with the interceptor on
+/// the first 1000 tuning seeds; the last checkpoint also makes the final choice on
+/// `FISHPOLO_TD_FINAL` (default 500) fresh training seeds. `FISHPOLO_TD_FEATURES=fuzzy` uses the
+/// fuzzy partition. Replicas train in parallel, one thread each.
+///
+/// `cargo test -p polo-lab --test option_td -- --ignored --nocapture td_learning_run`
+#[test]
+#[ignore = "measurement: about 3x10^3 training trials and 4x10^3 evaluation trials at the defaults"]
+fn td_learning_run() {
+    use polo_lab::evaluation::{PairedComparison, TUNING_SEEDS};
+    let game = GameConfig::default();
+    let seeds: Vec<u64> = env_list("FISHPOLO_TD_SEEDS", "101,102,103")
+        .into_iter()
+        .map(|s| s as u64)
+        .collect();
+    let budgets = env_list("FISHPOLO_TD_BUDGETS", "1000");
+    let final_scenarios = env_list("FISHPOLO_TD_FINAL", "500")[0] as u64;
+    let config = match std::env::var("FISHPOLO_TD_FEATURES").as_deref() {
+        Ok("fuzzy") => SarsaOptionsConfig::fuzzy(),
+        _ => SarsaOptionsConfig::default(),
+    };
+    let threads = 2;
+    let tuning = TUNING_SEEDS.start..TUNING_SEEDS.start + 1000;
+    let interceptor = play_brains(&game, tuning.clone(), threads, &|| {
+        Ok(Box::new(InterceptorBlocker::new(InterceptorConfig::default())?))
+    })
+    .unwrap();
+    let base = interceptor.iter().filter(|r| r.won()).count() as f64 / 1000.0;
+    println!("interceptor on tuning seeds 1000000..1001000: {base:.3}");
+    let started = std::time::Instant::now();
+    println!(
+        "| replica | trial-equivalents | trials | greedy win rate | minus interceptor (95% interval) | McNemar p | decisions not the interceptor (50 seeds) |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    std::thread::scope(|scope| {
+        for &seed in &seeds {
+            let (game, config, budgets) = (&game, config.clone(), &budgets);
+            let (interceptor, tuning) = (&interceptor, tuning.clone());
+            scope.spawn(move || {
+                let mut learner = SarsaOptionsLearner::with_config(config, seed, game, 1).unwrap();
+                for &budget in budgets {
+                    learner.advance_to(budget).unwrap();
+                    let trained = started.elapsed().as_secs_f64();
+                    let results = play_brains(game, tuning.clone(), 1, &|| {
+                        Ok(Box::new(learner.greedy_brain(game)?))
+                    })
+                    .unwrap();
+                    let c = PairedComparison::new("greedy", &results, "interceptor", interceptor)
+                        .unwrap();
+                    let wins = results.iter().filter(|r| r.won()).count() as f64 / 1000.0;
+                    let counts =
+                        greedy_option_counts(&learner, game, tuning.start..tuning.start + 50);
+                    let total: u64 = counts.iter().sum();
+                    let other = 1.0 - counts[INTERCEPTOR_OPTION] as f64 / total as f64;
+                    println!(
+                        "| {seed} | {:.0} | {} | {wins:.3} | {:+.3} ({:+.3}, {:+.3}) | {:.3} | {:.3} {:?} | (trained at {trained:.0} s)",
+                        learner.used(),
+                        learner.trials(),
+                        c.difference,
+                        c.ci95.0,
+                        c.ci95.1,
+                        c.mcnemar_p,
+                        other,
+                        counts
+                    );
+                }
+                let pick = learner.finalize(final_scenarios).unwrap();
+                println!(
+                    "replica {seed}: {} (learned minus interceptor {:+.3} +- {:.3} on {final_scenarios} fresh training seeds); {:.0} trial-equivalents in all; {}",
+                    if pick.learned_kept {
+                        "learned policy kept"
+                    } else {
+                        "interceptor kept"
+                    },
+                    pick.gain,
+                    pick.standard_error,
+                    learner.used(),
+                    learner.describe()
+                );
+            });
+        }
+    });
+    println!("done after {:.0} s", started.elapsed().as_secs_f64());
+}
