@@ -513,7 +513,9 @@ fn td_learning_run() {
     let threads = 2;
     let tuning = TUNING_SEEDS.start..TUNING_SEEDS.start + 1000;
     let interceptor = play_brains(&game, tuning.clone(), threads, &|| {
-        Ok(Box::new(InterceptorBlocker::new(InterceptorConfig::default())?))
+        Ok(Box::new(InterceptorBlocker::new(
+            InterceptorConfig::default(),
+        )?))
     })
     .unwrap();
     let base = interceptor.iter().filter(|r| r.won()).count() as f64 / 1000.0;
