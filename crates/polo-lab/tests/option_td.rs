@@ -575,3 +575,35 @@ fn td_learning_run() {
     });
     println!("done after {:.0} s", started.elapsed().as_secs_f64());
 }
+
+/// The learner's cost per control step, for `valgrind --tool=callgrind`: plays the first
+/// `FISHPOLO_TD_TRIALS` (default 1) training seeds of learner seed 1, with the learner training
+/// (`FISHPOLO_TD_BRAIN=learner`, the default) or with the interceptor (`interceptor`), and prints the
+/// control steps played. The difference of two runs (2 trials minus 1) leaves out the set-up.
+///
+/// `cargo test -p polo-lab --test option_td -- --ignored --exact td_overhead_probe`
+#[test]
+#[ignore = "probe for callgrind"]
+fn td_overhead_probe() {
+    let trials = env_list("FISHPOLO_TD_TRIALS", "1")[0] as u64;
+    let game = GameConfig::default();
+    let mut learner = SarsaOptionsLearner::new(1, &game, 1).unwrap();
+    let mut steps = 0u64;
+    if std::env::var("FISHPOLO_TD_BRAIN").as_deref() == Ok("interceptor") {
+        let mut interceptor = InterceptorBlocker::new(InterceptorConfig::default()).unwrap();
+        for index in 0..trials {
+            let seed = learner.training_seed(index).unwrap();
+            steps += u64::from(
+                run_trial(&game, &mut interceptor, seed, false)
+                    .unwrap()
+                    .steps,
+            );
+        }
+    } else {
+        for _ in 0..trials {
+            steps += u64::from(learner.play_training_trial().unwrap());
+        }
+    }
+    println!("{trials} trials, {steps} control steps");
+    assert!(steps > 0);
+}
