@@ -191,6 +191,7 @@ impl OptionSarsa {
 
     /// Closes the trial: a decision left open by an error is dropped and the traces cleared.
     pub fn end_trial(&mut self) {
+        // `|`, not `||`: both slots must be emptied whichever held the decision.
         if self.open.take().is_some() | self.ended.take().is_some() {
             self.sarsa.end_episode();
         }
