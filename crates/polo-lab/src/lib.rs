@@ -23,6 +23,12 @@ pub mod study;
 pub mod training;
 pub mod trend;
 
+// The policy-search learners, the paper-Q learner's wrapper, the ladder and the learning curves.
+pub mod curves;
+pub mod ladder;
+pub mod paper_q_learner;
+pub mod policy_search_learner;
+
 pub use error::{LabError, RunFolderProblem};
 pub use evaluation::{EvalRow, PairedComparison, TrialResult, evaluate, play, play_brains};
 pub use learner::{BlockerLearner, STEPS_PER_TRIAL_EQUIVALENT, trial_equivalents};

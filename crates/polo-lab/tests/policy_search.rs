@@ -1,0 +1,200 @@
+//! The policy-search learners (`cem-ts`, `random-ts`, `cem-constant`) and the paper-Q wrapper on
+//! short games: the interceptor start is the interceptor, budgets are charged and reached, the search
+//! is deterministic whatever the thread count and whatever budgets were asked before, learning moves
+//! the policy, and bad input is a typed error.
+
+use polo_lab::LabError;
+use polo_lab::ladder::{LEARNER_NAMES, learner_by_name, paper_q_by_name, policy_search_by_name};
+use polo_lab::learner::BlockerLearner;
+use polo_lab::policy_search_learner::{
+    CONFIRMATION_SEED_BASE, PolicySearchLearner, PolicySearchSettings, final_choice_seeds,
+    search_seeds,
+};
+use proptest::prelude::*;
+use strategies::blocker::{BlockerKind, make_brain};
+use strategies::game::{GameConfig, Outcome, run_trial};
+
+/// A short game: trials of at most 300 control steps (a sixth of a trial-equivalent).
+fn short_game() -> GameConfig {
+    GameConfig {
+        max_steps: 300,
+        ..GameConfig::default()
+    }
+}
+
+fn search(name: &str, seed: u64, threads: usize) -> PolicySearchLearner {
+    policy_search_by_name(name, seed, &short_game(), threads)
+        .expect("a policy-search name")
+        .expect("valid settings")
+}
+
+/// Held-out seeds of the interceptor-start check, played in the full game.
+const START_SEEDS: std::ops::Range<u64> = 1_000_000..1_000_012;
+
+/// What each trial of `new_brain`'s brains did on [`START_SEEDS`] in the full game: its outcome,
+/// length and every world event.
+fn trials_of(
+    new_brain: &dyn Fn() -> Box<dyn strategies::BlockerBrain>,
+) -> Vec<(Option<u32>, u32, String)> {
+    let game = GameConfig::default();
+    START_SEEDS
+        .map(|seed| {
+            let mut brain = new_brain();
+            let report = run_trial(&game, brain.as_mut(), seed, false).unwrap();
+            let goal = match report.outcome {
+                Outcome::Goal { step } => Some(step),
+                Outcome::Defended => None,
+            };
+            (goal, report.steps, format!("{:?}", report.events))
+        })
+        .collect()
+}
+
+#[test]
+fn the_start_of_every_learner_plays_the_interceptor_exactly() {
+    let game = GameConfig::default();
+    let expected = trials_of(&|| make_brain(BlockerKind::HandCoded, None).unwrap());
+    assert!(expected.iter().any(|t| t.0.is_some()) && expected.iter().any(|t| t.0.is_none()));
+    for name in ["cem-ts", "random-ts", "cem-constant"] {
+        let learner = policy_search_by_name(name, 3, &game, 1).unwrap().unwrap();
+        assert_eq!(learner.shipped_params(), learner.start());
+        assert_eq!(
+            trials_of(&|| learner.brain(&game).unwrap()),
+            expected,
+            "{name}"
+        );
+    }
+    let paper = paper_q_by_name("paper-q", 3, &game, 1).unwrap().unwrap();
+    assert_eq!(paper.used(), 0.0);
+    assert_eq!(
+        trials_of(&|| paper.brain(&game).unwrap()),
+        expected,
+        "paper-q before training"
+    );
+}
+
+#[test]
+fn budgets_are_reached_and_every_step_is_charged() {
+    let mut learner = search("cem-ts", 5, 2);
+    learner.advance_to(40.0).unwrap();
+    let used = learner.used();
+    assert!(used >= 40.0, "used {used}");
+    assert!(!learner.history().is_empty());
+    // The search's account is the last generation's, and the final choice's trials come on top.
+    let last = learner.history().last().unwrap();
+    assert_eq!(last.used, learner.search_used());
+    assert!(used > learner.search_used());
+    // A generation plays 6 shared scenarios per round, the incumbent in every round.
+    assert_eq!(last.incumbent_trials % 6, 0);
+    assert!(last.incumbent_trials > 0);
+    // Nothing happens below what is used.
+    learner.advance_to(10.0).unwrap();
+    assert_eq!(learner.used(), used);
+    assert!(learner.final_choice().is_some());
+    assert!(learner.describe().starts_with("cem-ts (learned by Cem"));
+}
+
+#[test]
+fn the_search_is_the_same_whatever_the_threads_and_earlier_budgets() {
+    let mut direct = search("cem-ts", 7, 1);
+    direct.advance_to(60.0).unwrap();
+    let mut stepped = search("cem-ts", 7, 2);
+    stepped.advance_to(30.0).unwrap();
+    stepped.advance_to(60.0).unwrap();
+    assert_eq!(direct.history(), stepped.history());
+    assert_eq!(direct.incumbent(), stepped.incumbent());
+    assert_eq!(direct.shipped_params(), stepped.shipped_params());
+    assert_eq!(direct.used().to_bits(), stepped.used().to_bits());
+    assert_eq!(direct.final_choice(), stepped.final_choice());
+}
+
+#[test]
+fn learning_moves_the_searched_policy() {
+    for name in ["cem-ts", "random-ts", "cem-constant"] {
+        let mut learner = search(name, 11, 2);
+        learner.advance_to(30.0).unwrap();
+        assert_ne!(learner.incumbent(), learner.start(), "{name}");
+    }
+}
+
+#[test]
+fn the_state_independent_search_ties_every_rule() {
+    // Without the final choice the incumbent ships as it is, so the tied rules are the learned ones.
+    let settings = PolicySearchSettings {
+        final_choice: false,
+        ..PolicySearchSettings::cem_constant()
+    };
+    let mut learner = PolicySearchLearner::new(settings, &short_game(), 13, 2).unwrap();
+    learner.advance_to(30.0).unwrap();
+    assert_eq!(learner.shipped_params(), learner.incumbent());
+    assert_ne!(learner.shipped_params(), learner.start());
+    assert_eq!(learner.incumbent().len(), 10);
+    let policy = learner.policy().unwrap();
+    let params = policy.controller.params();
+    assert_eq!(params.len(), 40, "cem-ts's four rules of ten options");
+    for rule in params.chunks(10) {
+        assert_eq!(rule, learner.shipped_params());
+    }
+    assert_eq!(search("cem-ts", 13, 1).start().len(), 40);
+}
+
+#[test]
+fn the_paper_q_learner_pays_for_its_trials() {
+    let mut learner = paper_q_by_name("paper-q", 2, &short_game(), 2)
+        .unwrap()
+        .unwrap();
+    learner.advance_to(4.0).unwrap();
+    let trainer = learner.trainer().unwrap();
+    let steps: u64 = trainer.history().iter().map(|t| u64::from(t.steps)).sum();
+    assert_eq!(learner.used(), polo_lab::trial_equivalents(steps));
+    assert!(learner.used() >= 4.0);
+    // A budget of 4 plans 4 trials; short games play on until the steps reach it.
+    assert!(trainer.history().len() > 4);
+    assert!(learner.policy().unwrap().is_some());
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let game = short_game();
+    let mut learner = search("cem-ts", 1, 1);
+    for bad in [f64::NAN, f64::INFINITY, -1.0] {
+        assert!(matches!(
+            learner.advance_to(bad),
+            Err(LabError::InvalidParameter { name: "budget", .. })
+        ));
+    }
+    let mut settings = PolicySearchSettings::cem_ts();
+    settings.population = 1;
+    assert!(PolicySearchLearner::new(settings, &game, 1, 1).is_err());
+    let mut settings = PolicySearchSettings::cem_ts();
+    settings.z = f64::NAN;
+    assert!(matches!(
+        PolicySearchLearner::new(settings, &game, 1, 1),
+        Err(LabError::InvalidParameter { name: "z", .. })
+    ));
+    let mut settings = PolicySearchSettings::cem_ts();
+    settings.round_trials = 0;
+    assert!(matches!(
+        PolicySearchLearner::new(settings, &game, 1, 1),
+        Err(LabError::ZeroCount {
+            name: "round_trials"
+        })
+    ));
+    assert!(matches!(
+        learner_by_name("ppo", 1, &game, 1),
+        Err(LabError::UnknownChoice { .. })
+    ));
+    for name in LEARNER_NAMES {
+        assert_eq!(learner_by_name(name, 1, &game, 1).unwrap().name(), name);
+    }
+}
+
+proptest! {
+    #[test]
+    fn search_and_final_choice_seeds_never_meet(seed in any::<u64>(), first in 0_usize..100_000) {
+        let searched = search_seeds(seed, first..first + 50);
+        let confirming = final_choice_seeds(seed, 50);
+        prop_assert!(searched.iter().all(|&s| s < CONFIRMATION_SEED_BASE));
+        prop_assert!(confirming.iter().all(|&s| (CONFIRMATION_SEED_BASE..1_000_000).contains(&s)));
+    }
+}
