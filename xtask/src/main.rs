@@ -4,6 +4,8 @@
 //! - `cargo xtask eval`: evaluate blockers on held-out seeds, print and write the table.
 //! - `cargo xtask export-fll`: write the learned blocker's controller as FLL (fuzzylite's format).
 //! - `cargo xtask study RUN_DIR`: evaluate every replica of a multi-seed run: trends, paired tests.
+//! - `cargo xtask learn`: train one learner of the ladder (paper-q, cem-ts, ...) to a budget.
+//! - `cargo xtask curves`: the learners' learning curves over replicas, table and SVG.
 //! - `cargo xtask probe`: the interceptor's hand-written neighbours, each paired with it on the same seeds.
 //! - `cargo xtask figures`: re-draw Figs. 14-15 of a run folder from its trials.csv.
 //! - `cargo xtask help`: list the tasks.
@@ -11,9 +13,11 @@
 //! The work is done by the `strategies` crate; this binary parses options, shows progress and names files.
 
 mod common;
+mod curves;
 mod eval;
 mod export_fll;
 mod figures;
+mod learn;
 mod probe;
 mod study;
 mod train;
@@ -45,6 +49,12 @@ enum Task {
     /// Play the interceptor's hand-written neighbours (standoff, lateral shift, lead, ...) on the same
     /// seeds and pair each with the interceptor.
     Probe(probe::ProbeArgs),
+    /// Train one learner of the ladder to a budget in trial-equivalents; write its policy and the
+    /// line saying which learner made it.
+    Learn(learn::LearnArgs),
+    /// Learning curves of the ladder's learners: paired gain over the interceptor on the tuning
+    /// seeds against trial-equivalents, over replicas (CSV, JSON, Markdown, SVG).
+    Curves(curves::CurvesArgs),
     /// Write the learned blocker's Mamdani controller as FLL (fuzzylite's text format).
     ExportFll(export_fll::ExportFllArgs),
     /// Re-draw Figs. 14 and 15 of a run folder from its trials.csv.
@@ -57,7 +67,14 @@ fn main() {
     let cli = Cli::parse();
     if matches!(
         cli.task,
-        Some(Task::Train(_) | Task::Eval(_) | Task::Study(_) | Task::Probe(_))
+        Some(
+            Task::Train(_)
+                | Task::Eval(_)
+                | Task::Study(_)
+                | Task::Probe(_)
+                | Task::Learn(_)
+                | Task::Curves(_)
+        )
     ) {
         common::rerun_in_release_if_debug();
     }
@@ -66,6 +83,8 @@ fn main() {
         Some(Task::Eval(args)) => eval::run(&args),
         Some(Task::Study(args)) => study::run(&args),
         Some(Task::Probe(args)) => probe::run(&args),
+        Some(Task::Learn(args)) => learn::run(&args),
+        Some(Task::Curves(args)) => curves::run(&args),
         Some(Task::ExportFll(args)) => export_fll::run(&args),
         Some(Task::Figures(args)) => figures::run(&args),
         Some(Task::Help) | None => {

@@ -26,6 +26,7 @@
 
 mod atomic;
 mod chart;
+mod curve_chart;
 mod error;
 mod eval_table;
 mod fll_export;
@@ -39,6 +40,7 @@ mod trials;
 
 pub use atomic::{write_atomic, write_atomic_with};
 pub use chart::{LineChart, moving_average};
+pub use curve_chart::{CurveSeries, ReferenceGain, learning_curves_svg};
 pub use error::ReportError;
 pub use eval_table::{
     EVAL_COLUMNS, PAIRED_COLUMNS, STUDY_COLUMNS, eval_table, paired_table, study_summary_markdown,
