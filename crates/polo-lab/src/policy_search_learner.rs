@@ -247,6 +247,8 @@ pub struct PolicySearchLearner {
     shipped: Vec<f64>,
     final_choice: Option<FinalChoice>,
     confirm_steps: u64,
+    /// Steps of final choices made and replaced within the current budget.
+    discarded_steps: u64,
     confirm_trials_played: usize,
     history: Vec<GenerationRecord>,
 }
@@ -318,6 +320,7 @@ impl PolicySearchLearner {
             next_search_trial: 0,
             final_choice: None,
             confirm_steps: 0,
+            discarded_steps: 0,
             confirm_trials_played: 0,
             history: Vec::new(),
             settings,
@@ -585,10 +588,11 @@ impl BlockerLearner for PolicySearchLearner {
         self.settings.name.clone()
     }
 
-    /// The search's trial-equivalents plus those of the last final choice: the search is the same
-    /// whatever budgets were asked before, so this is what a run given only the last budget uses.
+    /// The search's trial-equivalents plus those of the final choices made for the last budget:
+    /// the search is the same whatever budgets were asked before, so this is what a run given only
+    /// the last budget uses.
     fn used(&self) -> f64 {
-        trial_equivalents(self.search_steps + self.confirm_steps)
+        trial_equivalents(self.search_steps + self.discarded_steps + self.confirm_steps)
     }
 
     fn advance_to(&mut self, budget: f64) -> Result<(), LabError> {
@@ -603,16 +607,27 @@ impl BlockerLearner for PolicySearchLearner {
             return Ok(());
         }
         let confirm = self.confirm_trials(budget);
-        let search_target = budget - self.confirm_reserve(confirm);
-        while self.search_used() < search_target {
-            self.run_generation()?;
+        self.discarded_steps = 0;
+        self.confirm_steps = 0;
+        let mut search_target = budget - self.confirm_reserve(confirm);
+        loop {
+            while self.search_used() < search_target {
+                self.run_generation()?;
+            }
+            if confirm == 0 {
+                self.shipped = self.optimiser.incumbent().to_vec();
+                self.confirm_steps = 0;
+            } else {
+                self.discarded_steps += self.confirm_steps;
+                self.choose(confirm)?;
+            }
+            if self.used() >= budget {
+                return Ok(());
+            }
+            // The final choice's trials were shorter than reserved: search one more generation and
+            // choose again (the discarded choice's trials stay charged).
+            search_target = self.search_used() + f64::MIN_POSITIVE;
         }
-        if confirm > 0 {
-            self.choose(confirm)?;
-        } else {
-            self.shipped = self.optimiser.incumbent().to_vec();
-        }
-        Ok(())
     }
 
     fn brain(&self, game: &GameConfig) -> Result<Box<dyn BlockerBrain>, LabError> {
