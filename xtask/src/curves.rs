@@ -47,10 +47,34 @@ pub struct CurvesArgs {
     /// Output folder [default: runs/curves].
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Play nothing: merge the curves.json of studies run apart (comma separated, same tuning
+    /// seeds and game) and write the joint table and figure into the output folder.
+    #[arg(long, value_delimiter = ',')]
+    pub merge: Option<Vec<PathBuf>>,
+}
+
+/// Reads and merges the studies `files`.
+fn merged(files: &[PathBuf]) -> Result<Curves, Box<dyn std::error::Error>> {
+    let mut parts = Vec::with_capacity(files.len());
+    for file in files {
+        let text = std::fs::read_to_string(file)
+            .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+        parts.push(Curves::from_json(&text).map_err(|e| format!("{}: {e}", file.display()))?);
+    }
+    Ok(Curves::merge(parts)?)
 }
 
 /// Runs the task.
 pub fn run(args: &CurvesArgs) -> TaskResult {
+    if let Some(files) = &args.merge {
+        let out = args
+            .out
+            .clone()
+            .unwrap_or_else(|| workspace_root().join("runs").join("curves"));
+        polo_lab::run_folder::ensure_writable_dir(&out)?;
+        let curves = merged(files)?;
+        return write_outputs(&curves, &out, None);
+    }
     let game = game_config(args.noise, args.max_steps)?;
     let threads = thread_count(args.threads)?;
     let budgets = match &args.budgets {
@@ -93,20 +117,26 @@ pub fn run(args: &CurvesArgs) -> TaskResult {
             p.describe
         );
     })?;
-    write_outputs(&curves, &out, started.elapsed().as_secs_f64())
+    write_outputs(&curves, &out, Some(started.elapsed().as_secs_f64()))
 }
 
-/// Writes curves.csv, curves.json, ladder.md and learning-curves.svg into `out`.
-fn write_outputs(curves: &Curves, out: &std::path::Path, seconds: f64) -> TaskResult {
+/// Writes curves.csv, curves.json, ladder.md and learning-curves.svg into `out`; `seconds` is the
+/// study's wall time when it was played here (not for a merge).
+fn write_outputs(curves: &Curves, out: &std::path::Path, seconds: Option<f64>) -> TaskResult {
     write_atomic(&out.join("curves.csv"), curves.points_csv().as_bytes())?;
     write_atomic(&out.join("curves.json"), curves.to_json()?.as_bytes())?;
     let shipped = curves.shipped.as_ref().map(|s| (s.gain, s.standard_error));
+    let timing = match seconds {
+        Some(s) => format!(
+            " Wall time {s:.0} s on {} threads.",
+            curves.settings.threads
+        ),
+        None => " Merged from studies run apart.".to_owned(),
+    };
     let table = format!(
-        "Interceptor win rate on the {} tuning seeds: {:.4}. Wall time {:.0} s on {} threads.\n\n{}",
+        "Interceptor win rate on the {} tuning seeds: {:.4}.{timing}\n\n{}",
         curves.settings.tuning_trials,
         curves.interceptor_win_rate,
-        seconds,
-        curves.settings.threads,
         ladder_markdown(&curves.summaries, shipped)
     );
     write_atomic(&out.join("ladder.md"), table.as_bytes())?;

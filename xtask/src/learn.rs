@@ -7,6 +7,7 @@ use std::time::Instant;
 use clap::Args;
 use polo_lab::ladder::{learner_by_name, paper_q_by_name, policy_search_by_name};
 use polo_lab::learner::BlockerLearner;
+use polo_lab::option_td::SarsaOptionsLearner;
 use polo_report::write_atomic;
 
 use crate::common::{Noise, TaskResult, game_config, thread_count, workspace_root};
@@ -14,10 +15,14 @@ use crate::common::{Noise, TaskResult, game_config, thread_count, workspace_root
 /// File name of an options policy written by `learn`.
 pub const OPTIONS_POLICY_FILE: &str = "options_policy.bin";
 
+/// File name of the TD options learner written by `learn` (its values and final choice).
+pub const SARSA_LEARNER_FILE: &str = "sarsa_options_learner.bin";
+
 /// Options of `cargo xtask learn`.
 #[derive(Debug, Args)]
 pub struct LearnArgs {
-    /// Learner (paper-q, paper-q-faithful, paper-q-selected, cem-ts, random-ts, cem-constant).
+    /// Learner (paper-q, paper-q-faithful, paper-q-selected, sarsa-options, cem-ts, random-ts,
+    /// cem-constant).
     #[arg(long)]
     pub learner: String,
     /// Budget in trial-equivalents (1800 simulated control steps each; every step counts).
@@ -65,6 +70,12 @@ pub fn run(args: &LearnArgs) -> TaskResult {
                 Some(policy) => policy.save(&path)?,
                 None => return Err("the paper-Q learner trained nothing".into()),
             }
+            (learner.describe(), path)
+        } else if args.learner == "sarsa-options" {
+            let mut learner = SarsaOptionsLearner::new(args.seed, &game, threads)?;
+            learner.advance_to(args.budget)?;
+            let path = out.join(SARSA_LEARNER_FILE);
+            learner.save(&path)?;
             (learner.describe(), path)
         } else {
             // A learner without a policy file of its own (the registry knows it): its summary only.

@@ -387,6 +387,91 @@ impl Curves {
         out
     }
 
+    /// A study read back from [`to_json`](Self::to_json)'s text; its summaries are recomputed from
+    /// its points, so an edited summary cannot disagree with them.
+    ///
+    /// # Errors
+    /// [`LabError::Decode`] for text that is not a study, and [`merge`](Self::merge)'s checks.
+    pub fn from_json(text: &str) -> Result<Self, LabError> {
+        let curves: Self = serde_json::from_str(text).map_err(|source| LabError::Decode {
+            what: "learning-curves study",
+            source,
+        })?;
+        Self::merge(vec![curves])
+    }
+
+    /// One study out of studies run apart (one learner per process, or per machine) on the same
+    /// tuning seeds and game: their points side by side, their learners, replica seeds and budgets
+    /// joined in first-seen order (budgets ascending), the summaries recomputed.
+    ///
+    /// # Errors
+    /// [`LabError::Empty`] for no study; [`LabError::Corrupt`] when the studies played different
+    /// tuning seeds, trial caps or interceptor results (they would not be paired with each other), a
+    /// point names a learner its study does not list, or one learner, replica and budget appears
+    /// twice.
+    pub fn merge(parts: Vec<Self>) -> Result<Self, LabError> {
+        let mut parts = parts.into_iter();
+        let Some(mut merged) = parts.next() else {
+            return Err(LabError::Empty {
+                what: "the studies to merge",
+            });
+        };
+        for part in parts {
+            if part.settings.tuning_trials != merged.settings.tuning_trials
+                || part.max_steps != merged.max_steps
+                || part.interceptor_win_rate.to_bits() != merged.interceptor_win_rate.to_bits()
+            {
+                return Err(LabError::Corrupt {
+                    what: "learning-curves studies",
+                    reason: "they were not played on the same tuning seeds and game",
+                });
+            }
+            for name in part.settings.learners {
+                if !merged.settings.learners.contains(&name) {
+                    merged.settings.learners.push(name);
+                }
+            }
+            for seed in part.settings.replica_seeds {
+                if !merged.settings.replica_seeds.contains(&seed) {
+                    merged.settings.replica_seeds.push(seed);
+                }
+            }
+            merged.settings.budgets.extend(part.settings.budgets);
+            merged.settings.threads = merged.settings.threads.max(part.settings.threads);
+            if merged.shipped.is_none() {
+                merged.shipped = part.shipped;
+            }
+            merged.points.extend(part.points);
+        }
+        merged.settings.budgets.sort_by(f64::total_cmp);
+        merged.settings.budgets.dedup();
+        for (i, p) in merged.points.iter().enumerate() {
+            if !merged.settings.learners.contains(&p.learner) {
+                return Err(LabError::Corrupt {
+                    what: "learning-curves study",
+                    reason: "a point names a learner the study does not list",
+                });
+            }
+            let twice = merged.points[..i].iter().any(|q| {
+                q.learner == p.learner
+                    && q.replica_seed == p.replica_seed
+                    && q.budget.to_bits() == p.budget.to_bits()
+            });
+            if twice {
+                return Err(LabError::Corrupt {
+                    what: "learning-curves studies",
+                    reason: "one learner, replica and budget appears twice",
+                });
+            }
+        }
+        merged.summaries = summarise(
+            &merged.settings.learners,
+            &merged.settings.budgets,
+            &merged.points,
+        );
+        Ok(merged)
+    }
+
     /// The study as pretty JSON (settings, reference lines, points, summaries).
     ///
     /// # Errors

@@ -12,15 +12,17 @@ use strategies::game::GameConfig;
 use crate::curves::CurveSummary;
 use crate::error::LabError;
 use crate::learner::BlockerLearner;
+use crate::option_td::SarsaOptionsLearner;
 use crate::paper_q_learner::PaperQLearner;
 use crate::policy_search_learner::{PolicySearchLearner, PolicySearchSettings};
 use crate::training::Preset;
 
 /// The names [`learner_by_name`] knows, in ladder order.
-pub const LEARNER_NAMES: [&str; 6] = [
+pub const LEARNER_NAMES: [&str; 7] = [
     "paper-q",
     "paper-q-faithful",
     "paper-q-selected",
+    "sarsa-options",
     "cem-ts",
     "random-ts",
     "cem-constant",
@@ -86,10 +88,13 @@ pub fn learner_by_name(
     if let Some(learner) = paper_q_by_name(name, seed, game, threads) {
         return Ok(Box::new(learner?));
     }
+    if name == "sarsa-options" {
+        return Ok(Box::new(SarsaOptionsLearner::new(seed, game, threads)?));
+    }
     Err(LabError::UnknownChoice {
         what: "learner",
         given: name.to_owned(),
-        expected: "paper-q, paper-q-faithful, paper-q-selected, cem-ts, random-ts or cem-constant",
+        expected: "paper-q, paper-q-faithful, paper-q-selected, sarsa-options, cem-ts, random-ts or cem-constant",
     })
 }
 

@@ -2,7 +2,7 @@
 //! that are the replicas' statistics, the log axis, and typed errors for bad settings.
 
 use polo_lab::LabError;
-use polo_lab::curves::{CURVES_CSV_HEADER, CurveSettings, log_budgets, run_curves};
+use polo_lab::curves::{CURVES_CSV_HEADER, CurveSettings, Curves, log_budgets, run_curves};
 use polo_lab::ladder::{ladder_markdown, learner_by_name};
 use proptest::prelude::*;
 use strategies::blocker::shipped_policy;
@@ -82,6 +82,59 @@ fn curves_do_not_depend_on_the_thread_count() {
     assert!(table.contains("| cem-constant | 40 |"));
     assert!(table.contains("| paper-q | 40 |"));
     assert!(table.contains("today's shipped policy"));
+}
+
+fn study_of(learner: &str) -> Curves {
+    let game = short_game();
+    let make = |name: &str, seed: u64| learner_by_name(name, seed, &game, 2);
+    let mut s = settings(2);
+    s.learners = vec![learner.to_owned()];
+    let policy = shipped_policy().unwrap();
+    run_curves(&game, &s, &make, Some(&policy), &mut |_| {}).unwrap()
+}
+
+#[test]
+fn studies_run_apart_merge_into_the_study_run_together() {
+    let together = curves(2);
+    let first = study_of("cem-constant");
+    let second = study_of("paper-q");
+    // Through JSON, as files written by two processes are read back.
+    let parts = vec![
+        Curves::from_json(&first.to_json().unwrap()).unwrap(),
+        Curves::from_json(&second.to_json().unwrap()).unwrap(),
+    ];
+    let merged = Curves::merge(parts).unwrap();
+    assert_eq!(merged.points, together.points);
+    assert_eq!(merged.summaries, together.summaries);
+    assert_eq!(merged.settings, together.settings);
+    assert_eq!(merged.shipped, together.shipped);
+
+    // The same study twice would count its replicas twice.
+    assert!(matches!(
+        Curves::merge(vec![first.clone(), first.clone()]),
+        Err(LabError::Corrupt { .. })
+    ));
+    // Studies on other tuning seeds are not paired with each other.
+    let mut other = second.clone();
+    other.settings.tuning_trials += 1;
+    assert!(matches!(
+        Curves::merge(vec![first.clone(), other]),
+        Err(LabError::Corrupt { .. })
+    ));
+    assert!(matches!(
+        Curves::merge(Vec::new()),
+        Err(LabError::Empty { .. })
+    ));
+    assert!(matches!(
+        Curves::from_json("{\"settings\": 3"),
+        Err(LabError::Decode { .. })
+    ));
+    let mut stray = first;
+    stray.points[0].learner = "nobody".to_owned();
+    assert!(matches!(
+        Curves::merge(vec![stray]),
+        Err(LabError::Corrupt { .. })
+    ));
 }
 
 #[test]
