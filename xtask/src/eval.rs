@@ -6,6 +6,7 @@ use std::time::Instant;
 use clap::Args;
 use polo_lab::evaluation::{EvalRow, HELD_OUT_SEED_BASE, PairedComparison, TrialResult, play};
 use polo_report::{eval_table, paired_table, write_atomic};
+use strategies::blocker::options::OptionsPolicy;
 use strategies::blocker::{BlockerKind, Policy, shipped_policy};
 
 use crate::common::{
@@ -26,6 +27,10 @@ pub struct EvalArgs {
     /// Policy file of the learned blocker [default: runs/latest/policy.bin].
     #[arg(long)]
     pub policy: Option<PathBuf>,
+    /// Also play an options policy (`cargo xtask learn --learner cem-ts` writes one), as the row
+    /// `options`, paired with every other row.
+    #[arg(long)]
+    pub options_policy: Option<PathBuf>,
     /// Held-out trials per blocker (seeds first-seed .. first-seed + trials).
     #[arg(long, default_value_t = 1000)]
     pub trials: u64,
@@ -90,7 +95,20 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         args.trials,
         args.max_steps
     );
-    let trials = play_all(&game, &kinds, policy.as_ref(), &seeds, threads)?;
+    let options = args
+        .options_policy
+        .as_deref()
+        .map(|path| options_policy(path, &game))
+        .transpose()?;
+    let mut trials = play_all(&game, &kinds, policy.as_ref(), &seeds, threads)?;
+    if let Some(options) = &options {
+        let started = Instant::now();
+        let results = polo_lab::evaluation::play_brains(&game, seeds.clone(), threads, &|| {
+            Ok(options.boxed_brain(&game)?)
+        })?;
+        print_row(OPTIONS_ROW, &results, started)?;
+        trials.push((OPTIONS_ROW.to_owned(), results));
+    }
     write_report(args, &out, &trials)
 }
 
@@ -134,6 +152,34 @@ fn learned_policy(
     Ok(policy)
 }
 
+/// The row name of `--options-policy`.
+const OPTIONS_ROW: &str = "options";
+
+/// The options policy at `path`, checked for `game`.
+fn options_policy(
+    path: &std::path::Path,
+    game: &strategies::game::GameConfig,
+) -> TaskResult<OptionsPolicy> {
+    let policy = OptionsPolicy::load(path)?;
+    policy.validate_for(game)?;
+    println!("options blocker: {} ({})", path.display(), policy.summary());
+    Ok(policy)
+}
+
+/// Prints one blocker's row as it comes.
+fn print_row(name: &str, results: &[TrialResult], started: Instant) -> TaskResult {
+    let row = EvalRow::from_results(name, results)?;
+    println!(
+        "  {:<9} win rate {:.3} [{:.3}, {:.3}] in {:.1} s",
+        name,
+        row.win_rate,
+        row.ci95.0,
+        row.ci95.1,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
 /// Plays every blocker on the same seeds, printing each row as it comes.
 fn play_all(
     game: &strategies::game::GameConfig,
@@ -141,21 +187,13 @@ fn play_all(
     policy: Option<&Policy>,
     seeds: &std::ops::Range<u64>,
     threads: usize,
-) -> TaskResult<Vec<(BlockerKind, Vec<TrialResult>)>> {
+) -> TaskResult<Vec<(String, Vec<TrialResult>)>> {
     let mut trials = Vec::new();
     for &kind in kinds {
         let started = Instant::now();
         let results = play(game, kind, policy, seeds.clone(), threads)?;
-        let row = EvalRow::from_results(kind.name(), &results)?;
-        println!(
-            "  {:<9} win rate {:.3} [{:.3}, {:.3}] in {:.1} s",
-            kind.name(),
-            row.win_rate,
-            row.ci95.0,
-            row.ci95.1,
-            started.elapsed().as_secs_f64()
-        );
-        trials.push((kind, results));
+        print_row(kind.name(), &results, started)?;
+        trials.push((kind.name().to_owned(), results));
     }
     Ok(trials)
 }
@@ -164,19 +202,20 @@ fn play_all(
 fn write_report(
     args: &EvalArgs,
     out: &std::path::Path,
-    trials: &[(BlockerKind, Vec<TrialResult>)],
+    trials: &[(String, Vec<TrialResult>)],
 ) -> TaskResult {
     let rows = trials
         .iter()
-        .map(|(kind, results)| EvalRow::from_results(kind.name(), results))
+        .map(|(name, results)| EvalRow::from_results(name, results))
         .collect::<Result<Vec<_>, _>>()?;
     let table = eval_table(&rows)?;
     println!("\n{}", table.to_text());
-    let pairs = paired_with_learned(trials)?;
+    let mut pairs = paired_with(BlockerKind::Learned.name(), trials)?;
+    pairs.extend(paired_with(OPTIONS_ROW, trials)?);
     let pair_table = paired_table(&pairs)?;
     if !pairs.is_empty() {
         println!(
-            "paired on the same seeds (difference = learned - other, McNemar exact):\n{}",
+            "paired on the same seeds (difference = first - second, McNemar exact):\n{}",
             pair_table.to_text()
         );
     }
@@ -188,7 +227,7 @@ fn write_report(
     let mut csv = table.to_csv();
     if !pairs.is_empty() {
         markdown +=
-            "\nPaired on the same seeds (difference = learned - other, exact McNemar p):\n\n";
+            "\nPaired on the same seeds (difference = first - second, exact McNemar p):\n\n";
         markdown += &pair_table.to_markdown();
         csv += "\n";
         csv += &pair_table.to_csv();
@@ -203,21 +242,21 @@ fn write_report(
     Ok(())
 }
 
-/// The learned blocker paired with every other evaluated blocker (none without a learned row).
-fn paired_with_learned(
-    trials: &[(BlockerKind, Vec<TrialResult>)],
+/// The row `first` paired with every other row (none when `first` was not evaluated); the learned
+/// row is not paired with the options row, which is paired with it, so no pair appears twice.
+fn paired_with(
+    first: &str,
+    trials: &[(String, Vec<TrialResult>)],
 ) -> TaskResult<Vec<PairedComparison>> {
-    let Some((_, learned)) = trials.iter().find(|(k, _)| *k == BlockerKind::Learned) else {
+    let Some((_, results)) = trials.iter().find(|(name, _)| name == first) else {
         return Ok(Vec::new());
     };
     let mut pairs = Vec::new();
-    for (kind, results) in trials.iter().filter(|(k, _)| *k != BlockerKind::Learned) {
-        pairs.push(PairedComparison::new(
-            "learned",
-            learned,
-            kind.name(),
-            results,
-        )?);
+    for (name, other) in trials.iter().filter(|(name, _)| name != first) {
+        if first == BlockerKind::Learned.name() && name == OPTIONS_ROW {
+            continue;
+        }
+        pairs.push(PairedComparison::new(first, results, name, other)?);
     }
     Ok(pairs)
 }

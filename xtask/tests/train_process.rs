@@ -309,3 +309,60 @@ fn bad_values_fail_before_anything_is_written() {
         "a refused run created its folder"
     );
 }
+
+#[test]
+fn a_learned_options_policy_is_evaluated_and_paired_with_the_other_rows() {
+    let root = scratch("learn-eval");
+    let learned = root.join("learned");
+    let learned_str = learned.to_str().unwrap();
+    let output = run(&mut worker(&[
+        "learn",
+        "--learner",
+        "cem-ts",
+        "--budget",
+        "2",
+        "--max-steps",
+        "30",
+        "--threads",
+        "1",
+        "--out",
+        learned_str,
+    ]));
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    assert!(text(&output.stdout).starts_with("policy made by learner cem-ts"));
+    let policy = learned.join("options_policy.bin");
+    let report = root.join("report");
+    let eval = |policy: &Path| {
+        run(&mut worker(&[
+            "eval",
+            "--blockers",
+            "handcoded,none",
+            "--options-policy",
+            policy.to_str().unwrap(),
+            "--trials",
+            "12",
+            "--max-steps",
+            "30",
+            "--out",
+            report.to_str().unwrap(),
+        ]))
+    };
+    let output = eval(&policy);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let markdown = std::fs::read_to_string(report.join("eval.md")).unwrap();
+    // Three rows, and the options row paired with both others.
+    assert_eq!(markdown.matches("| options").count(), 3, "{markdown}");
+    assert!(markdown.contains("| handcoded"), "{markdown}");
+
+    let corrupt = root.join("corrupt.bin");
+    let mut bytes = std::fs::read(&policy).unwrap();
+    bytes.truncate(bytes.len() / 2);
+    std::fs::write(&corrupt, bytes).unwrap();
+    let output = eval(&corrupt);
+    assert_eq!(output.status.code().map(|c| c != 0), Some(true));
+    assert!(
+        text(&output.stderr).contains("corrupt.bin"),
+        "{}",
+        text(&output.stderr)
+    );
+}
