@@ -74,7 +74,7 @@ pub struct PolicySearchSettings {
     pub max_rounds: usize,
     /// Probability that the race drops the truly best candidate by its confidence test, in (0, 1).
     pub race_delta: f64,
-    /// Fraction of each budget spent on the final choice (both blockers together), in [0, 1).
+    /// Fraction of each budget spent on the final choice (both blockers together), in [0, 0.5).
     pub confirm_fraction: f64,
     /// Fewest final-choice scenarios per blocker, at least 1.
     pub min_confirm_trials: usize,
@@ -186,13 +186,15 @@ impl PolicySearchSettings {
             "in (0, 1]",
         )?;
         unit("race_delta", self.race_delta, true, true, "in (0, 1)")?;
-        unit(
-            "confirm_fraction",
-            self.confirm_fraction,
-            false,
-            true,
-            "in [0, 1)",
-        )?;
+        // Below one half, the final choice's reserve grows slower than the budget, which keeps the
+        // search of a budget independent of the budgets asked before it (`confirm_reserve`).
+        if !(self.confirm_fraction.is_finite() && (0.0..0.5).contains(&self.confirm_fraction)) {
+            return Err(LabError::parameter(
+                "confirm_fraction",
+                self.confirm_fraction,
+                "in [0, 0.5)",
+            ));
+        }
         if !(self.z.is_finite() && self.z >= 0.0) {
             return Err(LabError::parameter("z", self.z, "finite and >= 0"));
         }
@@ -247,8 +249,9 @@ pub struct PolicySearchLearner {
     shipped: Vec<f64>,
     final_choice: Option<FinalChoice>,
     confirm_steps: u64,
-    /// Steps of final choices made and replaced within the current budget.
-    discarded_steps: u64,
+    /// The final choice's trials for the current budget: the interceptor's, then the incumbent's,
+    /// on the first final-choice scenarios (extended, never replayed, while the budget lasts).
+    confirm_played: [Vec<Played>; 2],
     confirm_trials_played: usize,
     history: Vec<GenerationRecord>,
 }
@@ -320,7 +323,7 @@ impl PolicySearchLearner {
             next_search_trial: 0,
             final_choice: None,
             confirm_steps: 0,
-            discarded_steps: 0,
+            confirm_played: [Vec::new(), Vec::new()],
             confirm_trials_played: 0,
             history: Vec::new(),
             settings,
@@ -519,32 +522,55 @@ impl PolicySearchLearner {
         share.max(self.settings.min_confirm_trials)
     }
 
-    /// Trial-equivalents kept for a final choice of `confirm` scenarios per blocker: both blockers'
-    /// trials at the search's mean trial length so far (the step limit before any trial).
-    fn confirm_reserve(&self, confirm: usize) -> f64 {
+    /// Trial-equivalents kept for the final choice of a budget of `budget`: both blockers' trials,
+    /// [`confirm_trials`](Self::confirm_trials) without its rounding, at the search's mean trial
+    /// length so far (the step limit before any trial).
+    ///
+    /// It depends on the search's state only through the generations played, and it grows slower
+    /// than the budget (`confirm_fraction < 0.5` and trials of at most 3000 steps, 5/3 of a
+    /// trial-equivalent), so the generations a budget gets do not depend on the budgets asked
+    /// before it.
+    fn confirm_reserve(&self, budget: f64) -> f64 {
+        if !self.settings.final_choice {
+            return 0.0;
+        }
         let mean_steps = if self.search_trials == 0 {
             f64::from(self.game.max_steps)
         } else {
             self.search_steps as f64 / self.search_trials as f64
         };
-        2.0 * confirm as f64 * mean_steps / crate::learner::STEPS_PER_TRIAL_EQUIVALENT
+        let per_blocker = (self.settings.confirm_fraction * budget / 2.0)
+            .max(self.settings.min_confirm_trials as f64);
+        2.0 * per_blocker * mean_steps / crate::learner::STEPS_PER_TRIAL_EQUIVALENT
     }
 
-    /// The final choice between the incumbent and the interceptor on `n` fresh scenarios.
+    /// The final choice between the incumbent and the interceptor on the first `n` final-choice
+    /// scenarios; those already played for this budget are not played again.
     fn choose(&mut self, n: usize) -> Result<(), LabError> {
         let incumbent = self.optimiser.incumbent().to_vec();
-        let policies = [self.policy_of(&self.start)?, self.policy_of(&incumbent)?];
-        let seeds = final_choice_seeds(self.seed, n);
-        let played = self.play_all(&policies, &seeds)?;
-        self.confirm_steps = played.iter().flatten().map(|r| u64::from(r.steps)).sum();
+        let played_so_far = self.confirm_played[0].len();
+        if n > played_so_far {
+            let policies = [self.policy_of(&self.start)?, self.policy_of(&incumbent)?];
+            let seeds = final_choice_seeds(self.seed, n);
+            let played = self.play_all(&policies, &seeds[played_so_far..])?;
+            for (all, new) in self.confirm_played.iter_mut().zip(played) {
+                all.extend(new);
+            }
+        }
+        self.confirm_steps = self
+            .confirm_played
+            .iter()
+            .flatten()
+            .map(|r| u64::from(r.steps))
+            .sum();
         let wins = |results: &[Played]| -> Vec<f64> {
             results.iter().map(|r| f64::from(u8::from(r.won))).collect()
         };
         let choice = rl::choose_final(
             &self.start,
             &incumbent,
-            &wins(&played[0]),
-            &wins(&played[1]),
+            &wins(&self.confirm_played[0][..n]),
+            &wins(&self.confirm_played[1][..n]),
             self.settings.z,
         )?;
         self.confirm_trials_played = n;
@@ -592,7 +618,7 @@ impl BlockerLearner for PolicySearchLearner {
     /// the search is the same whatever budgets were asked before, so this is what a run given only
     /// the last budget uses.
     fn used(&self) -> f64 {
-        trial_equivalents(self.search_steps + self.discarded_steps + self.confirm_steps)
+        trial_equivalents(self.search_steps + self.confirm_steps)
     }
 
     fn advance_to(&mut self, budget: f64) -> Result<(), LabError> {
@@ -606,27 +632,34 @@ impl BlockerLearner for PolicySearchLearner {
         if self.used() >= budget {
             return Ok(());
         }
-        let confirm = self.confirm_trials(budget);
-        self.discarded_steps = 0;
+        // Generations while the search and the final choice's reserve fall short of the budget:
+        // a rule of the generations played alone, so a budget gets the same search whatever was
+        // asked before it.
+        while self.search_used() + self.confirm_reserve(budget) < budget {
+            self.run_generation()?;
+        }
+        self.confirm_played = [Vec::new(), Vec::new()];
         self.confirm_steps = 0;
-        let mut search_target = budget - self.confirm_reserve(confirm);
+        let mut confirm = self.confirm_trials(budget);
+        if confirm == 0 {
+            // No final choice: the search used the whole budget (its reserve is 0).
+            self.shipped = self.optimiser.incumbent().to_vec();
+            return Ok(());
+        }
         loop {
-            while self.search_used() < search_target {
-                self.run_generation()?;
-            }
-            if confirm == 0 {
-                self.shipped = self.optimiser.incumbent().to_vec();
-                self.confirm_steps = 0;
-            } else {
-                self.discarded_steps += self.confirm_steps;
-                self.choose(confirm)?;
-            }
-            if self.used() >= budget {
+            self.choose(confirm)?;
+            let short = budget - self.used();
+            if short <= 0.0 {
                 return Ok(());
             }
-            // The final choice's trials were shorter than reserved: search one more generation and
-            // choose again (the discarded choice's trials stay charged).
-            search_target = self.search_used() + f64::MIN_POSITIVE;
+            // The final choice's trials were shorter than reserved: more fresh final-choice
+            // scenarios, at the length its trials have had, until the budget is used.
+            let mean_pair_steps = self.confirm_steps as f64 / confirm as f64;
+            let more = (short * crate::learner::STEPS_PER_TRIAL_EQUIVALENT
+                / mean_pair_steps.max(1.0))
+            .ceil()
+            .max(1.0) as usize;
+            confirm += more;
         }
     }
 

@@ -96,16 +96,49 @@ fn budgets_are_reached_and_every_step_is_charged() {
 
 #[test]
 fn the_search_is_the_same_whatever_the_threads_and_earlier_budgets() {
-    let mut direct = search("cem-ts", 7, 1);
-    direct.advance_to(60.0).unwrap();
-    let mut stepped = search("cem-ts", 7, 2);
-    stepped.advance_to(30.0).unwrap();
-    stepped.advance_to(60.0).unwrap();
-    assert_eq!(direct.history(), stepped.history());
-    assert_eq!(direct.incumbent(), stepped.incumbent());
-    assert_eq!(direct.shipped_params(), stepped.shipped_params());
-    assert_eq!(direct.used().to_bits(), stepped.used().to_bits());
-    assert_eq!(direct.final_choice(), stepped.final_choice());
+    // The full game, whose trials mostly end well before the step limit: the first budget's
+    // reserve is priced at the step limit (no trial played yet), the later ones at the search's mean
+    // trial length, and the generations must come out the same anyway.
+    let game = GameConfig::default();
+    let full = |name: &str, threads| {
+        policy_search_by_name(name, 7, &game, threads)
+            .unwrap()
+            .unwrap()
+    };
+    for name in ["cem-ts", "random-ts"] {
+        let mut direct = full(name, 1);
+        direct.advance_to(250.0).unwrap();
+        for budgets in [
+            &[60.0, 250.0][..],
+            &[5.0, 40.0, 150.0, 250.0],
+            &[249.0, 250.0],
+        ] {
+            let mut stepped = full(name, 2);
+            for &b in budgets {
+                stepped.advance_to(b).unwrap();
+            }
+            let context = format!("{name} after {budgets:?}");
+            assert_eq!(direct.history(), stepped.history(), "{context}");
+            assert_eq!(direct.incumbent(), stepped.incumbent(), "{context}");
+            assert_eq!(
+                direct.shipped_params(),
+                stepped.shipped_params(),
+                "{context}"
+            );
+            assert_eq!(
+                direct.used().to_bits(),
+                stepped.used().to_bits(),
+                "{context}"
+            );
+            assert_eq!(direct.final_choice(), stepped.final_choice(), "{context}");
+        }
+        assert!(direct.used() >= 250.0);
+        assert!(
+            direct.history().len() >= 2,
+            "{name}: the search ran {:?}",
+            direct.history()
+        );
+    }
 }
 
 #[test]
@@ -180,6 +213,14 @@ fn bad_input_is_a_typed_error() {
             name: "round_trials"
         })
     ));
+    for fraction in [0.5, -0.1, f64::NAN] {
+        let mut settings = PolicySearchSettings::cem_ts();
+        settings.confirm_fraction = fraction;
+        assert!(matches!(
+            PolicySearchLearner::new(settings, &game, 1, 1),
+            Err(LabError::InvalidParameter { .. })
+        ));
+    }
     assert!(matches!(
         learner_by_name("ppo", 1, &game, 1),
         Err(LabError::UnknownChoice { .. })
