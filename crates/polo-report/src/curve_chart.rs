@@ -14,7 +14,7 @@ const PALETTE: [&str; 6] = [
 /// Colour of the reference lines.
 const REFERENCE_COLOUR: &str = "#555555";
 /// Inner margins of the plot area, CSS pixels: left, right, top, bottom.
-const MARGIN: (f64, f64, f64, f64) = (70.0, 230.0, 40.0, 50.0);
+const MARGIN: (f64, f64, f64, f64) = (70.0, 280.0, 40.0, 50.0);
 
 /// One learner's curve: `(budget, mean, low, high)` per checkpoint, budgets increasing and > 0.
 #[derive(Debug, Clone, PartialEq)]
