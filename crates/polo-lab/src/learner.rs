@@ -21,6 +21,22 @@ pub fn trial_equivalents(steps: u64) -> f64 {
     steps as f64 / STEPS_PER_TRIAL_EQUIVALENT
 }
 
+/// Checks a budget given to [`BlockerLearner::advance_to`]: finite and not negative.
+///
+/// # Errors
+/// [`LabError::InvalidParameter`] naming the budget.
+pub fn check_budget(budget: f64) -> Result<(), LabError> {
+    if budget.is_finite() && budget >= 0.0 {
+        Ok(())
+    } else {
+        Err(LabError::parameter(
+            "budget",
+            budget,
+            "finite and >= 0 trial-equivalents",
+        ))
+    }
+}
+
 /// A learner of the blocker, advanced by budget and asked for its current policy.
 ///
 /// Implementations are deterministic: the same configuration and seed give the same policy at the same

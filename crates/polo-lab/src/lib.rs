@@ -32,7 +32,7 @@ pub mod policy_search_learner;
 
 pub use error::{LabError, RunFolderProblem};
 pub use evaluation::{EvalRow, PairedComparison, TrialResult, evaluate, play, play_brains};
-pub use learner::{BlockerLearner, STEPS_PER_TRIAL_EQUIVALENT, trial_equivalents};
+pub use learner::{BlockerLearner, STEPS_PER_TRIAL_EQUIVALENT, check_budget, trial_equivalents};
 pub use option_td::{
     FinalPick, OptionSarsa, SarsaChooser, SarsaOptionsConfig, SarsaOptionsLearner, TdFeatures,
 };

@@ -622,13 +622,7 @@ impl BlockerLearner for PolicySearchLearner {
     }
 
     fn advance_to(&mut self, budget: f64) -> Result<(), LabError> {
-        if !(budget.is_finite() && budget >= 0.0) {
-            return Err(LabError::parameter(
-                "budget",
-                budget,
-                "finite and >= 0 trial-equivalents",
-            ));
-        }
+        crate::learner::check_budget(budget)?;
         if self.used() >= budget {
             return Ok(());
         }

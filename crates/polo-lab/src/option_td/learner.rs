@@ -345,13 +345,7 @@ impl BlockerLearner for SarsaOptionsLearner {
     }
 
     fn advance_to(&mut self, budget: f64) -> Result<(), LabError> {
-        if !budget.is_finite() || budget < 0.0 {
-            return Err(LabError::InvalidParameter {
-                name: "budget",
-                value: budget,
-                expected: "finite and >= 0 trial-equivalents",
-            });
-        }
+        crate::learner::check_budget(budget)?;
         while self.used() < budget {
             self.play_training_trial()?;
         }
