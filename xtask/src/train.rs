@@ -517,23 +517,10 @@ fn fresh_run(args: &TrainArgs) -> TaskResult<(RunFolder, Vec<Trainer>)> {
     Ok((folder, trainers))
 }
 
-fn points(history: &[TrialSummary]) -> Vec<TrialPoint> {
-    history
-        .iter()
-        .map(|s| TrialPoint {
-            trial: s.trial + 1,
-            total_reward: s.total_reward,
-            paper_reward: Some(s.paper_reward),
-            steps: s.steps,
-            goal: s.outcome.is_goal(),
-        })
-        .collect()
-}
-
 fn write_outputs(folder: &mut RunFolder, trainers: &[Trainer]) -> TaskResult {
     for trainer in trainers {
         let seed = trainer.config().seed;
-        let pts = points(trainer.history());
+        let pts = polo_report::trial_points(trainer.history());
         let max_steps = trainer.config().game.max_steps;
         for dir in folder.output_dirs(seed)? {
             write_learning_curves(&dir, &pts, max_steps)?;

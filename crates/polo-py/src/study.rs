@@ -17,10 +17,10 @@ use polo_lab::evaluation::{
 use polo_lab::run_folder::{POLICY_FILE, RunFolder, RunManifest, SELECTION_FILE, SelectionRecord};
 use polo_lab::selection::PolicySearch;
 use polo_lab::study::{LearningCurve, ReplicaStudy, StudyBaseline, StudySummary};
-use polo_lab::training::{Preset, TrainConfig, Trainer, TrialSummary, Variant};
+use polo_lab::training::{Preset, TrainConfig, Trainer, Variant};
 use polo_lab::{LabError, TrendLine};
 use polo_report::{
-    TrialPoint, eval_table, paired_table, parse_trials_csv, study_summary_markdown, study_table,
+    eval_table, paired_table, parse_trials_csv, study_summary_markdown, study_table,
     write_learning_curves,
 };
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -353,20 +353,6 @@ impl Drop for Scratch {
     }
 }
 
-/// The trial table's points of a training history (trials numbered from 1).
-fn points(history: &[TrialSummary]) -> Vec<TrialPoint> {
-    history
-        .iter()
-        .map(|s| TrialPoint {
-            trial: s.trial + 1,
-            total_reward: s.total_reward,
-            paper_reward: Some(s.paper_reward),
-            steps: s.steps,
-            goal: s.outcome.is_goal(),
-        })
-        .collect()
-}
-
 /// Trains the replica seeded `seed` of the study `manifest` (JSON from [`study_manifest`]) to its
 /// end, its policy selection on `threads` threads (the result does not depend on them), and returns
 /// its files as `(name, bytes)` pairs: the same bytes `cargo xtask train` writes for that replica.
@@ -395,7 +381,11 @@ fn replica_files(manifest: &str, seed: u64, threads: usize) -> TaskResult<Vec<(S
     trainer.run_to_end(&mut |_| {})?;
     let scratch = Scratch::new(seed)?;
     let max_steps = trainer.config().game.max_steps;
-    write_learning_curves(&scratch.0, &points(trainer.history()), max_steps)?;
+    write_learning_curves(
+        &scratch.0,
+        &polo_report::trial_points(trainer.history()),
+        max_steps,
+    )?;
     trainer.policy()?.save(&scratch.0.join(POLICY_FILE))?;
     if let Some(record) = SelectionRecord::of(&trainer) {
         record.write(&scratch.0.join(SELECTION_FILE))?;

@@ -60,7 +60,7 @@ pub use table::{Table, csv_field};
 pub use trajectory::trajectory_svg;
 pub use trials::{
     LEGACY_TRIALS_CSV_HEADER, TRIALS_CSV_HEADER, TrialPoint, fig14_chart, fig14_paper_chart,
-    fig15_chart, parse_trials_csv, trials_csv,
+    fig15_chart, parse_trials_csv, trial_points, trials_csv,
 };
 
 /// The synthetic scene of the unit tests (also used by `tests/report_chromium.rs`).

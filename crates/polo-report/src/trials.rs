@@ -1,5 +1,7 @@
 //! Per-trial learning curves: the CSV of a training run and the paper's Figs. 14 and 15.
 
+use polo_lab::TrialSummary;
+
 use super::{LineChart, ReportError, Table};
 
 /// What a learning-curve report needs from one training trial.
@@ -27,6 +29,20 @@ impl TrialPoint {
     pub fn steps_to_win(&self, max_steps: u32) -> u32 {
         if self.goal { self.steps } else { max_steps }
     }
+}
+
+/// The points of a training history, trials numbered from 1.
+pub fn trial_points(history: &[TrialSummary]) -> Vec<TrialPoint> {
+    history
+        .iter()
+        .map(|s| TrialPoint {
+            trial: s.trial + 1,
+            total_reward: s.total_reward,
+            paper_reward: Some(s.paper_reward),
+            steps: s.steps,
+            goal: s.outcome.is_goal(),
+        })
+        .collect()
 }
 
 /// The header of [`trials_csv`].
