@@ -62,6 +62,32 @@ pub fn thread_count(requested: Option<usize>) -> TaskResult<usize> {
     }
 }
 
+/// The options every playing task shares (`eval`, `learn`, `curves`): the game and the threads.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlayArgs {
+    /// Control steps per trial before it counts as defended (at most 3000).
+    #[arg(long, default_value_t = 3000)]
+    pub max_steps: u32,
+    /// Water disturbances.
+    #[arg(long, value_enum, default_value_t = Noise::Default)]
+    pub noise: Noise,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+impl PlayArgs {
+    /// The game these options describe, checked ([`game_config`]).
+    pub fn game(&self) -> TaskResult<GameConfig> {
+        game_config(self.noise, self.max_steps)
+    }
+
+    /// The worker threads, checked ([`thread_count`]).
+    pub fn threads(&self) -> TaskResult<usize> {
+        thread_count(self.threads)
+    }
+}
+
 /// The workspace root (xtask runs from anywhere inside it through `cargo xtask`).
 pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -11,7 +11,7 @@ use polo_lab::ladder::{ladder_markdown, learner_by_name};
 use polo_report::{CurveSeries, ReferenceGain, learning_curves_svg, write_atomic};
 use strategies::blocker::shipped_policy;
 
-use crate::common::{Noise, TaskResult, game_config, thread_count, workspace_root};
+use crate::common::{PlayArgs, TaskResult, workspace_root};
 
 /// Options of `cargo xtask curves`.
 #[derive(Debug, Args)]
@@ -35,15 +35,9 @@ pub struct CurvesArgs {
     /// Tuning seeds played at each checkpoint (the first of the tuning range).
     #[arg(long, default_value_t = 2000)]
     pub tuning_trials: u64,
-    /// Control steps per trial before it counts as defended (at most 3000).
-    #[arg(long, default_value_t = 3000)]
-    pub max_steps: u32,
-    /// Water disturbances.
-    #[arg(long, value_enum, default_value_t = Noise::Default)]
-    pub noise: Noise,
-    /// Worker threads [default: all cores].
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// The game played and the worker threads.
+    #[command(flatten)]
+    pub play: PlayArgs,
     /// Output folder [default: runs/curves].
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -75,8 +69,8 @@ pub fn run(args: &CurvesArgs) -> TaskResult {
         let curves = merged(files)?;
         return write_outputs(&curves, &out, None);
     }
-    let game = game_config(args.noise, args.max_steps)?;
-    let threads = thread_count(args.threads)?;
+    let game = args.play.game()?;
+    let threads = args.play.threads()?;
     let budgets = match &args.budgets {
         Some(b) => b.clone(),
         None => log_budgets(args.max_budget)?,

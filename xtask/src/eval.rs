@@ -9,9 +9,7 @@ use polo_report::{eval_table, paired_table, write_atomic};
 use strategies::blocker::options::OptionsPolicy;
 use strategies::blocker::{BlockerKind, Policy, shipped_policy};
 
-use crate::common::{
-    Noise, TaskResult, default_policy_path, game_config, thread_count, workspace_root,
-};
+use crate::common::{PlayArgs, TaskResult, default_policy_path, workspace_root};
 
 /// Options of `cargo xtask eval`.
 #[derive(Debug, Args)]
@@ -37,15 +35,9 @@ pub struct EvalArgs {
     /// First held-out seed (training seeds are all below 1000000).
     #[arg(long, default_value_t = HELD_OUT_SEED_BASE)]
     pub first_seed: u64,
-    /// Control steps per trial before it counts as defended (at most 3000).
-    #[arg(long, default_value_t = 3000)]
-    pub max_steps: u32,
-    /// Water disturbances.
-    #[arg(long, value_enum, default_value_t = Noise::Default)]
-    pub noise: Noise,
-    /// Worker threads [default: all cores].
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// The game played and the worker threads.
+    #[command(flatten)]
+    pub play: PlayArgs,
     /// Also write the learned blocker's controller as FLL to this file.
     #[arg(long)]
     pub export_fll: Option<PathBuf>,
@@ -57,8 +49,8 @@ pub struct EvalArgs {
 /// Runs the task.
 pub fn run(args: &EvalArgs) -> TaskResult {
     let seeds = seed_range(args)?;
-    let game = game_config(args.noise, args.max_steps)?;
-    let threads = thread_count(args.threads)?;
+    let game = args.play.game()?;
+    let threads = args.play.threads()?;
     let kinds = args
         .blockers
         .iter()
@@ -93,7 +85,7 @@ pub fn run(args: &EvalArgs) -> TaskResult {
         seeds.start,
         seeds.end,
         args.trials,
-        args.max_steps
+        args.play.max_steps
     );
     let options = args
         .options_policy
@@ -221,7 +213,7 @@ fn write_report(
     }
     let heading = format!(
         "Offence win rate with each blocker: {} held-out seeds from {}, at most {} steps, noise {:?}.\n\n",
-        args.trials, args.first_seed, args.max_steps, args.noise
+        args.trials, args.first_seed, args.play.max_steps, args.play.noise
     );
     let mut markdown = heading + &table.to_markdown();
     let mut csv = table.to_csv();

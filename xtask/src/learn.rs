@@ -10,7 +10,7 @@ use polo_lab::learner::BlockerLearner;
 use polo_lab::option_td::SarsaOptionsLearner;
 use polo_report::write_atomic;
 
-use crate::common::{Noise, TaskResult, game_config, thread_count, workspace_root};
+use crate::common::{PlayArgs, TaskResult, workspace_root};
 
 /// File name of an options policy written by `learn`.
 pub const OPTIONS_POLICY_FILE: &str = "options_policy.bin";
@@ -31,15 +31,9 @@ pub struct LearnArgs {
     /// Training seed of the run (a replica).
     #[arg(long, default_value_t = 101)]
     pub seed: u64,
-    /// Control steps per trial before it counts as defended (at most 3000).
-    #[arg(long, default_value_t = 3000)]
-    pub max_steps: u32,
-    /// Water disturbances.
-    #[arg(long, value_enum, default_value_t = Noise::Default)]
-    pub noise: Noise,
-    /// Worker threads [default: all cores].
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// The game played and the worker threads.
+    #[command(flatten)]
+    pub play: PlayArgs,
     /// Output folder [default: runs/LEARNER].
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -47,8 +41,8 @@ pub struct LearnArgs {
 
 /// Runs the task.
 pub fn run(args: &LearnArgs) -> TaskResult {
-    let game = game_config(args.noise, args.max_steps)?;
-    let threads = thread_count(args.threads)?;
+    let game = args.play.game()?;
+    let threads = args.play.threads()?;
     let out = args
         .out
         .clone()
