@@ -18,7 +18,7 @@ use crate::policy_search_learner::{PolicySearchLearner, PolicySearchSettings};
 use crate::training::Preset;
 
 /// The names [`learner_by_name`] knows, in ladder order.
-pub const LEARNER_NAMES: [&str; 7] = [
+pub const LEARNER_NAMES: [&str; 10] = [
     "paper-q",
     "paper-q-faithful",
     "paper-q-selected",
@@ -26,9 +26,13 @@ pub const LEARNER_NAMES: [&str; 7] = [
     "cem-ts",
     "random-ts",
     "cem-constant",
+    "climb-ts",
+    "raced-random-ts",
+    "climb-constant",
 ];
 
-/// The policy-search learner named `name` (`cem-ts`, `random-ts`, `cem-constant`), or `None` for
+/// The policy-search learner named `name` (`cem-ts`, `random-ts`, `cem-constant`, `climb-ts`,
+/// `raced-random-ts`, `climb-constant`), or `None` for
 /// another name.
 ///
 /// # Errors
@@ -43,6 +47,9 @@ pub fn policy_search_by_name(
         "cem-ts" => PolicySearchSettings::cem_ts(),
         "random-ts" => PolicySearchSettings::random_ts(),
         "cem-constant" => PolicySearchSettings::cem_constant(),
+        "climb-ts" => PolicySearchSettings::climb_ts(),
+        "raced-random-ts" => PolicySearchSettings::raced_random_ts(),
+        "climb-constant" => PolicySearchSettings::climb_constant(),
         _ => return None,
     };
     Some(PolicySearchLearner::new(settings, game, seed, threads))
@@ -94,7 +101,7 @@ pub fn learner_by_name(
     Err(LabError::UnknownChoice {
         what: "learner",
         given: name.to_owned(),
-        expected: "paper-q, paper-q-faithful, paper-q-selected, sarsa-options, cem-ts, random-ts or cem-constant",
+        expected: "paper-q, paper-q-faithful, paper-q-selected, sarsa-options, cem-ts, random-ts, cem-constant, climb-ts, raced-random-ts or climb-constant",
     })
 }
 

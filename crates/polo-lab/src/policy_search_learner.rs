@@ -1,7 +1,9 @@
 //! Policy search over the rule table of a Takagi-Sugeno controller of the blocker's options: the
 //! cross-entropy method (`cem-ts`), its uniform random-search baseline (`random-ts`) and the same CEM
-//! restricted to state-independent policies (`cem-constant`), all measured in trial-equivalents
-//! through [`BlockerLearner`].
+//! restricted to state-independent policies (`cem-constant`); an intensifying local search
+//! (`climb-ts`, [`rl::Intensifier`]), its uniform-proposal baseline (`raced-random-ts`) and its
+//! state-independent version (`climb-constant`); all measured in trial-equivalents through
+//! [`BlockerLearner`].
 //!
 //! The search (issue "The learner finds the blocker", item 3):
 //! - the parameters are the controller's preference scores ([`TsMode::Preferences`], one per rule
@@ -24,7 +26,10 @@ use strategies::blocker::options::{
 };
 use strategies::game::{GameConfig, run_trial};
 
-use rl::{AskTell, Cem, CemConfig, FinalChoice, ParameterBox, Race, RaceBound, RandomSearch};
+use rl::{
+    AskTell, Cem, CemConfig, FinalChoice, Intensifier, IntensifyConfig, ParameterBox, Player,
+    Proposal, Race, RaceBound, RandomSearch, Verdict,
+};
 
 use crate::error::LabError;
 use crate::learner::{BlockerLearner, trial_equivalents};
@@ -49,6 +54,42 @@ pub enum SearchMethod {
     Cem,
     /// Uniform random search over the same box ([`rl::RandomSearch`]): the baseline of T2.
     Random,
+    /// Local search against an incumbent whose record of shared scenarios grows ([`rl::Intensifier`]
+    /// with [`rl::Proposal::Local`]): one rule's preferences moved at a time.
+    Climb,
+    /// Uniform proposals with [`SearchMethod::Climb`]'s incumbent and intensification
+    /// ([`rl::Proposal::Uniform`]): the climb's random-search baseline.
+    RacedRandom,
+}
+
+/// The intensification of [`SearchMethod::Climb`] and [`SearchMethod::RacedRandom`]
+/// ([`rl::IntensifyConfig`] without its seed, which is the replica's).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IntensifySettings {
+    /// Scenarios of a challenger's first look; later looks double.
+    pub first_look: usize,
+    /// Scenarios the incumbent's record grows by before each challenger.
+    pub incumbent_growth: usize,
+    /// Largest record: the most scenarios a challenger plays.
+    pub max_scenarios: usize,
+    /// Standard errors of paired gain over the whole record a challenger needs to be kept.
+    pub z: f64,
+    /// A local step's standard deviation as a fraction of the preference range.
+    pub step_fraction: f64,
+}
+
+impl Default for IntensifySettings {
+    /// First looks of 16 scenarios, doubling to a record of at most 512 that grows by 8 per
+    /// challenger, `z = 1`, steps of a quarter of the range (see [`PolicySearchSettings::climb_ts`]).
+    fn default() -> Self {
+        Self {
+            first_look: 16,
+            incumbent_growth: 8,
+            max_scenarios: 512,
+            z: 1.0,
+            step_fraction: 0.25,
+        }
+    }
 }
 
 /// The settings of a policy search, fixed before it runs.
@@ -82,6 +123,9 @@ pub struct PolicySearchSettings {
     pub z: f64,
     /// Whether the budget ends with the final choice; false ships the incumbent as it is.
     pub final_choice: bool,
+    /// The intensification of [`SearchMethod::Climb`] and [`SearchMethod::RacedRandom`] (unused by
+    /// the others).
+    pub intensify: IntensifySettings,
 }
 
 impl PolicySearchSettings {
@@ -116,6 +160,7 @@ impl PolicySearchSettings {
             min_confirm_trials: 20,
             z: 1.0,
             final_choice: true,
+            intensify: IntensifySettings::default(),
         }
     }
 
@@ -137,6 +182,70 @@ impl PolicySearchSettings {
             state_independent: true,
             ..Self::cem_ts()
         }
+    }
+
+    /// `climb-ts`: a local search over [`Self::cem_ts`]'s box, one challenger at a time against an
+    /// incumbent whose record of shared scenarios grows ([`rl::Intensifier`]), with the same final
+    /// choice.
+    ///
+    /// Why, fixed by reasoning before any run: the random search's incumbent is the best single
+    /// race score of hundreds of candidates scored on 6 to 18 scenarios, so what it keeps is mostly
+    /// the luckiest; here every candidate kept has beaten the incumbent by one standard error on the
+    /// incumbent's whole record (up to 512 shared scenarios, a paired standard error of about 0.03
+    /// between blockers that part ways on 40% of seeds), and the many worse challengers go out at
+    /// looks of 16, 32, ... scenarios. A step moves one rule's ten preferences by a quarter of their
+    /// range (CEM's initial spread), so a challenger changes what is played mostly near one corner of
+    /// the partition. The record's sizes are powers of two from 16 (a first look that resolves the
+    /// options that lose by 0.3) to 512 (the final choice's size at `10^4`); it grows by 8 per
+    /// challenger, reaching 512 after about 60 challengers.
+    pub fn climb_ts() -> Self {
+        Self {
+            name: "climb-ts".to_owned(),
+            method: SearchMethod::Climb,
+            ..Self::cem_ts()
+        }
+    }
+
+    /// `raced-random-ts`: [`Self::climb_ts`] with challengers drawn uniformly from the box: the
+    /// climb's random-search baseline (T2), the same incumbent, looks and final choice.
+    pub fn raced_random_ts() -> Self {
+        Self {
+            name: "raced-random-ts".to_owned(),
+            method: SearchMethod::RacedRandom,
+            ..Self::climb_ts()
+        }
+    }
+
+    /// `climb-constant`: [`Self::climb_ts`] over one preference per option shared by every rule, the
+    /// best state-independent policy that learner finds (T2).
+    pub fn climb_constant() -> Self {
+        Self {
+            name: "climb-constant".to_owned(),
+            state_independent: true,
+            ..Self::climb_ts()
+        }
+    }
+
+    /// The [`rl::IntensifyConfig`] of [`SearchMethod::Climb`] or [`SearchMethod::RacedRandom`]
+    /// seeded by `seed`, or `None` for the batch methods.
+    fn intensify_config(&self, seed: u64) -> Option<IntensifyConfig> {
+        let proposal = match self.method {
+            SearchMethod::Climb => Proposal::Local {
+                group_size: self.options.options.len(),
+                step_fraction: self.intensify.step_fraction,
+            },
+            SearchMethod::RacedRandom => Proposal::Uniform,
+            SearchMethod::Cem | SearchMethod::Random => return None,
+        };
+        let i = self.intensify;
+        Some(IntensifyConfig {
+            first_look: i.first_look,
+            incumbent_growth: i.incumbent_growth,
+            max_scenarios: i.max_scenarios,
+            z: i.z,
+            proposal,
+            seed,
+        })
     }
 
     /// Checks every field's range.
@@ -198,6 +307,9 @@ impl PolicySearchSettings {
         if !(self.z.is_finite() && self.z >= 0.0) {
             return Err(LabError::parameter("z", self.z, "finite and >= 0"));
         }
+        if let Some(config) = self.intensify_config(0) {
+            config.validate()?;
+        }
         Ok(())
     }
 
@@ -217,18 +329,20 @@ impl PolicySearchSettings {
     }
 }
 
-/// One generation of a search, as logged.
+/// One generation of a search, as logged; for an intensifying search, one judged challenger.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GenerationRecord {
     /// Generation index (0-based).
     pub generation: u64,
     /// Trial-equivalents the search had used after it.
     pub used: f64,
-    /// Shared scenarios the incumbent played in it (0 for random search, which has none re-scored).
+    /// Shared scenarios the incumbent played in it (0 for random search, which has none re-scored;
+    /// the incumbent's record after the verdict for an intensifying search).
     pub incumbent_trials: usize,
     /// The incumbent's win rate on them (the offence's; `None` without an incumbent).
     pub incumbent_win_rate: Option<f64>,
-    /// Candidates still racing after each round.
+    /// Candidates still racing after each round; for an intensifying search, the one entry is how
+    /// many of the record's scenarios the challenger played.
     pub alive_after_round: Vec<usize>,
 }
 
@@ -239,9 +353,7 @@ pub struct PolicySearchLearner {
     seed: u64,
     threads: usize,
     rules: usize,
-    optimiser: Box<dyn AskTell + Send>,
-    /// Whether the optimiser's first candidate of each ask is its incumbent (CEM's mean).
-    asks_incumbent: bool,
+    search: Search,
     start: Vec<f64>,
     search_steps: u64,
     search_trials: u64,
@@ -254,6 +366,27 @@ pub struct PolicySearchLearner {
     confirm_played: [Vec<Played>; 2],
     confirm_trials_played: usize,
     history: Vec<GenerationRecord>,
+}
+
+/// The optimiser behind a search.
+enum Search {
+    /// Generations of raced candidates (CEM, random search); `asks_incumbent` when the first
+    /// candidate of each ask is the optimiser's incumbent (CEM's mean).
+    Generations {
+        optimiser: Box<dyn AskTell + Send>,
+        asks_incumbent: bool,
+    },
+    /// One request at a time of an intensifying local or random search.
+    Intensify(Box<Intensifier>),
+}
+
+impl Search {
+    fn incumbent(&self) -> &[f64] {
+        match self {
+            Self::Generations { optimiser, .. } => optimiser.incumbent(),
+            Self::Intensify(search) => search.incumbent(),
+        }
+    }
 }
 
 /// Outcome of one trial: whether the offence scored, and the control steps simulated.
@@ -285,6 +418,44 @@ impl PolicySearchLearner {
             vec![PREFERENCE_RANGE.0; dimension],
             vec![PREFERENCE_RANGE.1; dimension],
         )?;
+        let search = match settings.intensify_config(seed) {
+            Some(config) => {
+                Search::Intensify(Box::new(Intensifier::new(bounds, start.clone(), config)?))
+            }
+            None => Self::generations(&settings, bounds, &start, seed)?,
+        };
+        let learner = Self {
+            rules,
+            game: game.clone(),
+            seed,
+            threads: threads.max(1),
+            search,
+            shipped: start.clone(),
+            start,
+            search_steps: 0,
+            search_trials: 0,
+            next_search_trial: 0,
+            final_choice: None,
+            confirm_steps: 0,
+            confirm_played: [Vec::new(), Vec::new()],
+            confirm_trials_played: 0,
+            history: Vec::new(),
+            settings,
+        };
+        // Fail now, not in the middle of a run, on a policy that does not fit the game.
+        learner.policy_of(&learner.start)?.validate_for(game)?;
+        Ok(learner)
+    }
+
+    /// The batch optimiser of CEM or random search.
+    fn generations(
+        settings: &PolicySearchSettings,
+        bounds: ParameterBox,
+        start: &[f64],
+        seed: u64,
+    ) -> Result<Search, LabError> {
+        let dimension = start.len();
+        let start = start.to_vec();
         let (optimiser, asks_incumbent): (Box<dyn AskTell + Send>, bool) = match settings.method {
             SearchMethod::Cem => {
                 let width = PREFERENCE_RANGE.1 - PREFERENCE_RANGE.0;
@@ -308,29 +479,14 @@ impl PolicySearchLearner {
                 )?;
                 (Box::new(search), false)
             }
+            SearchMethod::Climb | SearchMethod::RacedRandom => {
+                unreachable!("intensifying methods have an intensify config")
+            }
         };
-        let learner = Self {
-            rules,
-            game: game.clone(),
-            seed,
-            threads: threads.max(1),
+        Ok(Search::Generations {
             optimiser,
             asks_incumbent,
-            shipped: start.clone(),
-            start,
-            search_steps: 0,
-            search_trials: 0,
-            next_search_trial: 0,
-            final_choice: None,
-            confirm_steps: 0,
-            confirm_played: [Vec::new(), Vec::new()],
-            confirm_trials_played: 0,
-            history: Vec::new(),
-            settings,
-        };
-        // Fail now, not in the middle of a run, on a policy that does not fit the game.
-        learner.policy_of(&learner.start)?.validate_for(game)?;
-        Ok(learner)
+        })
     }
 
     /// The settings.
@@ -350,7 +506,16 @@ impl PolicySearchLearner {
 
     /// The optimiser's incumbent (before the final choice).
     pub fn incumbent(&self) -> &[f64] {
-        self.optimiser.incumbent()
+        self.search.incumbent()
+    }
+
+    /// The intensifying search (`None` for CEM and random search): its record, challengers and
+    /// acceptances.
+    pub fn intensifier(&self) -> Option<&Intensifier> {
+        match &self.search {
+            Search::Intensify(search) => Some(search),
+            Search::Generations { .. } => None,
+        }
     }
 
     /// The last final choice (`None` before the first budget, or without final choice).
@@ -431,14 +596,62 @@ impl PolicySearchLearner {
         search_seeds(self.seed, first..first + n)
     }
 
+    /// One step of the search: a generation of CEM or random search, or one request of an
+    /// intensifying search.
+    fn run_step(&mut self) -> Result<(), LabError> {
+        if matches!(self.search, Search::Intensify(_)) {
+            self.run_request()
+        } else {
+            self.run_generation()
+        }
+    }
+
+    /// One request of the intensifying search: its point on its scenarios of the search stream.
+    fn run_request(&mut self) -> Result<(), LabError> {
+        let Search::Intensify(search) = &mut self.search else {
+            return Ok(());
+        };
+        let request = search.ask();
+        let policy = self.policy_of(&request.point)?;
+        let seeds = search_seeds(self.seed, request.first..request.end);
+        let played = self.play_all(std::slice::from_ref(&policy), &seeds)?;
+        let results = &played[0];
+        let scores: Vec<f64> = results.iter().map(|r| f64::from(u8::from(r.won))).collect();
+        self.search_steps += results.iter().map(|r| u64::from(r.steps)).sum::<u64>();
+        self.search_trials += results.len() as u64;
+        let Search::Intensify(search) = &mut self.search else {
+            return Ok(());
+        };
+        let verdict = search.tell(&scores)?;
+        if request.player == Player::Challenger && !matches!(verdict, Verdict::Continues) {
+            let record = search.incumbent_scores();
+            self.history.push(GenerationRecord {
+                generation: self.history.len() as u64,
+                used: trial_equivalents(self.search_steps),
+                incumbent_trials: record.len(),
+                incumbent_win_rate: Some(record.iter().sum::<f64>() / record.len().max(1) as f64),
+                alive_after_round: vec![request.end],
+            });
+        }
+        Ok(())
+    }
+
     /// One generation: ask, race the candidates on shared scenarios, tell.
     fn run_generation(&mut self) -> Result<(), LabError> {
-        let candidates = self.optimiser.ask()?;
+        let Search::Generations {
+            optimiser,
+            asks_incumbent,
+        } = &mut self.search
+        else {
+            return Ok(());
+        };
+        let asks_incumbent = *asks_incumbent;
+        let candidates = optimiser.ask()?;
         let policies: Vec<OptionsPolicy> = candidates
             .iter()
             .map(|c| self.policy_of(c))
             .collect::<Result<_, _>>()?;
-        let raced_from = usize::from(self.asks_incumbent);
+        let raced_from = usize::from(asks_incumbent);
         let racing = candidates.len() - raced_from;
         let elites = CemConfig {
             population: racing,
@@ -494,10 +707,12 @@ impl PolicySearchLearner {
             })
             .collect();
         let costs: Vec<f64> = vec![0.0; candidates.len()];
-        self.optimiser.tell(&scores, &costs)?;
+        if let Search::Generations { optimiser, .. } = &mut self.search {
+            optimiser.tell(&scores, &costs)?;
+        }
         self.search_steps += steps;
         self.search_trials += trials;
-        let incumbent_trials = if self.asks_incumbent {
+        let incumbent_trials = if asks_incumbent {
             rounds[0] * self.settings.round_trials
         } else {
             0
@@ -547,7 +762,7 @@ impl PolicySearchLearner {
     /// The final choice between the incumbent and the interceptor on the first `n` final-choice
     /// scenarios; those already played for this budget are not played again.
     fn choose(&mut self, n: usize) -> Result<(), LabError> {
-        let incumbent = self.optimiser.incumbent().to_vec();
+        let incumbent = self.search.incumbent().to_vec();
         let played_so_far = self.confirm_played[0].len();
         if n > played_so_far {
             let policies = [self.policy_of(&self.start)?, self.policy_of(&incumbent)?];
@@ -630,14 +845,14 @@ impl BlockerLearner for PolicySearchLearner {
         // a rule of the generations played alone, so a budget gets the same search whatever was
         // asked before it.
         while self.search_used() + self.confirm_reserve(budget) < budget {
-            self.run_generation()?;
+            self.run_step()?;
         }
         self.confirm_played = [Vec::new(), Vec::new()];
         self.confirm_steps = 0;
         let mut confirm = self.confirm_trials(budget);
         if confirm == 0 {
             // No final choice: the search used the whole budget (its reserve is 0).
-            self.shipped = self.optimiser.incumbent().to_vec();
+            self.shipped = self.search.incumbent().to_vec();
             return Ok(());
         }
         loop {
@@ -676,11 +891,19 @@ impl BlockerLearner for PolicySearchLearner {
             }
             None => "the search's incumbent, unconfirmed".to_owned(),
         };
+        let steps = match self.intensifier() {
+            Some(search) => format!(
+                "{} challengers, {} kept",
+                search.challengers(),
+                search.accepted()
+            ),
+            None => format!("{} generations", self.history.len()),
+        };
         format!(
-            "{} (learned by {:?} policy search, {} generations, {:.0} trial-equivalents): {}; {}",
+            "{} (learned by {:?} policy search, {}, {:.0} trial-equivalents): {}; {}",
             self.settings.name,
             self.settings.method,
-            self.history.len(),
+            steps,
             self.used(),
             choice,
             self.policy()

@@ -1,4 +1,5 @@
-//! The policy-search learners (`cem-ts`, `random-ts`, `cem-constant`) and the paper-Q wrapper on
+//! The policy-search learners (`cem-ts`, `random-ts`, `cem-constant`, `climb-ts`,
+//! `raced-random-ts`, `climb-constant`) and the paper-Q wrapper on
 //! short games: the interceptor start is the interceptor, budgets are charged and reached, the search
 //! is deterministic whatever the thread count and whatever budgets were asked before, learning moves
 //! the policy, and bad input is a typed error.
@@ -13,6 +14,16 @@ use polo_lab::policy_search_learner::{
 use proptest::prelude::*;
 use strategies::blocker::{BlockerKind, make_brain};
 use strategies::game::{GameConfig, Outcome, run_trial};
+
+/// Every policy-search learner.
+const SEARCHES: [&str; 6] = [
+    "cem-ts",
+    "random-ts",
+    "cem-constant",
+    "climb-ts",
+    "raced-random-ts",
+    "climb-constant",
+];
 
 /// A short game: trials of at most 300 control steps (a sixth of a trial-equivalent).
 fn short_game() -> GameConfig {
@@ -55,7 +66,7 @@ fn the_start_of_every_learner_plays_the_interceptor_exactly() {
     let game = GameConfig::default();
     let expected = trials_of(&|| make_brain(BlockerKind::HandCoded, None).unwrap());
     assert!(expected.iter().any(|t| t.0.is_some()) && expected.iter().any(|t| t.0.is_none()));
-    for name in ["cem-ts", "random-ts", "cem-constant"] {
+    for name in SEARCHES {
         let learner = policy_search_by_name(name, 3, &game, 1).unwrap().unwrap();
         assert_eq!(learner.shipped_params(), learner.start());
         assert_eq!(
@@ -105,7 +116,7 @@ fn the_search_is_the_same_whatever_the_threads_and_earlier_budgets() {
             .unwrap()
             .unwrap()
     };
-    for name in ["cem-ts", "random-ts"] {
+    for name in ["cem-ts", "random-ts", "climb-ts"] {
         let mut direct = full(name, 1);
         direct.advance_to(250.0).unwrap();
         for budgets in [
@@ -148,25 +159,109 @@ fn learning_moves_the_searched_policy() {
         learner.advance_to(30.0).unwrap();
         assert_ne!(learner.incumbent(), learner.start(), "{name}");
     }
+    // The climbers keep a challenger only when it beats the incumbent's record: in short games, on
+    // a small record, with no margin.
+    for base in [
+        PolicySearchSettings::climb_ts(),
+        PolicySearchSettings::raced_random_ts(),
+        PolicySearchSettings::climb_constant(),
+    ] {
+        let name = base.name.clone();
+        let mut learner =
+            PolicySearchLearner::new(small_record(base), &short_game(), 11, 2).unwrap();
+        learner.advance_to(30.0).unwrap();
+        assert_ne!(learner.incumbent(), learner.start(), "{name}");
+        assert!(learner.intensifier().unwrap().accepted() >= 1, "{name}");
+    }
+}
+
+/// `base` with a record of 4 to 8 scenarios and no margin: what short tests can move.
+fn small_record(base: PolicySearchSettings) -> PolicySearchSettings {
+    let mut settings = base;
+    settings.intensify.first_look = 4;
+    settings.intensify.incumbent_growth = 2;
+    settings.intensify.max_scenarios = 8;
+    settings.intensify.z = 0.0;
+    settings
+}
+
+#[test]
+fn the_intensifying_search_keeps_the_record_its_incumbent_played() {
+    // The full game, so that trials end in goals and in defences.
+    let game = GameConfig::default();
+    for name in ["climb-ts", "raced-random-ts"] {
+        let mut learner = policy_search_by_name(name, 7, &game, 2).unwrap().unwrap();
+        learner.advance_to(150.0).unwrap();
+        let search = learner.intensifier().expect("an intensifying search");
+        assert!(
+            search.challengers() >= 2,
+            "{name}: {} challengers",
+            search.challengers()
+        );
+        let record = search.incumbent_scores().to_vec();
+        assert!(record.len() >= 16, "{name}");
+        // The record is the incumbent's own outcomes on the first search scenarios, replayed.
+        let seeds = search_seeds(7, 0..record.len());
+        let mut incumbent_policy = learner.policy().unwrap();
+        incumbent_policy.controller =
+            strategies::blocker::options::TsOptionController::from_params(
+                strategies::blocker::options::TsMode::Preferences,
+                incumbent_policy.controller.rules(),
+                incumbent_policy.controller.options(),
+                expand(&learner, learner.incumbent()),
+            )
+            .unwrap();
+        let replayed: Vec<f64> = seeds
+            .iter()
+            .map(|&seed| {
+                let mut brain = incumbent_policy.boxed_brain(&game).unwrap();
+                let report = run_trial(&game, brain.as_mut(), seed, false).unwrap();
+                f64::from(u8::from(report.outcome.is_goal()))
+            })
+            .collect();
+        assert_eq!(replayed, record, "{name}");
+        // One history entry per judged challenger, with the record after its verdict.
+        let last = learner.history().last().unwrap();
+        assert!(learner.history().len() as u64 <= search.challengers());
+        assert!(last.incumbent_trials <= record.len());
+        let described = learner.describe();
+        assert!(described.contains("challengers"), "{described}");
+    }
+}
+
+/// The controller's parameters of searched parameters `point` (a state-independent search's are
+/// repeated for every rule).
+fn expand(learner: &PolicySearchLearner, point: &[f64]) -> Vec<f64> {
+    if point.len() == 10 && learner.settings().state_independent {
+        point.iter().copied().cycle().take(40).collect()
+    } else {
+        point.to_vec()
+    }
 }
 
 #[test]
 fn the_state_independent_search_ties_every_rule() {
     // Without the final choice the incumbent ships as it is, so the tied rules are the learned ones.
-    let settings = PolicySearchSettings {
-        final_choice: false,
-        ..PolicySearchSettings::cem_constant()
-    };
-    let mut learner = PolicySearchLearner::new(settings, &short_game(), 13, 2).unwrap();
-    learner.advance_to(30.0).unwrap();
-    assert_eq!(learner.shipped_params(), learner.incumbent());
-    assert_ne!(learner.shipped_params(), learner.start());
-    assert_eq!(learner.incumbent().len(), 10);
-    let policy = learner.policy().unwrap();
-    let params = policy.controller.params();
-    assert_eq!(params.len(), 40, "cem-ts's four rules of ten options");
-    for rule in params.chunks(10) {
-        assert_eq!(rule, learner.shipped_params());
+    for base in [
+        PolicySearchSettings::cem_constant(),
+        PolicySearchSettings::climb_constant(),
+    ] {
+        let name = base.name.clone();
+        let settings = PolicySearchSettings {
+            final_choice: false,
+            ..small_record(base)
+        };
+        let mut learner = PolicySearchLearner::new(settings, &short_game(), 13, 2).unwrap();
+        learner.advance_to(30.0).unwrap();
+        assert_eq!(learner.shipped_params(), learner.incumbent(), "{name}");
+        assert_ne!(learner.shipped_params(), learner.start(), "{name}");
+        assert_eq!(learner.incumbent().len(), 10);
+        let policy = learner.policy().unwrap();
+        let params = policy.controller.params();
+        assert_eq!(params.len(), 40, "cem-ts's four rules of ten options");
+        for rule in params.chunks(10) {
+            assert_eq!(rule, learner.shipped_params(), "{name}");
+        }
     }
     assert_eq!(search("cem-ts", 13, 1).start().len(), 40);
 }
@@ -225,6 +320,15 @@ fn bad_input_is_a_typed_error() {
         learner_by_name("ppo", 1, &game, 1),
         Err(LabError::UnknownChoice { .. })
     ));
+    let mut settings = PolicySearchSettings::climb_ts();
+    settings.intensify.first_look = 1;
+    assert!(matches!(
+        PolicySearchLearner::new(settings, &game, 1, 1),
+        Err(LabError::Rl(_))
+    ));
+    let mut settings = PolicySearchSettings::climb_ts();
+    settings.intensify.step_fraction = 0.0;
+    assert!(PolicySearchLearner::new(settings, &game, 1, 1).is_err());
     for name in LEARNER_NAMES {
         assert_eq!(learner_by_name(name, 1, &game, 1).unwrap().name(), name);
     }

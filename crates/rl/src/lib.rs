@@ -24,7 +24,8 @@
 //!   options ([`LinearSarsa`], truncation bootstrapped as [`OptionEnd::Truncated`]), and ask/tell
 //!   black-box optimisers over a [`ParameterBox`] ([`Cem`], the noisy cross-entropy method;
 //!   [`RandomSearch`], its baseline) with [`Budget`]s in trial-equivalents, a paired
-//!   [`choose_final`], [`Race`]s on shared scenarios and the [`control_variate`] estimator.
+//!   [`choose_final`], [`Race`]s on shared scenarios, an [`Intensifier`] (local search against an incumbent whose
+//!   record grows) and the [`control_variate`] estimator.
 //!
 //! Same seed, same inputs, same bits: nothing here reads a clock, the OS entropy, or a hash map order.
 //!
@@ -118,6 +119,7 @@ mod exploration;
 mod final_choice;
 mod fuzzy_q;
 mod gaussian;
+mod intensify;
 mod learner;
 mod learner_config;
 mod linear_sarsa;
@@ -154,6 +156,7 @@ pub use exploration::Exploration;
 pub use final_choice::{FinalChoice, choose_final};
 pub use fuzzy_q::{fuzzy_q_td_error, fuzzy_q_update, fuzzy_q_value, fuzzy_state_value};
 pub use gaussian::standard_normal;
+pub use intensify::{Intensifier, IntensifyConfig, Player, Proposal, Request, Verdict};
 pub use learner::Learner;
 pub use learner_config::{Algorithm, LearnerConfig, Traces};
 pub use linear_sarsa::{
