@@ -22,7 +22,7 @@ pub const SARSA_LEARNER_FILE: &str = "sarsa_options_learner.bin";
 #[derive(Debug, Args)]
 pub struct LearnArgs {
     /// Learner (paper-q, paper-q-faithful, paper-q-selected, sarsa-options, cem-ts, random-ts,
-    /// cem-constant).
+    /// cem-constant, climb-ts, raced-random-ts, climb-constant).
     #[arg(long)]
     pub learner: String,
     /// Budget in trial-equivalents (1800 simulated control steps each; every step counts).

@@ -18,7 +18,7 @@ use crate::policy_search_learner::{PolicySearchLearner, PolicySearchSettings};
 use crate::training::Preset;
 
 /// The names [`learner_by_name`] knows, in ladder order.
-pub const LEARNER_NAMES: [&str; 10] = [
+pub const LEARNER_NAMES: [&str; 11] = [
     "paper-q",
     "paper-q-faithful",
     "paper-q-selected",
@@ -27,12 +27,13 @@ pub const LEARNER_NAMES: [&str; 10] = [
     "random-ts",
     "cem-constant",
     "climb-ts",
+    "climb-replay-ts",
     "raced-random-ts",
     "climb-constant",
 ];
 
 /// The policy-search learner named `name` (`cem-ts`, `random-ts`, `cem-constant`, `climb-ts`,
-/// `raced-random-ts`, `climb-constant`), or `None` for
+/// `climb-replay-ts`, `raced-random-ts`, `climb-constant`), or `None` for
 /// another name.
 ///
 /// # Errors
@@ -48,6 +49,7 @@ pub fn policy_search_by_name(
         "random-ts" => PolicySearchSettings::random_ts(),
         "cem-constant" => PolicySearchSettings::cem_constant(),
         "climb-ts" => PolicySearchSettings::climb_ts(),
+        "climb-replay-ts" => PolicySearchSettings::climb_replay_ts(),
         "raced-random-ts" => PolicySearchSettings::raced_random_ts(),
         "climb-constant" => PolicySearchSettings::climb_constant(),
         _ => return None,
@@ -101,7 +103,7 @@ pub fn learner_by_name(
     Err(LabError::UnknownChoice {
         what: "learner",
         given: name.to_owned(),
-        expected: "paper-q, paper-q-faithful, paper-q-selected, sarsa-options, cem-ts, random-ts, cem-constant, climb-ts, raced-random-ts or climb-constant",
+        expected: "paper-q, paper-q-faithful, paper-q-selected, sarsa-options, cem-ts, random-ts, cem-constant, climb-ts, climb-replay-ts, raced-random-ts or climb-constant",
     })
 }
 

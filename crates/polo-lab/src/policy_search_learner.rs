@@ -21,8 +21,8 @@
 use serde::{Deserialize, Serialize};
 use strategies::BlockerBrain;
 use strategies::blocker::options::{
-    OptionsConfig, OptionsPolicy, PREFERENCE_RANGE, PartitionConfig, RulePartition, TsMode,
-    TsOptionController,
+    DecisionRecord, OptionsConfig, OptionsPolicy, PREFERENCE_RANGE, PartitionConfig, RulePartition,
+    TsMode, TsOptionController,
 };
 use strategies::game::{GameConfig, run_trial};
 
@@ -76,6 +76,10 @@ pub struct IntensifySettings {
     pub z: f64,
     /// A local step's standard deviation as a fraction of the preference range.
     pub step_fraction: f64,
+    /// Whether a challenger's trial on a record scenario is taken from the incumbent's when the
+    /// challenger replays the incumbent's decisions there ([`OptionsPolicy::replays`]): the same
+    /// trial, not simulated and not charged. The search's verdicts are the same either way.
+    pub replay_known: bool,
 }
 
 impl Default for IntensifySettings {
@@ -88,6 +92,7 @@ impl Default for IntensifySettings {
             max_scenarios: 512,
             z: 1.0,
             step_fraction: 0.25,
+            replay_known: false,
         }
     }
 }
@@ -204,6 +209,18 @@ impl PolicySearchSettings {
             method: SearchMethod::Climb,
             ..Self::cem_ts()
         }
+    }
+
+    /// `climb-replay-ts`: [`Self::climb_ts`] taking a challenger's trials from the incumbent's record
+    /// wherever it would replay the incumbent's decisions
+    /// ([`IntensifySettings::replay_known`]): the same search, which a budget carries further.
+    pub fn climb_replay_ts() -> Self {
+        let mut settings = Self {
+            name: "climb-replay-ts".to_owned(),
+            ..Self::climb_ts()
+        };
+        settings.intensify.replay_known = true;
+        settings
     }
 
     /// `raced-random-ts`: [`Self::climb_ts`] with challengers drawn uniformly from the box: the
@@ -366,6 +383,16 @@ pub struct PolicySearchLearner {
     confirm_played: [Vec<Played>; 2],
     confirm_trials_played: usize,
     history: Vec<GenerationRecord>,
+    known: KnownTrials,
+    replayed_trials: u64,
+}
+
+/// The decisions of the trials an intensifying search's incumbent and current challenger played on
+/// the record's scenarios (index: scenario), kept when it replays known trials.
+#[derive(Default)]
+struct KnownTrials {
+    incumbent: Vec<Vec<DecisionRecord>>,
+    challenger: Vec<Vec<DecisionRecord>>,
 }
 
 /// The optimiser behind a search.
@@ -440,6 +467,8 @@ impl PolicySearchLearner {
             confirm_played: [Vec::new(), Vec::new()],
             confirm_trials_played: 0,
             history: Vec::new(),
+            known: KnownTrials::default(),
+            replayed_trials: 0,
             settings,
         };
         // Fail now, not in the middle of a run, on a policy that does not fit the game.
@@ -528,6 +557,12 @@ impl PolicySearchLearner {
         &self.history
     }
 
+    /// Trials of an intensifying search taken from the incumbent's record instead of simulated
+    /// ([`IntensifySettings::replay_known`]).
+    pub fn replayed_trials(&self) -> u64 {
+        self.replayed_trials
+    }
+
     /// Trial-equivalents the search itself used (without the final choice).
     pub fn search_used(&self) -> f64 {
         trial_equivalents(self.search_steps)
@@ -606,23 +641,58 @@ impl PolicySearchLearner {
         }
     }
 
-    /// One request of the intensifying search: its point on its scenarios of the search stream.
+    /// One request of the intensifying search: its point on its scenarios of the search stream, each
+    /// simulated or, when the point replays the incumbent's decisions there, taken from its record.
     fn run_request(&mut self) -> Result<(), LabError> {
         let Search::Intensify(search) = &mut self.search else {
             return Ok(());
         };
         let request = search.ask();
+        let record = search.incumbent_scores().to_vec();
         let policy = self.policy_of(&request.point)?;
+        let keep = self.settings.intensify.replay_known;
         let seeds = search_seeds(self.seed, request.first..request.end);
-        let played = self.play_all(std::slice::from_ref(&policy), &seeds)?;
-        let results = &played[0];
-        let scores: Vec<f64> = results.iter().map(|r| f64::from(u8::from(r.won))).collect();
-        self.search_steps += results.iter().map(|r| u64::from(r.steps)).sum::<u64>();
-        self.search_trials += results.len() as u64;
+        let mut trials: Vec<Option<(bool, Vec<DecisionRecord>)>> = vec![None; seeds.len()];
+        if keep && request.player == Player::Challenger {
+            for (i, k) in (request.first..request.end).enumerate() {
+                let decisions = &self.known.incumbent[k];
+                if policy.replays(decisions)? {
+                    trials[i] = Some((record[k] == 1.0, decisions.clone()));
+                }
+            }
+        }
+        let unknown: Vec<usize> = (0..seeds.len()).filter(|&i| trials[i].is_none()).collect();
+        let unknown_seeds: Vec<u64> = unknown.iter().map(|&i| seeds[i]).collect();
+        let played = self.play_recorded(&policy, &unknown_seeds)?;
+        self.search_steps += played.iter().map(|(p, _)| u64::from(p.steps)).sum::<u64>();
+        self.search_trials += played.len() as u64;
+        self.replayed_trials += (seeds.len() - played.len()) as u64;
+        for (i, (p, decisions)) in unknown.into_iter().zip(played) {
+            trials[i] = Some((p.won, decisions));
+        }
+        let trials: Vec<(bool, Vec<DecisionRecord>)> = trials.into_iter().flatten().collect();
+        let scores: Vec<f64> = trials
+            .iter()
+            .map(|(won, _)| f64::from(u8::from(*won)))
+            .collect();
         let Search::Intensify(search) = &mut self.search else {
             return Ok(());
         };
         let verdict = search.tell(&scores)?;
+        if keep {
+            let decisions = trials.into_iter().map(|(_, d)| d);
+            match request.player {
+                Player::Incumbent => self.known.incumbent.extend(decisions),
+                Player::Challenger => self.known.challenger.extend(decisions),
+            }
+            match verdict {
+                Verdict::Accepted(_) => {
+                    self.known.incumbent = std::mem::take(&mut self.known.challenger);
+                }
+                Verdict::Rejected => self.known.challenger.clear(),
+                Verdict::Continues | Verdict::IncumbentGrew => {}
+            }
+        }
         if request.player == Player::Challenger && !matches!(verdict, Verdict::Continues) {
             let record = search.incumbent_scores();
             self.history.push(GenerationRecord {
@@ -634,6 +704,32 @@ impl PolicySearchLearner {
             });
         }
         Ok(())
+    }
+
+    /// Plays `policy` on every seed on the learner's threads, with the decisions of each trial when
+    /// the search keeps them.
+    fn play_recorded(
+        &self,
+        policy: &OptionsPolicy,
+        seeds: &[u64],
+    ) -> Result<Vec<(Played, Vec<DecisionRecord>)>, LabError> {
+        let game = &self.game;
+        let keep = self.settings.intensify.replay_known;
+        let results = map_in_order(seeds.to_vec(), self.threads, "policy search", |_, seed| {
+            let mut brain = policy.brain(game)?;
+            let report = run_trial(game, &mut brain, seed, false)?;
+            let decisions = if keep {
+                brain.last_trial_decisions().to_vec()
+            } else {
+                Vec::new()
+            };
+            let played = Played {
+                won: report.outcome.is_goal(),
+                steps: report.steps,
+            };
+            Ok::<_, LabError>((played, decisions))
+        })?;
+        results.into_iter().collect()
     }
 
     /// One generation: ask, race the candidates on shared scenarios, tell.
@@ -893,9 +989,10 @@ impl BlockerLearner for PolicySearchLearner {
         };
         let steps = match self.intensifier() {
             Some(search) => format!(
-                "{} challengers, {} kept",
+                "{} challengers, {} kept, {} trials replayed from the record",
                 search.challengers(),
-                search.accepted()
+                search.accepted(),
+                self.replayed_trials
             ),
             None => format!("{} generations", self.history.len()),
         };

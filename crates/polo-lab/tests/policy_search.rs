@@ -16,11 +16,12 @@ use strategies::blocker::{BlockerKind, make_brain};
 use strategies::game::{GameConfig, Outcome, run_trial};
 
 /// Every policy-search learner.
-const SEARCHES: [&str; 6] = [
+const SEARCHES: [&str; 7] = [
     "cem-ts",
     "random-ts",
     "cem-constant",
     "climb-ts",
+    "climb-replay-ts",
     "raced-random-ts",
     "climb-constant",
 ];
@@ -189,7 +190,7 @@ fn small_record(base: PolicySearchSettings) -> PolicySearchSettings {
 fn the_intensifying_search_keeps_the_record_its_incumbent_played() {
     // The full game, so that trials end in goals and in defences.
     let game = GameConfig::default();
-    for name in ["climb-ts", "raced-random-ts"] {
+    for name in ["climb-ts", "climb-replay-ts", "raced-random-ts"] {
         let mut learner = policy_search_by_name(name, 7, &game, 2).unwrap().unwrap();
         learner.advance_to(150.0).unwrap();
         let search = learner.intensifier().expect("an intensifying search");
@@ -227,6 +228,50 @@ fn the_intensifying_search_keeps_the_record_its_incumbent_played() {
         let described = learner.describe();
         assert!(described.contains("challengers"), "{described}");
     }
+}
+
+#[test]
+fn replaying_known_trials_makes_the_same_search_for_fewer_trials() {
+    let game = GameConfig::default();
+    let run = |name| {
+        let mut learner = policy_search_by_name(name, 7, &game, 2).unwrap().unwrap();
+        learner.advance_to(200.0).unwrap();
+        learner
+    };
+    let simulated = run("climb-ts");
+    let replaying = run("climb-replay-ts");
+    assert_eq!(simulated.replayed_trials(), 0);
+    assert!(replaying.replayed_trials() > 0);
+    let (a, b) = (simulated.history(), replaying.history());
+    assert!(a.len() >= 3, "{} challengers judged", a.len());
+    assert!(b.len() >= a.len());
+    for (x, y) in a.iter().zip(b) {
+        // The same verdicts and records, challenger by challenger, reached with fewer trials.
+        assert_eq!(
+            (
+                x.generation,
+                x.incumbent_trials,
+                x.incumbent_win_rate,
+                &x.alive_after_round
+            ),
+            (
+                y.generation,
+                y.incumbent_trials,
+                y.incumbent_win_rate,
+                &y.alive_after_round
+            )
+        );
+        assert!(y.used <= x.used);
+    }
+    assert!(b[a.len() - 1].used < a[a.len() - 1].used);
+    let (s, r) = (
+        simulated.intensifier().unwrap(),
+        replaying.intensifier().unwrap(),
+    );
+    assert_eq!(
+        s.incumbent_scores(),
+        &r.incumbent_scores()[..s.incumbent_scores().len().min(r.incumbent_scores().len())]
+    );
 }
 
 /// The controller's parameters of searched parameters `point` (a state-independent search's are

@@ -806,3 +806,92 @@ proptest! {
         prop_assert!(f.defender_heading_to_disk > -PI);
     }
 }
+
+/// A policy of the 2 x 2 partition the policy searches use, with rule-major preferences `params`.
+fn searched_policy(params: Vec<f64>) -> OptionsPolicy {
+    let game = GameConfig::default();
+    let config = OptionsConfig {
+        partition: PartitionConfig {
+            terms: [2, 2, 0, 0, 0, 0, 0],
+        },
+        ..OptionsConfig::default()
+    };
+    let mut policy = OptionsPolicy::interceptor(config, TsMode::Preferences, &game).unwrap();
+    policy.controller =
+        TsOptionController::from_params(TsMode::Preferences, 4, 10, params).unwrap();
+    policy
+}
+
+/// The trial `policy` plays from `seed`, and its decisions.
+fn played(
+    policy: &OptionsPolicy,
+    seed: u64,
+) -> (
+    TrialReport,
+    Vec<strategies::blocker::options::DecisionRecord>,
+) {
+    let game = GameConfig::default();
+    let mut brain = policy.brain(&game).unwrap();
+    let report = run_trial(&game, &mut brain, seed, true).unwrap();
+    (report, brain.last_trial_decisions().to_vec())
+}
+
+#[test]
+fn a_policy_that_replays_a_trials_decisions_plays_that_trial() {
+    let interceptor = searched_policy(
+        (0..40)
+            .map(|i| {
+                if i % 10 == INTERCEPTOR_OPTION {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect(),
+    );
+    // PUSH where the defender is far from the disk (the two rules of its high term), BLOCK +0.1 m in
+    // the rule of the disk near the gate with the defender near: switches inside some trials only.
+    let mut mixed = interceptor.controller.params().to_vec();
+    for rule in [2, 3] {
+        mixed[rule * 10 + 5] = 0.9;
+        mixed[rule * 10] = -0.5;
+    }
+    mixed[3] = 0.6;
+    let mixed = searched_policy(mixed);
+    // The same choices everywhere: halved preferences keep every argmax.
+    let halved = searched_policy(
+        interceptor
+            .controller
+            .params()
+            .iter()
+            .map(|p| p * 0.5)
+            .collect(),
+    );
+    let always_push = searched_policy(
+        (0..40)
+            .map(|i| if i % 10 == 5 { 1.0 } else { 0.0 })
+            .collect(),
+    );
+    let (mut replayed, mut not_replayed) = (0, 0);
+    for seed in identity_seeds() {
+        let (trial, decisions) = played(&interceptor, seed);
+        assert!(!decisions.is_empty());
+        assert!(halved.replays(&decisions).unwrap());
+        assert!(!always_push.replays(&decisions).unwrap());
+        assert!(interceptor.replays(&decisions).unwrap());
+        for other in [&halved, &mixed, &always_push] {
+            let (other_trial, other_decisions) = played(other, seed);
+            if other.replays(&decisions).unwrap() {
+                replayed += 1;
+                assert_same_trial(&trial, &other_trial, "a policy replaying the decisions");
+                assert_eq!(decisions, other_decisions);
+            } else {
+                not_replayed += 1;
+                // Its own trial it replays, from its own decisions.
+                assert!(other.replays(&other_decisions).unwrap());
+            }
+        }
+    }
+    // Both sides were exercised, the mixed policy on both.
+    assert!(replayed > identity_seeds().len() && not_replayed > identity_seeds().len());
+}

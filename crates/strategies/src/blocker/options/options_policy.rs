@@ -8,6 +8,7 @@ use rl::checked::{self, FileKind};
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::options::config::OptionsConfig;
+use crate::blocker::options::decision::DecisionRecord;
 use crate::blocker::options::options_brain::OptionsBlocker;
 use crate::blocker::options::partition::RulePartition;
 use crate::blocker::options::ts_controller::{TsMode, TsOptionController};
@@ -107,6 +108,29 @@ impl OptionsPolicy {
     pub fn brain(&self, game: &GameConfig) -> Result<OptionsBlocker, StrategyError> {
         self.validate_for(game)?;
         OptionsBlocker::new(self.config.clone(), Box::new(self.controller.clone()), game)
+    }
+
+    /// True when this policy takes, at every decision of `decisions` (a trial an options blocker
+    /// played, [`OptionsBlocker::last_trial_decisions`]), the choice recorded there from the features
+    /// recorded there.
+    ///
+    /// The trial of an options blocker is then a function of its choices alone: decisions come every
+    /// [`OptionsConfig::decision_steps`] whatever is chosen, the Takagi-Sugeno controller decides from
+    /// the features only, and no option draws from the blocker's random stream. So a policy that
+    /// replays a trial's decisions (under the same options settings) plays, from the same seed in the
+    /// same game, exactly that trial, which a search need not simulate again.
+    ///
+    /// # Errors
+    /// A decision's features the partition refuses, or a controller that does not fit.
+    pub fn replays(&self, decisions: &[DecisionRecord]) -> Result<bool, StrategyError> {
+        let partition = RulePartition::new(self.config.partition)?;
+        for record in decisions {
+            let activation = partition.activate(&record.features)?;
+            if self.controller.decide(&activation, &self.config.options)? != record.choice {
+                return Ok(false);
+            }
+        }
+        Ok(true)
     }
 
     /// [`OptionsPolicy::brain`] boxed, for `polo_lab::evaluation::play_brains` and the main job.
