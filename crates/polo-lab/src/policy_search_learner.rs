@@ -83,15 +83,21 @@ pub struct IntensifySettings {
 }
 
 impl Default for IntensifySettings {
-    /// First looks of 16 scenarios, doubling to a record of at most 512 that grows by 8 per
-    /// challenger, `z = 1`, steps of a quarter of the range (see [`PolicySearchSettings::climb_ts`]).
+    /// [`rl::IntensifyConfig`]'s defaults: first looks of 16 scenarios, doubling to a record of at
+    /// most 512 that grows by 8 per challenger, `z = 1`, steps of a quarter of the range (why: see
+    /// [`PolicySearchSettings::climb_ts`]); trials always simulated.
     fn default() -> Self {
+        let rl = IntensifyConfig::default();
+        let step_fraction = match rl.proposal {
+            Proposal::Local { step_fraction, .. } => step_fraction,
+            Proposal::Uniform => 0.25,
+        };
         Self {
-            first_look: 16,
-            incumbent_growth: 8,
-            max_scenarios: 512,
-            z: 1.0,
-            step_fraction: 0.25,
+            first_look: rl.first_look,
+            incumbent_growth: rl.incumbent_growth,
+            max_scenarios: rl.max_scenarios,
+            z: rl.z,
+            step_fraction,
             replay_known: false,
         }
     }

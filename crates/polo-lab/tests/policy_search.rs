@@ -15,16 +15,13 @@ use proptest::prelude::*;
 use strategies::blocker::{BlockerKind, make_brain};
 use strategies::game::{GameConfig, Outcome, run_trial};
 
-/// Every policy-search learner.
-const SEARCHES: [&str; 7] = [
-    "cem-ts",
-    "random-ts",
-    "cem-constant",
-    "climb-ts",
-    "climb-replay-ts",
-    "raced-random-ts",
-    "climb-constant",
-];
+/// Every policy-search learner of the registry.
+fn searches() -> Vec<&'static str> {
+    LEARNER_NAMES
+        .into_iter()
+        .filter(|name| policy_search_by_name(name, 1, &short_game(), 1).is_some())
+        .collect()
+}
 
 /// A short game: trials of at most 300 control steps (a sixth of a trial-equivalent).
 fn short_game() -> GameConfig {
@@ -67,7 +64,9 @@ fn the_start_of_every_learner_plays_the_interceptor_exactly() {
     let game = GameConfig::default();
     let expected = trials_of(&|| make_brain(BlockerKind::HandCoded, None).unwrap());
     assert!(expected.iter().any(|t| t.0.is_some()) && expected.iter().any(|t| t.0.is_none()));
-    for name in SEARCHES {
+    let names = searches();
+    assert_eq!(names.len(), 7);
+    for name in names {
         let learner = policy_search_by_name(name, 3, &game, 1).unwrap().unwrap();
         assert_eq!(learner.shipped_params(), learner.start());
         assert_eq!(

@@ -159,15 +159,8 @@ impl Cem {
         budget: f64,
     ) -> Result<Self> {
         config.validate()?;
-        bounds.check_point("start", &start)?;
+        bounds.check_start(&start)?;
         bounds.check_point("initial_std", initial_std)?;
-        if !bounds.contains(&start) {
-            return Err(RlError::InvalidParameter {
-                name: "start",
-                value: f64::NAN,
-                reason: "must lie inside the box",
-            });
-        }
         if let Some(&bad) = initial_std.iter().find(|&&s| s < 0.0) {
             return Err(RlError::InvalidParameter {
                 name: "initial_std",

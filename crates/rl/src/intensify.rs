@@ -191,14 +191,7 @@ impl Intensifier {
     /// divide the dimension.
     pub fn new(bounds: ParameterBox, start: Vec<f64>, config: IntensifyConfig) -> Result<Self> {
         config.validate()?;
-        bounds.check_point("start", &start)?;
-        if !bounds.contains(&start) {
-            return Err(RlError::InvalidParameter {
-                name: "start",
-                value: f64::NAN,
-                reason: "must lie inside the box",
-            });
-        }
+        bounds.check_start(&start)?;
         if let Proposal::Local { group_size, .. } = config.proposal
             && !bounds.dimensions().is_multiple_of(group_size)
         {

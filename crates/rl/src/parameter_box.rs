@@ -102,6 +102,24 @@ impl ParameterBox {
         Ok(())
     }
 
+    /// Checks a search's start: finite coordinates of the box's dimension ([`Self::check_point`]),
+    /// inside the box.
+    ///
+    /// # Errors
+    /// As [`Self::check_point`] (named `start`), and [`RlError::InvalidParameter`] for a start
+    /// outside the box.
+    pub fn check_start(&self, start: &[f64]) -> Result<()> {
+        self.check_point("start", start)?;
+        if !self.contains(start) {
+            return Err(RlError::InvalidParameter {
+                name: "start",
+                value: f64::NAN,
+                reason: "must lie inside the box",
+            });
+        }
+        Ok(())
+    }
+
     /// `point` brought into the box by `rule`, coordinate by coordinate.
     pub fn bring_inside(&self, rule: BoundaryRule, point: &mut [f64]) {
         for ((x, &l), &h) in point.iter_mut().zip(&self.lo).zip(&self.hi) {

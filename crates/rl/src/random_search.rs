@@ -42,14 +42,7 @@ impl RandomSearch {
         if batch == 0 {
             return Err(RlError::Empty("candidates per batch"));
         }
-        bounds.check_point("start", &start)?;
-        if !bounds.contains(&start) {
-            return Err(RlError::InvalidParameter {
-                name: "start",
-                value: f64::NAN,
-                reason: "must lie inside the box",
-            });
-        }
+        bounds.check_start(&start)?;
         Ok(Self {
             bounds,
             batch,

@@ -156,16 +156,10 @@ fn the_record_stops_at_its_maximum() {
 #[test]
 fn it_finds_the_optimum_of_a_noisy_binary_problem() {
     for seed in 1..=3 {
+        // The default settings: looks from 16 to 512 scenarios, steps of a quarter of the box.
         let config = IntensifyConfig {
-            first_look: 16,
-            incumbent_growth: 8,
-            max_scenarios: 512,
-            z: 1.0,
-            proposal: Proposal::Local {
-                group_size: 1,
-                step_fraction: 0.25,
-            },
             seed,
+            ..IntensifyConfig::default()
         };
         let start = vec![0.1, 0.1];
         let mut search = Intensifier::new(unit_box(2), start.clone(), config).unwrap();
