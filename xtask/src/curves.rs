@@ -98,7 +98,12 @@ pub fn run(args: &CurvesArgs) -> TaskResult {
     );
     let make = |name: &str, seed: u64| learner_by_name(name, seed, &game, threads);
     let policy = shipped_policy()?;
-    let curves = run_curves(&game, &settings, &make, Some(&policy), &mut |p| {
+    // Every finished checkpoint is on disk as it comes: an interrupted study keeps them.
+    let mut write_error = None;
+    let curves = run_curves(&game, &settings, &make, Some(&policy), &mut |so_far| {
+        let Some(p) = so_far.points.last() else {
+            return;
+        };
         println!(
             "[{:7.1} s] {} seed {} budget {} (used {:.0}): gain {:+.4} (SE {:.4}) | {}",
             started.elapsed().as_secs_f64(),
@@ -110,7 +115,14 @@ pub fn run(args: &CurvesArgs) -> TaskResult {
             p.standard_error,
             p.describe
         );
+        if write_error.is_none() {
+            let seconds = Some(started.elapsed().as_secs_f64());
+            write_error = write_outputs(so_far, &out, seconds).err();
+        }
     })?;
+    if let Some(err) = write_error {
+        return Err(err);
+    }
     write_outputs(&curves, &out, Some(started.elapsed().as_secs_f64()))
 }
 

@@ -247,7 +247,9 @@ fn play_learner(
 
 /// Runs the curve study: every learner (made by `make(name, replica_seed)`), every replica, every
 /// budget, paired with the interceptor on the tuning seeds; `shipped` (today's policy) is played
-/// once as the reference line when given. `on_point` sees each checkpoint as it is measured.
+/// once as the reference line when given. `on_point` sees the study so far after each checkpoint is
+/// measured (its last point the new one), so a caller can keep every finished checkpoint of a study
+/// that is interrupted.
 ///
 /// # Errors
 /// Invalid settings, and any error of a learner or of the game.
@@ -256,7 +258,7 @@ pub fn run_curves(
     settings: &CurveSettings,
     make: &LearnerFactory<'_>,
     shipped: Option<&Policy>,
-    on_point: &mut dyn FnMut(&CurvePoint),
+    on_point: &mut dyn FnMut(&Curves),
 ) -> Result<Curves, LabError> {
     settings.validate()?;
     game.validate()?;
@@ -281,7 +283,14 @@ pub fn run_curves(
             })
         })
         .transpose()?;
-    let mut points = Vec::new();
+    let mut curves = Curves {
+        settings: settings.clone(),
+        max_steps: game.max_steps,
+        interceptor_win_rate: win_rate(&interceptor),
+        shipped,
+        points: Vec::new(),
+        summaries: Vec::new(),
+    };
     for name in &settings.learners {
         for &replica_seed in &settings.replica_seeds {
             let mut learner = make(name, replica_seed)?;
@@ -303,20 +312,13 @@ pub fn run_curves(
                     interceptor_only: c.second_only,
                     describe: learner.describe(),
                 };
-                on_point(&point);
-                points.push(point);
+                curves.points.push(point);
+                curves.summaries = summarise(&settings.learners, &settings.budgets, &curves.points);
+                on_point(&curves);
             }
         }
     }
-    let summaries = summarise(&settings.learners, &settings.budgets, &points);
-    Ok(Curves {
-        settings: settings.clone(),
-        max_steps: game.max_steps,
-        interceptor_win_rate: win_rate(&interceptor),
-        shipped,
-        points,
-        summaries,
-    })
+    Ok(curves)
 }
 
 /// Every learner at every budget over its replicas' points.

@@ -29,12 +29,32 @@ fn curves(threads: usize) -> polo_lab::curves::Curves {
     let game = short_game();
     let make = |name: &str, seed: u64| learner_by_name(name, seed, &game, threads);
     let policy = shipped_policy().unwrap();
-    let mut seen = 0;
-    let curves = run_curves(&game, &settings(threads), &make, Some(&policy), &mut |_| {
-        seen += 1;
-    })
+    let mut seen: Vec<polo_lab::curves::Curves> = Vec::new();
+    let curves = run_curves(
+        &game,
+        &settings(threads),
+        &make,
+        Some(&policy),
+        &mut |so_far| {
+            seen.push(so_far.clone());
+        },
+    )
     .unwrap();
-    assert_eq!(seen, 2 * 2 * 2);
+    assert_eq!(seen.len(), 2 * 2 * 2);
+    // Each partial study holds the checkpoints finished so far, the finished study all of them.
+    for (i, partial) in seen.iter().enumerate() {
+        assert_eq!(partial.points[..], curves.points[..=i]);
+        assert_eq!(partial.interceptor_win_rate, curves.interceptor_win_rate);
+        assert_eq!(
+            partial.summaries,
+            polo_lab::curves::summarise(
+                &curves.settings.learners,
+                &curves.settings.budgets,
+                &curves.points[..=i]
+            )
+        );
+    }
+    assert_eq!(seen.last(), Some(&curves));
     curves
 }
 
