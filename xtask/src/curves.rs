@@ -67,7 +67,8 @@ pub fn run(args: &CurvesArgs) -> TaskResult {
             .unwrap_or_else(|| workspace_root().join("runs").join("curves"));
         polo_lab::run_folder::ensure_writable_dir(&out)?;
         let curves = merged(files)?;
-        return write_outputs(&curves, &out, None);
+        announce(&write_outputs(&curves, &out, None)?, &out);
+        return Ok(());
     }
     let game = args.play.game()?;
     let threads = args.play.threads()?;
@@ -123,12 +124,18 @@ pub fn run(args: &CurvesArgs) -> TaskResult {
     if let Some(err) = write_error {
         return Err(err);
     }
-    write_outputs(&curves, &out, Some(started.elapsed().as_secs_f64()))
+    let table = write_outputs(&curves, &out, Some(started.elapsed().as_secs_f64()))?;
+    announce(&table, &out);
+    Ok(())
 }
 
-/// Writes curves.csv, curves.json, ladder.md and learning-curves.svg into `out`; `seconds` is the
-/// study's wall time when it was played here (not for a merge).
-fn write_outputs(curves: &Curves, out: &std::path::Path, seconds: Option<f64>) -> TaskResult {
+/// Writes curves.csv, curves.json, ladder.md and learning-curves.svg into `out` and returns the
+/// ladder table; `seconds` is the study's wall time when it was played here (not for a merge).
+fn write_outputs(
+    curves: &Curves,
+    out: &std::path::Path,
+    seconds: Option<f64>,
+) -> TaskResult<String> {
     write_atomic(&out.join("curves.csv"), curves.points_csv().as_bytes())?;
     write_atomic(&out.join("curves.json"), curves.to_json()?.as_bytes())?;
     let shipped = curves.shipped.as_ref().map(|s| (s.gain, s.standard_error));
@@ -180,10 +187,14 @@ fn write_outputs(curves: &Curves, out: &std::path::Path, seconds: Option<f64>) -
         440.0,
     )?;
     write_atomic(&out.join("learning-curves.svg"), svg.as_bytes())?;
+    Ok(table)
+}
+
+/// Prints the ladder `table` and where the files went.
+fn announce(table: &str, out: &std::path::Path) {
     print!("{table}");
     println!(
         "wrote curves.csv, curves.json, ladder.md and learning-curves.svg in {}",
         out.display()
     );
-    Ok(())
 }
