@@ -858,6 +858,20 @@ fn a_policy_that_replays_a_trials_decisions_plays_that_trial() {
     }
     mixed[3] = 0.6;
     let mixed = searched_policy(mixed);
+    let centres: Vec<usize> = mixed
+        .rule_centre_choices()
+        .unwrap()
+        .iter()
+        .map(|c| c.option)
+        .collect();
+    assert_eq!(centres, [INTERCEPTOR_OPTION, INTERCEPTOR_OPTION, 5, 5]);
+    assert!(
+        mixed
+            .summary()
+            .ends_with("; at the rule centres: block 0.45 +0 x2, push x2"),
+        "{}",
+        mixed.summary()
+    );
     // The same choices everywhere: halved preferences keep every argmax.
     let halved = searched_policy(
         interceptor

@@ -3,12 +3,13 @@
 
 use std::path::Path;
 
+use fuzzy::SparseActivation;
 use polo_sim::World;
 use rl::checked::{self, FileKind};
 use serde::{Deserialize, Serialize};
 
 use crate::blocker::options::config::OptionsConfig;
-use crate::blocker::options::decision::DecisionRecord;
+use crate::blocker::options::decision::{Choice, DecisionRecord};
 use crate::blocker::options::options_brain::OptionsBlocker;
 use crate::blocker::options::partition::RulePartition;
 use crate::blocker::options::ts_controller::{TsMode, TsOptionController};
@@ -141,19 +142,46 @@ impl OptionsPolicy {
         Ok(Box::new(self.brain(game)?))
     }
 
-    /// One line for people, for example "options policy: 10 options every 10 steps, 64 rules,
-    /// preferences".
+    /// One line for people, for example "options policy: 10 options every 10 steps, 4 rules,
+    /// preferences; at the rule centres: block 0.45 +0 x3, push x1".
     pub fn summary(&self) -> String {
         let mode = match self.controller.mode() {
             TsMode::Preferences => "preferences",
             TsMode::BlockPoint => "blocking-point standoff and shift",
         };
-        format!(
+        let mut line = format!(
             "options policy: {} options every {} steps, {} rules, {mode}",
             self.config.options.len(),
             self.config.decision_steps,
             self.controller.rules()
-        )
+        );
+        if let Ok(choices) = self.rule_centre_choices() {
+            let mut counts: Vec<(String, usize)> = Vec::new();
+            for choice in choices {
+                let name = choice.play.name();
+                match counts.iter_mut().find(|(n, _)| *n == name) {
+                    Some((_, count)) => *count += 1,
+                    None => counts.push((name, 1)),
+                }
+            }
+            let listed: Vec<String> = counts.iter().map(|(n, c)| format!("{n} x{c}")).collect();
+            line.push_str(&format!("; at the rule centres: {}", listed.join(", ")));
+        }
+        line
+    }
+
+    /// What the policy plays at each rule's centre (where that rule alone fires), rule by rule.
+    ///
+    /// # Errors
+    /// A controller that does not fit the option set.
+    pub fn rule_centre_choices(&self) -> Result<Vec<Choice>, StrategyError> {
+        (0..self.controller.rules())
+            .map(|rule| {
+                let mut alone = SparseActivation::new();
+                alone.push(rule, 1.0);
+                self.controller.decide(&alone, &self.config.options)
+            })
+            .collect()
     }
 
     /// The policy as the bytes of an options policy file (checksummed header, then the payload).
