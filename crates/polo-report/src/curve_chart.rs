@@ -7,10 +7,15 @@ use std::fmt::Write as _;
 use super::ReportError;
 use super::svg::{ensure_finite, nice_step, num, xml_escape};
 
-/// Colours of the series, in order (repeated past the last).
-const PALETTE: [&str; 6] = [
-    "#1f5fa8", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+/// Colours of the series, in order; past the last they repeat, drawn dotted.
+const PALETTE: [&str; 10] = [
+    "#1f5fa8", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
+    "#bcbd22", "#1a1a1a",
 ];
+/// Dash pattern of the reference lines.
+const DASHED: &str = r#" stroke-dasharray="6 4""#;
+/// Dash pattern of the series past the palette's length.
+const DOTTED: &str = r#" stroke-dasharray="2 3""#;
 /// Colour of the reference lines.
 const REFERENCE_COLOUR: &str = "#555555";
 /// Inner margins of the plot area, CSS pixels: left, right, top, bottom.
@@ -159,7 +164,7 @@ pub fn learning_curves_svg(
         let py = num(sy(r.gain), 1);
         let _ = writeln!(
             svg,
-            r#"<line x1="{}" y1="{py}" x2="{}" y2="{py}" stroke="{REFERENCE_COLOUR}" stroke-dasharray="6 4"/>"#,
+            r#"<line x1="{}" y1="{py}" x2="{}" y2="{py}" stroke="{REFERENCE_COLOUR}"{DASHED}/>"#,
             num(left, 1),
             num(left + plot_w, 1)
         );
@@ -168,13 +173,14 @@ pub fn learning_curves_svg(
             legend_x,
             legend_y,
             REFERENCE_COLOUR,
-            true,
+            DASHED,
             &r.name,
         );
         legend_y += 18.0;
     }
     for (i, s) in series.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
+        let dash = if i >= PALETTE.len() { DOTTED } else { "" };
         if s.points.len() > 1 {
             let upper = s.points.iter().map(|p| (sx(p.0), sy(p.3)));
             let lower = s.points.iter().rev().map(|p| (sx(p.0), sy(p.2)));
@@ -195,7 +201,7 @@ pub fn learning_curves_svg(
             .collect();
         let _ = writeln!(
             svg,
-            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"/>"#,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#,
             line.join(" ")
         );
         for p in &s.points {
@@ -209,7 +215,7 @@ pub fn learning_curves_svg(
                 x = num(sx(p.0), 1)
             );
         }
-        legend(&mut svg, legend_x, legend_y, colour, false, &s.name);
+        legend(&mut svg, legend_x, legend_y, colour, dash, &s.name);
         legend_y += 18.0;
     }
     svg.push_str("</svg>\n");
@@ -217,12 +223,7 @@ pub fn learning_curves_svg(
 }
 
 /// One legend entry at `(x, y)`.
-fn legend(svg: &mut String, x: f64, y: f64, colour: &str, dashed: bool, name: &str) {
-    let dash = if dashed {
-        r#" stroke-dasharray="6 4""#
-    } else {
-        ""
-    };
+fn legend(svg: &mut String, x: f64, y: f64, colour: &str, dash: &str, name: &str) {
     let _ = writeln!(
         svg,
         r#"<line x1="{}" y1="{y}" x2="{}" y2="{y}" stroke="{colour}" stroke-width="2"{dash}/><text x="{}" y="{}">{}</text>"#,
@@ -270,6 +271,26 @@ mod tests {
         assert_eq!(svg.matches("<circle").count(), 2);
         assert!(svg.contains("shipped &lt;selected&gt;"));
         assert!(svg.contains(">10^3<") && svg.contains(">3x10^3<"));
+    }
+
+    #[test]
+    fn series_past_the_palette_are_told_apart_by_dots() {
+        let many: Vec<CurveSeries> = (0..PALETTE.len() + 2)
+            .map(|i| CurveSeries {
+                name: format!("learner {i}"),
+                points: series()[0].points.clone(),
+            })
+            .collect();
+        let svg = learning_curves_svg("curves", &many, &[], 900.0, 420.0).unwrap();
+        let lines: Vec<&str> = svg.lines().filter(|l| l.starts_with("<polyline")).collect();
+        assert_eq!(lines.len(), PALETTE.len() + 2);
+        // The first round of colours solid and distinct, the repeats dotted.
+        for (i, line) in lines.iter().enumerate() {
+            assert!(line.contains(PALETTE[i % PALETTE.len()]));
+            assert_eq!(line.contains(DOTTED), i >= PALETTE.len(), "{line}");
+        }
+        let distinct: std::collections::BTreeSet<&str> = PALETTE.iter().copied().collect();
+        assert_eq!(distinct.len(), PALETTE.len());
     }
 
     #[test]
