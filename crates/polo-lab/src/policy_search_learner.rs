@@ -88,16 +88,12 @@ impl Default for IntensifySettings {
     /// [`PolicySearchSettings::climb_ts`]); trials always simulated.
     fn default() -> Self {
         let rl = IntensifyConfig::default();
-        let step_fraction = match rl.proposal {
-            Proposal::Local { step_fraction, .. } => step_fraction,
-            Proposal::Uniform => 0.25,
-        };
         Self {
             first_look: rl.first_look,
             incumbent_growth: rl.incumbent_growth,
             max_scenarios: rl.max_scenarios,
             z: rl.z,
-            step_fraction,
+            step_fraction: IntensifyConfig::DEFAULT_STEP_FRACTION,
             replay_known: false,
         }
     }
@@ -401,6 +397,10 @@ struct KnownTrials {
     challenger: Vec<Vec<DecisionRecord>>,
 }
 
+/// The error of an intensifying step asked of a generational search (never reached: `run_step`
+/// dispatches on the search).
+const NOT_INTENSIFYING: LabError = LabError::Internal("a request asked of a generational search");
+
 /// The optimiser behind a search.
 enum Search {
     /// Generations of raced candidates (CEM, random search); `asks_incumbent` when the first
@@ -515,7 +515,9 @@ impl PolicySearchLearner {
                 (Box::new(search), false)
             }
             SearchMethod::Climb | SearchMethod::RacedRandom => {
-                unreachable!("intensifying methods have an intensify config")
+                return Err(LabError::Internal(
+                    "an intensifying method built as generations",
+                ));
             }
         };
         Ok(Search::Generations {
@@ -550,6 +552,14 @@ impl PolicySearchLearner {
         match &self.search {
             Search::Intensify(search) => Some(search),
             Search::Generations { .. } => None,
+        }
+    }
+
+    /// The intensifying search, mutably, or an internal error for a generational one.
+    fn intensifier_mut(&mut self) -> Result<&mut Intensifier, LabError> {
+        match &mut self.search {
+            Search::Intensify(search) => Ok(search),
+            Search::Generations { .. } => Err(NOT_INTENSIFYING),
         }
     }
 
@@ -616,12 +626,7 @@ impl PolicySearchLearner {
             .collect();
         let game = &self.game;
         let results = map_in_order(items, self.threads, "policy search", |_, (p, seed)| {
-            let mut brain = policies[p].boxed_brain(game)?;
-            let report = run_trial(game, brain.as_mut(), seed, false)?;
-            Ok::<_, LabError>(Played {
-                won: report.outcome.is_goal(),
-                steps: report.steps,
-            })
+            play_trial(game, &policies[p], seed, false).map(|(played, _)| played)
         })?;
         let flat: Vec<Played> = results.into_iter().collect::<Result<_, _>>()?;
         Ok(flat
@@ -650,16 +655,16 @@ impl PolicySearchLearner {
     /// One request of the intensifying search: its point on its scenarios of the search stream, each
     /// simulated or, when the point replays the incumbent's decisions there, taken from its record.
     fn run_request(&mut self) -> Result<(), LabError> {
-        let Search::Intensify(search) = &mut self.search else {
-            return Ok(());
-        };
-        let request = search.ask();
-        let record = search.incumbent_scores().to_vec();
+        let request = self.intensifier_mut()?.ask();
         let policy = self.policy_of(&request.point)?;
         let keep = self.settings.intensify.replay_known;
         let seeds = search_seeds(self.seed, request.first..request.end);
         let mut trials: Vec<Option<(bool, Vec<DecisionRecord>)>> = vec![None; seeds.len()];
         if keep && request.player == Player::Challenger {
+            let record = self
+                .intensifier()
+                .ok_or(NOT_INTENSIFYING)?
+                .incumbent_scores();
             for (i, k) in (request.first..request.end).enumerate() {
                 let decisions = &self.known.incumbent[k];
                 if policy.replays(decisions)? {
@@ -681,10 +686,7 @@ impl PolicySearchLearner {
             .iter()
             .map(|(won, _)| f64::from(u8::from(*won)))
             .collect();
-        let Search::Intensify(search) = &mut self.search else {
-            return Ok(());
-        };
-        let verdict = search.tell(&scores)?;
+        let verdict = self.intensifier_mut()?.tell(&scores)?;
         if keep {
             let decisions = trials.into_iter().map(|(_, d)| d);
             match request.player {
@@ -700,7 +702,10 @@ impl PolicySearchLearner {
             }
         }
         if request.player == Player::Challenger && !matches!(verdict, Verdict::Continues) {
-            let record = search.incumbent_scores();
+            let record = self
+                .intensifier()
+                .ok_or(NOT_INTENSIFYING)?
+                .incumbent_scores();
             self.history.push(GenerationRecord {
                 generation: self.history.len() as u64,
                 used: trial_equivalents(self.search_steps),
@@ -722,18 +727,7 @@ impl PolicySearchLearner {
         let game = &self.game;
         let keep = self.settings.intensify.replay_known;
         let results = map_in_order(seeds.to_vec(), self.threads, "policy search", |_, seed| {
-            let mut brain = policy.brain(game)?;
-            let report = run_trial(game, &mut brain, seed, false)?;
-            let decisions = if keep {
-                brain.last_trial_decisions().to_vec()
-            } else {
-                Vec::new()
-            };
-            let played = Played {
-                won: report.outcome.is_goal(),
-                steps: report.steps,
-            };
-            Ok::<_, LabError>((played, decisions))
+            play_trial(game, policy, seed, keep)
         })?;
         results.into_iter().collect()
     }
@@ -745,7 +739,9 @@ impl PolicySearchLearner {
             asks_incumbent,
         } = &mut self.search
         else {
-            return Ok(());
+            return Err(LabError::Internal(
+                "a generation asked of an intensifying search",
+            ));
         };
         let asks_incumbent = *asks_incumbent;
         let candidates = optimiser.ask()?;
@@ -895,6 +891,27 @@ impl PolicySearchLearner {
         self.final_choice = Some(choice);
         Ok(())
     }
+}
+
+/// One trial of `policy` from `seed`: its outcome and steps, and its decisions when `keep_decisions`.
+fn play_trial(
+    game: &GameConfig,
+    policy: &OptionsPolicy,
+    seed: u64,
+    keep_decisions: bool,
+) -> Result<(Played, Vec<DecisionRecord>), LabError> {
+    let mut brain = policy.brain(game)?;
+    let report = run_trial(game, &mut brain, seed, false)?;
+    let decisions = if keep_decisions {
+        brain.last_trial_decisions().to_vec()
+    } else {
+        Vec::new()
+    };
+    let played = Played {
+        won: report.outcome.is_goal(),
+        steps: report.steps,
+    };
+    Ok((played, decisions))
 }
 
 /// Search scenarios `trials` of the replica `seed`: training seeds below [`CONFIRMATION_SEED_BASE`].

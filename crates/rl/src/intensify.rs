@@ -58,7 +58,7 @@ impl Default for IntensifyConfig {
             z: 1.0,
             proposal: Proposal::Local {
                 group_size: 1,
-                step_fraction: 0.25,
+                step_fraction: Self::DEFAULT_STEP_FRACTION,
             },
             seed: 0,
         }
@@ -66,6 +66,9 @@ impl Default for IntensifyConfig {
 }
 
 impl IntensifyConfig {
+    /// The default local step: a quarter of the box's width per coordinate.
+    pub const DEFAULT_STEP_FRACTION: f64 = 0.25;
+
     /// Checks every field.
     ///
     /// # Errors
